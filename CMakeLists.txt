@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(damperctl C CXX)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Given by the top-level Makefile (see docs/INTERFACES.md).
+set(LCM_INCLUDE_DIR "" CACHE PATH "lcm headers (from the lcm wheel)")
+set(LCM_LIBRARY "" CACHE FILEPATH "liblcm.so (from the lcm wheel)")
+set(LCMGEN_DIR "" CACHE PATH "lcm-gen output (build/lcmgen)")
+set(FW_GEN_DIR "" CACHE PATH "generated gain headers (firmware/gen)")
+foreach(v LCM_INCLUDE_DIR LCM_LIBRARY LCMGEN_DIR FW_GEN_DIR)
+  if(NOT ${v})
+    message(FATAL_ERROR "${v} is not set: build through the top-level Makefile (make build)")
+  endif()
+endforeach()
+
+# lcm-gen C bindings, encode/decode only (header-only lcm_coretypes.h, no liblcm needed).
+file(GLOB LCMGEN_C_SOURCES CONFIGURE_DEPENDS ${LCMGEN_DIR}/c/*.c)
+add_library(damperctl_msgs_c STATIC ${LCMGEN_C_SOURCES})
+target_include_directories(damperctl_msgs_c PUBLIC ${LCMGEN_DIR}/c ${LCM_INCLUDE_DIR})
+set_target_properties(damperctl_msgs_c PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(lcm_shared SHARED IMPORTED)
+set_target_properties(lcm_shared PROPERTIES IMPORTED_LOCATION ${LCM_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${LCM_INCLUDE_DIR})
+
+enable_testing()
+add_subdirectory(firmware)
+add_subdirectory(sim)
+add_subdirectory(tests/firmware)
+add_subdirectory(tests/sim)

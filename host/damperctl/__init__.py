@@ -1,0 +1,1 @@
+"""damperctl: H-infinity / LQG control of active and MR dampers."""

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs (as root) or checks (otherwise) the Debian packages damperctl builds with.
+# usage: scripts/setup-deps.sh [--flash]   (--flash adds the Cortex-M4F toolchain and QEMU)
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config libglib2.0-0 libeigen3-dev libcmocka-dev googletest libgtest-dev iproute2 util-linux)
+if [[ "${1:-}" == "--flash" ]]; then
+  pkgs+=(gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)
+fi
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+((${#missing[@]} == 0)) && exit 0
+if [[ $(id -u) -eq 0 ]]; then
+  echo "setup-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q >/dev/null
+  apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
+else
+  echo "setup-deps: missing Debian packages: ${missing[*]}" >&2
+  echo "setup-deps: install them with: sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
