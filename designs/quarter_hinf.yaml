@@ -1,0 +1,33 @@
+# H-infinity mixed-sensitivity design for the quarter car (thesis ch. 4, weight structure of 4.1).
+# Tuned (see docs/DESIGN_NOTES.md) so that on an ISO 8608 class C road at 72 km/h the linear model
+# predicts W_k body acceleration RMS 0.68 x passive with suspension travel RMS 0.86 x and tyre load
+# RMS 1.07 x passive (acceptance: <= 0.70, <= 1.0, <= 1.1 through the firmware).
+design: quarter_hinf
+description: quarter car, measured body acceleration + suspension deflection, one actuator
+plant: params/quarter_car.yaml
+method: hinf
+# Measured: body acceleration [m/s^2] and suspension deflection [m] (MODELS.md section 3).
+measurements: [body_acc, susp_travel]
+# Supervisor plausibility limits; outside them the firmware falls back to passive.
+sensor_ranges:
+  body_acc: [-50.0, 50.0]     # [m/s^2] ~5 g
+  susp_travel: [-0.15, 0.15]  # [m] bump-stop to bump-stop
+# Signals scaled to order one before synthesis: force in kN, deflections in cm.
+scaling: {force: 1000.0, body_acc: 1.0, susp_travel: 100.0, tyre_defl: 100.0, body_pos: 100.0}
+# ISO roads are integrated white noise: r = gain / (s + 2 pi corner) w.
+road_filter: {corner_hz: 0.5, gain: 1.0}
+# Weighted outputs z. The thesis weights body and wheel displacement; here the displacements are
+# taken relative (suspension stroke, tyre deflection) because those are what the travel and tyre
+# load constraints measure, and the absolute body position must follow the road below 1 Hz.
+performance:
+  - {signal: susp_travel, weight: W_zs}   # stroke, weighted at low frequency (body-resonance band)
+  - {signal: tyre_defl, weight: W_zu}     # wheel hop band 8-14 Hz (road holding)
+  - {signal: body_acc, weight: W_zs2}     # comfort
+weights:
+  W_zs: {type: lowpass2, gain: 0.79, f_c: 1.6}
+  W_zu: {type: bandpass2, gain: 0.93, f_lo: 8.0, f_hi: 14.0}
+  W_zs2: {type: bandpass2, gain: 4.0, f_lo: 1.23, f_hi: 3.7}
+  W_u: {type: highpass1, gain: 0.82, f_c: 54.0}
+  W_n: {type: constant, gain: 0.0215}
+gamma_factor: 2.34
+discretization: {rate_hz: 1000.0, method: tustin}

@@ -1,0 +1,113 @@
+"""damperctl command line: gains | design | run | bench."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import DamperctlError
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def cmd_gains(args):
+    """Synthesize every design; write firmware/gen/*.h, fw_designs.c and sim/plants/*.json."""
+    from . import codegen
+    from .design import run_design
+    from .models import build_model
+    from .params import load_params
+    designs = sorted(Path(p) for p in (args.designs or (ROOT / "designs").glob("*.yaml")))
+    fw_dir, plant_dir = Path(args.firmware_out), Path(args.plants_out)
+    names, digests, written = [], [], []
+    for p in designs:
+        d = run_design(p)
+        digest = codegen.input_hash(d.inputs)
+        path = fw_dir / f"{d.name}_gains.h"
+        if codegen.write_if_changed(path, codegen.gains_header(d, digest)):
+            written.append(path)
+        names.append(d.name)
+        digests.append(digest)
+        print(f"gains: {d.summary()}", file=sys.stderr)
+    path = fw_dir / "fw_designs.c"
+    if codegen.write_if_changed(path, codegen.designs_table(names, digests)):
+        written.append(path)
+    for p in sorted((ROOT / "params").glob("*.yaml")):
+        plant = build_model(load_params(p))
+        path = plant_dir / f"{p.stem}.json"
+        if codegen.write_if_changed(path, codegen.plant_file(plant, codegen.input_hash([p]))):
+            written.append(path)
+    for w in written:
+        print(f"gains: wrote {w.relative_to(ROOT) if w.is_relative_to(ROOT) else w}", file=sys.stderr)
+    if not written:
+        print("gains: all generated files up to date", file=sys.stderr)
+
+
+def cmd_design(args):
+    from .analysis import closed_loop, iso_rms
+    from .design import run_design
+    d = run_design(args.file)
+    print(d.summary())
+    outs = ["body_acc", "susp_travel", "tyre_load"]
+    p = iso_rms(closed_loop(d.plant, None, [], outs), outs, args.iso_class, args.speed_kmh / 3.6, weighted=["body_acc"])
+    a = iso_rms(closed_loop(d.plant, d.K, d.measurements, outs), outs, args.iso_class, args.speed_kmh / 3.6,
+                weighted=["body_acc"])
+    print(f"linear model, ISO class {args.iso_class} at {args.speed_kmh:g} km/h, closed loop / passive:")
+    for k in ("body_acc_wk", "body_acc", "susp_travel", "tyre_load"):
+        print(f"  {k:<12} {a[k] / p[k]:.3f}   ({a[k]:.4g} vs {p[k]:.4g})")
+    print(f"  force RMS    {a['force0']:.4g} N")
+
+
+def cmd_run(args):
+    from .runner import DEFAULT_SCENARIOS, run_scenario, table
+    files = list(args.scenarios) + (DEFAULT_SCENARIOS if args.default else [])
+    if not files:
+        raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
+    out = Path(args.out)
+    for f in files:
+        res = run_scenario(ROOT / f if not Path(f).is_absolute() else f, out_root=out, plots=not args.no_plots)
+        print(table(res))
+        print(f"-> {out / res['scenario'] / 'metrics.json'}")
+
+
+def cmd_bench(args):
+    from .bench import run_bench
+    run_bench(Path(args.out), seconds=args.seconds)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="damperctl", description=__doc__.splitlines()[0] + " See README.md.")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    g = sub.add_parser("gains", help="synthesize designs and write gain headers and plant files")
+    g.add_argument("designs", nargs="*", help="design files (default: designs/*.yaml)")
+    g.add_argument("--firmware-out", default=str(ROOT / "firmware" / "gen"))
+    g.add_argument("--plants-out", default=str(ROOT / "sim" / "plants"))
+    g.set_defaults(fn=cmd_gains)
+    d = sub.add_parser("design", help="synthesize one design and report gamma, order and linear ISO metrics")
+    d.add_argument("file")
+    d.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"))
+    d.add_argument("--speed-kmh", type=float, default=72.0)
+    d.set_defaults(fn=cmd_design)
+    r = sub.add_parser("run", help="run scenarios through firmware + simulator over LCM, write out/<scenario>/")
+    r.add_argument("scenarios", nargs="*", help="scenario files (scenarios/*.yaml)")
+    r.add_argument("--default", action="store_true", help="run the default scenarios (make run)")
+    r.add_argument("--out", default=str(ROOT / "out"))
+    r.add_argument("--no-plots", action="store_true")
+    r.set_defaults(fn=cmd_run)
+    b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
+    b.add_argument("--out", default=str(ROOT / "out" / "bench"))
+    b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
+    b.set_defaults(fn=cmd_bench)
+    args = ap.parse_args(argv)
+    try:
+        args.fn(args)
+    except DamperctlError as e:
+        print(f"damperctl: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("damperctl: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,86 @@
+"""Loading YAML configuration with strict, named checks.
+
+A ``Spec`` describes the keys of a mapping: required or optional, type, range. Unknown keys,
+missing keys, wrong types and out-of-range values raise ``ConfigError`` naming file, key, value.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .errors import ConfigError
+
+
+def load_yaml(path) -> dict:
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ConfigError(path, "<file>", str(path), f"cannot read: {e.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(path, "<file>", str(path), f"not valid YAML: {e}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(path, "<top>", type(data).__name__, "expected a mapping at the top level")
+    return data
+
+
+@dataclass(frozen=True)
+class Field:
+    kind: type | tuple = float           # float, int, str, bool, dict, list
+    required: bool = True
+    default: object = None
+    lo: float | None = None              # inclusive bounds for numbers
+    hi: float | None = None
+    choices: tuple | None = None
+    positive: bool = False               # strictly > 0
+
+
+def check(path, prefix: str, data, spec: dict) -> dict:
+    """Check mapping ``data`` against ``spec`` {key: Field}; return it with defaults filled in."""
+    if not isinstance(data, dict):
+        raise ConfigError(path, prefix or "<top>", data, "expected a mapping")
+    unknown = sorted(set(data) - set(spec))
+    if unknown:
+        k = unknown[0]
+        raise ConfigError(path, _join(prefix, k), data[k], f"unknown key (allowed: {', '.join(sorted(spec))})")
+    out = {}
+    for key, f in spec.items():
+        name = _join(prefix, key)
+        if key not in data:
+            if f.required:
+                raise ConfigError(path, name, None, "missing required key")
+            out[key] = f.default
+            continue
+        out[key] = check_value(path, name, data[key], f)
+    return out
+
+
+def check_value(path, name, v, f: Field):
+    kinds = f.kind if isinstance(f.kind, tuple) else (f.kind,)
+    if float in kinds and isinstance(v, int) and not isinstance(v, bool):
+        v = float(v)
+    if isinstance(v, bool) and bool not in kinds:
+        raise ConfigError(path, name, v, f"expected {'/'.join(k.__name__ for k in kinds)}")
+    if not isinstance(v, kinds):
+        raise ConfigError(path, name, v, f"expected {'/'.join(k.__name__ for k in kinds)}")
+    if isinstance(v, float) and not math.isfinite(v):
+        raise ConfigError(path, name, v, "must be finite")
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        if f.positive and not v > 0:
+            raise ConfigError(path, name, v, "must be > 0")
+        if f.lo is not None and v < f.lo:
+            raise ConfigError(path, name, v, f"must be >= {f.lo}")
+        if f.hi is not None and v > f.hi:
+            raise ConfigError(path, name, v, f"must be <= {f.hi}")
+    if f.choices is not None and v not in f.choices:
+        raise ConfigError(path, name, v, f"must be one of {', '.join(map(str, f.choices))}")
+    return v
+
+
+def _join(prefix, key):
+    return f"{prefix}.{key}" if prefix else str(key)

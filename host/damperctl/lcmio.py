@@ -1,0 +1,87 @@
+"""LCM plumbing of the host: URLs, the multicast-route check, tool paths, log reading."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from .errors import DamperctlError
+
+ROOT = Path(__file__).resolve().parents[2]
+GROUP = "239.255.76.67"
+CHANNELS = {"sensors": "SENSORS", "commands": "COMMANDS", "truth": "TRUTH", "status": "CONTROLLER_STATUS"}
+
+
+def lcm_url(port: int) -> str:
+    return f"udpm://{GROUP}:{port}?ttl=0"
+
+
+def check_multicast_route():
+    """LCM's UDP multicast must stay on loopback: refuse to run if the group routes elsewhere."""
+    try:
+        out = subprocess.run(["ip", "route", "get", GROUP], capture_output=True, text=True, timeout=5).stdout
+    except (OSError, subprocess.TimeoutExpired):
+        out = ""
+    if " dev lo" not in out:
+        raise DamperctlError(
+            "LCM multicast is not routed on loopback here, so its traffic would leave this machine.\n"
+            "  fix (as root):  ip route add 224.0.0.0/4 dev lo\n"
+            "  or run inside a private network namespace, as `make run` does:  scripts/netns-run damperctl ...")
+
+
+def lcm_bin(name: str) -> str:
+    """The real LCM tool binary shipped in the lcm wheel (site-packages/bin), not the Python
+    wrapper on PATH (signals to the wrapper would leave the binary running)."""
+    import lcm
+    p = Path(lcm.__file__).resolve().parents[1] / "bin" / name
+    if not p.exists():
+        raise DamperctlError(f"{p} not found: the lcm wheel is incomplete (reinstall with `make venv`)")
+    return str(p)
+
+
+def msgs():
+    """The lcm-gen Python bindings (build/lcmgen/py/damperctl_msgs), generated at build time."""
+    gen = ROOT / "build" / "lcmgen" / "py"
+    if str(gen) not in sys.path:
+        sys.path.insert(0, str(gen))
+    try:
+        import damperctl_msgs
+    except ImportError:
+        raise DamperctlError(f"LCM bindings missing in {gen}: run `make lcmgen`") from None
+    return damperctl_msgs
+
+
+def binary(rel: str) -> str:
+    p = ROOT / "build" / "cmake" / rel
+    if not p.exists():
+        raise DamperctlError(f"{p} not built: run `make build`")
+    return str(p)
+
+
+def env_with_lcm_lib():
+    import lcm
+    env = dict(os.environ)
+    lib = str(Path(lcm.__file__).resolve().parents[1] / "lib")
+    env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
+    return env
+
+
+def read_log(path):
+    """Decode a damperctl log: {channel: list of decoded messages in log order}."""
+    import lcm
+    m = msgs()
+    types = {"SENSORS": m.sensor_sample_t, "COMMANDS": m.actuator_command_t, "TRUTH": m.plant_truth_t,
+             "CONTROLLER_STATUS": m.controller_status_t}
+    out = {c: [] for c in types}
+    log = lcm.EventLog(str(path), "r")
+    for ev in log:
+        t = types.get(ev.channel)
+        if t is None:
+            continue
+        try:
+            out[ev.channel].append(t.decode(ev.data))
+        except ValueError:
+            continue
+    log.close()
+    return out

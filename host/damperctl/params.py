@@ -1,0 +1,99 @@
+"""Plant parameter files (params/*.yaml): physical values in SI, corrections to the thesis kept
+visible and checked.
+
+A file has ``plant`` (the model kind), ``parameters`` (name -> value, or a mapping of variant ->
+value selected by a variant key such as ``tyre``), model-specific sections (``actuator``) and a
+``corrections`` list: {key, thesis, used, why}. The loader checks that every correction's ``used``
+equals the value in ``parameters`` so a correction cannot silently drift from the file.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .config import Field, check, check_value, load_yaml
+from .errors import ConfigError
+
+POS = Field(float, positive=True)
+NONNEG = Field(float, lo=0.0)
+
+# Parameters of each plant kind: name -> Field. Variant-valued parameters list their variant key.
+PLANT_PARAMETERS = {
+    "quarter_car": {"m": POS, "m_t": POS, "k": POS, "c": NONNEG, "k_t": POS, "c_t": NONNEG},
+}
+VARIANT_KEYS = {"tyre": ("stiff", "soft")}
+ACTUATOR_SPEC = {"f_max": Field(float, positive=True, hi=1e6)}
+
+
+@dataclass
+class PlantParams:
+    path: Path
+    plant: str
+    values: dict                       # name -> float [SI]
+    variants: dict                     # variant key -> chosen variant, e.g. {"tyre": "stiff"}
+    actuator: dict
+    corrections: list = field(default_factory=list)
+
+    def __getitem__(self, key):
+        return self.values[key]
+
+
+def load_params(path, overrides: dict | None = None) -> PlantParams:
+    """Load and check a plant parameter file. ``overrides`` may set variant keys (``{"tyre": "soft"}``)."""
+    path = Path(path)
+    raw = load_yaml(path)
+    top = {"plant": Field(str, choices=tuple(PLANT_PARAMETERS)), "parameters": Field(dict),
+           "actuator": Field(dict), "corrections": Field(list, required=False, default=[])}
+    for vk in VARIANT_KEYS:
+        top[vk] = Field(str, required=False, choices=VARIANT_KEYS[vk])
+    raw = dict(raw)
+    for k, v in (overrides or {}).items():
+        if k not in VARIANT_KEYS:
+            raise ConfigError(path, k, v, f"not a variant key (allowed: {', '.join(VARIANT_KEYS)})")
+        raw[k] = v
+    d = check(path, "", raw, top)
+    spec = PLANT_PARAMETERS[d["plant"]]
+    params = d["parameters"]
+    unknown = sorted(set(params) - set(spec))
+    if unknown:
+        raise ConfigError(path, f"parameters.{unknown[0]}", params[unknown[0]],
+                          f"unknown parameter for plant {d['plant']} (allowed: {', '.join(spec)})")
+    values, variants = {}, {}
+    for name, f in spec.items():
+        key = f"parameters.{name}"
+        if name not in params:
+            raise ConfigError(path, key, None, "missing required parameter")
+        v = params[name]
+        if isinstance(v, dict):
+            vk = next((k for k, choices in VARIANT_KEYS.items() if set(v) <= set(choices)), None)
+            if vk is None:
+                raise ConfigError(path, key, v, f"variant names must be one of {VARIANT_KEYS}")
+            chosen = d.get(vk) or VARIANT_KEYS[vk][0]
+            if chosen not in v:
+                raise ConfigError(path, f"{key}.{chosen}", None, f"no value for the selected {vk} variant")
+            for var, vv in v.items():
+                check_value(path, f"{key}.{var}", vv, f)
+            variants[vk] = chosen
+            values[name] = float(v[chosen])
+        else:
+            values[name] = float(check_value(path, key, v, f))
+    actuator = check(path, "actuator", d["actuator"], ACTUATOR_SPEC)
+    corrections = _check_corrections(path, d["corrections"], params)
+    return PlantParams(path, d["plant"], values, variants, actuator, corrections)
+
+
+def _check_corrections(path, corrections, params):
+    spec = {"key": Field(str), "thesis": Field(str), "used": Field(float), "why": Field(str)}
+    out = []
+    for i, c in enumerate(corrections):
+        c = check(path, f"corrections[{i}]", c, spec)
+        node = params
+        for part in c["key"].split("."):
+            if not isinstance(node, dict) or part not in node:
+                raise ConfigError(path, f"corrections[{i}].key", c["key"], "names no parameter")
+            node = node[part]
+        if float(node) != c["used"]:
+            raise ConfigError(path, f"corrections[{i}].used", c["used"],
+                              f"differs from parameters.{c['key']} = {node}")
+        out.append(c)
+    return out

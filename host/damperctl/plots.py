@@ -1,0 +1,97 @@
+"""Plots of a scenario's runs: time histories per road (cases overlaid) and the frequency
+response passive vs closed loop: the host model's and the one estimated from the SIL logs."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import scipy.signal  # noqa: E402
+
+from . import lcmio  # noqa: E402
+from .metrics import log_arrays  # noqa: E402
+
+SIGNALS = [("body_acc", "body acc [m/s^2]"), ("susp_travel", "susp. travel [m]"),
+           ("tyre_load", "dyn. tyre load [N]")]
+
+
+def time_histories(outdir, road_id, arrays, title):
+    fig, axes = plt.subplots(len(SIGNALS) + 1, 1, figsize=(9, 9), sharex=True)
+    for case, arr in arrays.items():
+        t = arr["t"]
+        for ax, (name, label) in zip(axes, SIGNALS):
+            ax.plot(t, arr["z"][name], lw=0.7, label=case)
+            ax.set_ylabel(label)
+        axes[-1].plot(t, arr["force"][:, 0] if arr["force"].size else np.zeros_like(t), lw=0.7, label=case)
+    axes[-1].set_ylabel("actuator force [N]")
+    axes[-1].set_xlabel("time [s]")
+    axes[0].legend(loc="upper right")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    p = outdir / f"time_{road_id}.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    return p
+
+
+def estimate_frf(arr, output, rate_hz, nperseg=8192):
+    """H1 estimate |S_ry / S_rr| of output vs the front road displacement from a log."""
+    r = arr["road"][:, 0]
+    y = arr["z"][output]
+    f, Prr = scipy.signal.welch(r, fs=rate_hz, nperseg=nperseg)
+    _, Pry = scipy.signal.csd(r, y, fs=rate_hz, nperseg=nperseg)
+    return f, Pry / np.where(Prr > 0, Prr, np.inf)
+
+
+def frequency_response(outdir, title, model_curves, sil_curves, output, f_lo=0.3, f_hi=30.0):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for label, (f, H) in model_curves.items():
+        ax.loglog(f, np.abs(H), lw=1.5, label=f"{label} (host model)")
+    for label, (f, H) in sil_curves.items():
+        k = (f >= f_lo) & (f <= f_hi)
+        ax.loglog(f[k], np.abs(H[k]), ".", ms=2.5, label=f"{label} (SIL log)")
+    ax.set_xlim(f_lo, f_hi)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"|{output} / road| ")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    ax.set_title(title)
+    fig.tight_layout()
+    p = outdir / f"frf_{output}.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    return p
+
+
+def scenario_plots(scn, outdir, plant_file, runs):
+    arrays = {}
+    for r in runs:
+        arrays.setdefault(r["road"], {})[r["case"]] = log_arrays(lcmio.read_log(outdir / r["log"]), plant_file)
+    for road_id, by_case in arrays.items():
+        time_histories(outdir, road_id, by_case, f"{scn.name}: {road_id}")
+    fr = scn.frequency_response
+    if not fr:
+        return
+    from .analysis import closed_loop
+    from .design import ROOT, run_design
+    from .models.statespace import road_frequency_response
+    f = np.geomspace(fr["f_lo"], fr["f_hi"], 400)
+    model_curves, sil_curves = {}, {}
+    for case in scn.cases:
+        if case["controller"] == "passive":
+            plant = None
+            K, sensors = None, []
+        else:
+            d = run_design(ROOT / "designs" / f"{case['controller']}.yaml")
+            plant, K, sensors = d.plant, d.K, d.measurements
+        if plant is None:
+            from .models import build_model
+            from .params import load_params
+            plant = build_model(load_params(ROOT / "params" / f"{scn.plant}.yaml"))
+        cl = closed_loop(plant, K, sensors, [fr["output"]])
+        model_curves[case["id"]] = (f, road_frequency_response(cl, f)[0])
+        if fr["road"] in arrays and case["id"] in arrays[fr["road"]]:
+            sil_curves[case["id"]] = estimate_frf(arrays[fr["road"]][case["id"]], fr["output"], scn.rate_hz)
+    frequency_response(outdir, f"{scn.name}: passive vs closed loop", model_curves, sil_curves, fr["output"],
+                       fr["f_lo"], fr["f_hi"])

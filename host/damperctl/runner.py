@@ -1,0 +1,138 @@
+"""Running scenarios: simulator + firmware + lcm-logger per (road, case), on a private LCM URL.
+
+Each run writes ``out/<scenario>/<road>__<case>.lcmlog`` (renamed from ``.part`` only when the
+run succeeded); ``metrics.json`` is computed from the logs and written atomically at the end.
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from . import lcmio
+from .errors import DamperctlError
+from .metrics import log_arrays, vehicle_metrics
+from .scenario import ROOT, load_scenario, sim_road_args
+
+DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml"]
+
+
+def _port(k: int) -> int:
+    return 20000 + (os.getpid() * 16 + k) % 40000
+
+
+def _stop(proc, sig=signal.SIGTERM, timeout=5.0):
+    if proc is None or proc.poll() is not None:
+        return
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        return
+    try:
+        proc.wait(timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+
+
+def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True):
+    """One lockstep (or real-time) run. Returns (log path or None, sim summary dict)."""
+    url = lcmio.lcm_url(port)
+    env = lcmio.env_with_lcm_lib()
+    stem = f"{road['id']}__{case['id']}"
+    part = outdir / f"{stem}.lcmlog.part"
+    final = outdir / f"{stem}.lcmlog"
+    summary = outdir / f".{stem}.summary.json"
+    log_p = fw = None
+    try:
+        if logger:
+            part.unlink(missing_ok=True)
+            log_p = subprocess.Popen([lcmio.lcm_bin("lcm-logger"), "-f", "-q", "-l", url, str(part)],
+                                     env=env, start_new_session=True, stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.PIPE)
+            t0 = time.monotonic()
+            while not part.exists():
+                if log_p.poll() is not None or time.monotonic() - t0 > 10:
+                    raise DamperctlError(f"lcm-logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
+                time.sleep(0.02)
+        fw = subprocess.Popen([lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller",
+                               case["controller"], "--mode", scn.mode], env=env, start_new_session=True,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        sim_cmd = [lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.plant_file), *sim_road_args(road),
+                   "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps), "--lcm-url", url,
+                   "--mode", scn.mode, "--summary-json", str(summary), *extra_sim_args]
+        sim = subprocess.run(sim_cmd, env=env, capture_output=True, text=True,
+                             timeout=60 + 20 * road["duration_s"])
+        if sim.returncode != 0:
+            fw_err = ""
+            if fw.poll() is not None:
+                fw_err = f"\n  firmware exited {fw.returncode}: {fw.stderr.read().decode()[-400:]}"
+            raise DamperctlError(f"simulator failed (exit {sim.returncode}) on {stem}: "
+                                 f"{sim.stderr.strip()[-600:]}{fw_err}")
+        _stop(fw)
+        if fw.returncode not in (0, -signal.SIGTERM):
+            raise DamperctlError(f"firmware exited {fw.returncode} on {stem}: {fw.stderr.read().decode()[-400:]}")
+        if log_p is not None:
+            time.sleep(0.3)  # let the logger drain its socket and flush before it is stopped
+            _stop(log_p, signal.SIGINT)
+            part.replace(final)
+        result = json.loads(summary.read_text())
+        summary.unlink()
+        return (final if logger else None), result
+    finally:
+        _stop(fw)
+        _stop(log_p, signal.SIGINT)
+
+
+def write_json_atomic(path: Path, data):
+    tmp = path.with_suffix(".json.part")
+    tmp.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+    tmp.replace(path)
+
+
+def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True):
+    scn = load_scenario(path)
+    lcmio.check_multicast_route()
+    if not scn.plant_file.exists():
+        raise DamperctlError(f"{scn.plant_file} missing: run `make gains`")
+    plant_file = json.loads(scn.plant_file.read_text())
+    outdir = out_root / scn.name
+    outdir.mkdir(parents=True, exist_ok=True)
+    runs, k = [], 0
+    total = len(scn.roads) * len(scn.cases)
+    for road in scn.roads:
+        for case in scn.cases:
+            k += 1
+            t0 = time.monotonic()
+            log, summ = run_one(scn, road, case, outdir, _port(k))
+            arr = log_arrays(lcmio.read_log(log), plant_file)
+            m = vehicle_metrics(arr, scn.rate_hz)
+            runs.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
+                         "log": log.name, "metrics": m})
+            if progress:
+                print(f"[{scn.name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
+                      f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.0f}x), "
+                      f"{m['commands_missing']} commands missing", file=sys.stderr, flush=True)
+    result = {"scenario": scn.name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
+              "rate_hz": scn.rate_hz, "runs": runs}
+    write_json_atomic(outdir / "metrics.json", result)
+    if plots:
+        from . import plots as P
+        P.scenario_plots(scn, outdir, plant_file, runs)
+    return result
+
+
+def table(result) -> str:
+    keys = ["body_acc_rms", "body_acc_wk_rms", "body_acc_peak", "susp_travel_rms", "susp_travel_peak",
+            "tyre_load_rms_ratio", "force_rms", "steps", "commands_missing"]
+    head = f"{'road':<14} {'case':<8} " + " ".join(f"{k:>19}" for k in keys)
+    rows = [f"== {result['scenario']} ==", head]
+    for r in result["runs"]:
+        m = r["metrics"]
+        rows.append(f"{r['road']:<14} {r['case']:<8} " + " ".join(
+            f"{m[k]:>19d}" if isinstance(m[k], int) else f"{m[k]:>19.5g}" for k in keys))
+    return "\n".join(rows)

@@ -1,0 +1,87 @@
+"""Scenario files (scenarios/*.yaml): which plant, which roads, which controller cases."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .config import Field, check, load_yaml
+from .errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[2]
+
+SCENARIO_SPEC = {
+    "scenario": Field(str),
+    "description": Field(str, required=False, default=""),
+    "plant": Field(str),                         # plant file stem in sim/plants/
+    "rate_hz": Field(float, lo=100.0, hi=20000.0),
+    "substeps": Field(int, lo=1, hi=1000),
+    "mode": Field(str, choices=("lockstep", "realtime")),
+    "roads": Field(list),
+    "cases": Field(list),
+    "frequency_response": Field(dict, required=False, default=None),
+}
+ROAD_SPECS = {
+    "hump": {"height_m": Field(float, positive=True, hi=0.5), "length_m": Field(float, positive=True, hi=50.0),
+             "start_s": Field(float, lo=0.0, hi=100.0)},
+    "sine": {"amplitude_m": Field(float, positive=True, hi=0.5), "frequency_hz": Field(float, positive=True, hi=100.0)},
+    "iso": {"class": Field(str, choices=tuple("ABCDEFGH")), "seed": Field(int, lo=0)},
+}
+COMMON_ROAD = {"id": Field(str), "type": Field(str, choices=tuple(ROAD_SPECS)),
+               "speed_kmh": Field(float, positive=True, hi=300.0), "duration_s": Field(float, positive=True, hi=3600.0)}
+CASE_SPEC = {"id": Field(str), "controller": Field(str)}
+
+
+@dataclass
+class Scenario:
+    name: str
+    path: Path
+    plant: str
+    rate_hz: float
+    substeps: int
+    mode: str
+    roads: list
+    cases: list
+    frequency_response: dict | None
+
+    @property
+    def plant_file(self) -> Path:
+        return ROOT / "sim" / "plants" / f"{self.plant}.json"
+
+
+def load_scenario(path) -> Scenario:
+    path = Path(path)
+    d = check(path, "", load_yaml(path), SCENARIO_SPEC)
+    if path.stem != d["scenario"]:
+        raise ConfigError(path, "scenario", d["scenario"], f"must equal the file name {path.stem!r}")
+    roads = []
+    for i, r in enumerate(d["roads"]):
+        if not isinstance(r, dict) or r.get("type") not in ROAD_SPECS:
+            raise ConfigError(path, f"roads[{i}].type", r.get("type") if isinstance(r, dict) else r,
+                              f"must be one of {', '.join(ROAD_SPECS)}")
+        roads.append(check(path, f"roads[{i}]", r, {**COMMON_ROAD, **ROAD_SPECS[r["type"]]}))
+    cases = [check(path, f"cases[{i}]", c, CASE_SPEC) for i, c in enumerate(d["cases"])]
+    for key, items in (("roads", roads), ("cases", cases)):
+        ids = [x["id"] for x in items]
+        dup = sorted({x for x in ids if ids.count(x) > 1})
+        if dup:
+            raise ConfigError(path, key, dup[0], "duplicate id")
+    fr = d["frequency_response"]
+    if fr is not None:
+        fr = check(path, "frequency_response", fr, {"road": Field(str), "output": Field(str),
+                                                    "f_lo": Field(float, positive=True), "f_hi": Field(float, positive=True)})
+        if fr["road"] not in [r["id"] for r in roads]:
+            raise ConfigError(path, "frequency_response.road", fr["road"], "names no road of this scenario")
+    return Scenario(d["scenario"], path, d["plant"], d["rate_hz"], d["substeps"], d["mode"], roads, cases, fr)
+
+
+def sim_road_args(road) -> list:
+    """damperctl-sim options for one road entry."""
+    a = ["--road", road["type"], "--speed-kmh", repr(road["speed_kmh"]), "--duration", repr(road["duration_s"])]
+    if road["type"] == "hump":
+        a += ["--hump-height", repr(road["height_m"]), "--hump-length", repr(road["length_m"]),
+              "--hump-start", repr(road["start_s"])]
+    elif road["type"] == "sine":
+        a += ["--sine-amplitude", repr(road["amplitude_m"]), "--sine-frequency", repr(road["frequency_hz"])]
+    else:
+        a += ["--iso-class", road["class"], "--seed", str(road["seed"])]
+    return a

@@ -1,0 +1,1 @@
+"""Controller synthesis: H-infinity mixed sensitivity (hinf), discretization (discrete)."""

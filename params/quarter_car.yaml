@@ -1,0 +1,23 @@
+# Quarter car (2 DOF), thesis section 2.x, table 2.1. SI units throughout.
+# Every value the thesis prints differently is listed under `corrections` (MODELS.md section 1);
+# the loader checks that each correction's `used` value is the one in `parameters`.
+plant: quarter_car
+tyre: stiff                  # stiff: k_t = 500 kN/m (default) | soft: k_t = 101 115 N/m (literature family)
+parameters:
+  m: 900.0                   # [kg] sprung (body) mass
+  m_t: 90.0                  # [kg] unsprung (wheel) mass; sprung:unsprung 10:1 as the thesis states
+  k: 18615.0                 # [N/m] suspension stiffness
+  c: 1000.0                  # [N s/m] suspension (passive) damping
+  k_t: {stiff: 500000.0, soft: 101115.0}  # [N/m] tyre stiffness, per `tyre`
+  c_t: 1100.0                # [N s/m] tyre damping
+actuator:
+  f_max: 3000.0              # [N] actuator force limit (about 0.3 g of the sprung mass)
+corrections:
+  - key: k
+    thesis: "18615 Kg"
+    used: 18615.0
+    why: "unit typo: a stiffness in N/m"
+  - key: k_t.stiff
+    thesis: "500 N/m"
+    used: 500000.0
+    why: "500 N/m gives ~20 m of static tyre deflection; 500 kN/m gives the 12 Hz wheel hop the thesis states and its W_zu band of 8-14 Hz"
