@@ -69,3 +69,43 @@ def iso_rms(cl, outputs, road_class, speed_mps, weighted=(), f_lo=0.05, f_hi=200
         if name in weighted:
             out[name + "_wk"] = float(np.sqrt(np.trapezoid((wk_magnitude(f) * np.abs(H[i])) ** 2 * G, f)))
     return out
+
+
+def road_delays(plant, speed_mps):
+    """Delay [s] of each road input behind the front one at speed V: offset / V."""
+    return [r.offset_m / speed_mps for r in plant.model.roads]
+
+
+def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000):
+    """Predicted vehicle metrics (names as ``metrics.vehicle_metrics``) on an ISO road from the
+    linear model: the passive plant with K=None. Rear roads delayed by offset / V."""
+    outs = plant.default_outputs
+    cl = closed_loop(plant, K, sensors, outs)
+    weighted = [o for o in outs if o == "body_acc" or o.startswith("passenger_acc")]
+    r = iso_rms(cl, outs, road_class, speed_mps, weighted=weighted, nf=nf, n_roads=len(plant.model.roads),
+                road_delays_s=road_delays(plant, speed_mps))
+    per = lambda prefix: [o for o in outs if o == prefix or o.startswith(prefix + "_")]  # noqa: E731
+    one = lambda v: v if len(v) > 1 else v[0]  # noqa: E731
+    m = {"body_acc_rms": r["body_acc"], "body_acc_wk_rms": r["body_acc_wk"],
+         "susp_travel_rms": one([r[o] for o in per("susp_travel")]),
+         "tyre_load_rms_ratio": one([r[o] / plant.signal(o).static for o in per("tyre_load")]),
+         "force_rms": one([r[f"force{j}"] for j in range(len(plant.model.actuators))])}
+    if "pitch_acc" in outs:
+        m["pitch_acc_rms"] = r["pitch_acc"]
+    seats = per("passenger_acc")
+    if seats:
+        m["passenger_acc_rms"] = [r[o] for o in seats]
+        m["passenger_acc_wk_rms"] = [r[o + "_wk"] for o in seats]
+    return m
+
+
+def ratios(active: dict, passive: dict) -> dict:
+    """Element-wise active / passive for the metrics both have (lists compared per entry)."""
+    out = {}
+    for k, a in active.items():
+        p = passive.get(k)
+        if isinstance(a, list):
+            out[k] = [x / y if y else float("nan") for x, y in zip(a, p)]
+        elif isinstance(a, (int, float)) and p:
+            out[k] = a / p
+    return out

@@ -43,18 +43,18 @@ def cmd_gains(args):
 
 
 def cmd_design(args):
-    from .analysis import closed_loop, iso_rms
+    from .analysis import linear_metrics, ratios
     from .design import run_design
     d = run_design(args.file)
     print(d.summary())
-    outs = ["body_acc", "susp_travel", "tyre_load"]
-    p = iso_rms(closed_loop(d.plant, None, [], outs), outs, args.iso_class, args.speed_kmh / 3.6, weighted=["body_acc"])
-    a = iso_rms(closed_loop(d.plant, d.K, d.measurements, outs), outs, args.iso_class, args.speed_kmh / 3.6,
-                weighted=["body_acc"])
-    print(f"linear model, ISO class {args.iso_class} at {args.speed_kmh:g} km/h, closed loop / passive:")
-    for k in ("body_acc_wk", "body_acc", "susp_travel", "tyre_load"):
-        print(f"  {k:<12} {a[k] / p[k]:.3f}   ({a[k]:.4g} vs {p[k]:.4g})")
-    print(f"  force RMS    {a['force0']:.4g} N")
+    V = args.speed_kmh / 3.6
+    p = linear_metrics(d.plant, None, [], args.iso_class, V)
+    a = linear_metrics(d.plant, d.K, d.measurements, args.iso_class, V)
+    r = ratios(a, p)
+    print(f"linear model, ISO class {args.iso_class} at {args.speed_kmh:g} km/h: closed loop, passive, ratio")
+    for k in a:
+        fmt = lambda v: "[" + ", ".join(f"{x:.4g}" for x in v) + "]" if isinstance(v, list) else f"{v:.4g}"  # noqa: E731
+        print(f"  {k:<22} {fmt(a[k]):>22} {fmt(p[k]):>22} {fmt(r.get(k, float('nan'))):>18}")
 
 
 def cmd_run(args):
@@ -67,6 +67,17 @@ def cmd_run(args):
         res = run_scenario(ROOT / f if not Path(f).is_absolute() else f, out_root=out, plots=not args.no_plots)
         print(table(res))
         print(f"-> {out / res['scenario'] / 'metrics.json'}")
+
+
+def cmd_tune(args):
+    import yaml
+    from .synthesis.tune import tune
+    limits = dict(kv.split("=") for kv in args.limit)
+    d, s, r = tune(args.file, args.comfort, {k: float(v) for k, v in limits.items()}, args.iso_class,
+                   args.speed_kmh, n_random=args.random, n_nm=args.iterations, seed=args.seed, spread=args.spread)
+    print(f"# score {s:.4f}; ratios closed loop / passive: " +
+          ", ".join(f"{k} {v}" for k, v in r.items() if k in set(args.comfort) | set(limits)))
+    print(yaml.safe_dump({"weights": d["weights"], "gamma_factor": d["gamma_factor"]}, sort_keys=True))
 
 
 def cmd_bench(args):
@@ -93,6 +104,18 @@ def main(argv=None):
     r.add_argument("--out", default=str(ROOT / "out"))
     r.add_argument("--no-plots", action="store_true")
     r.set_defaults(fn=cmd_run)
+    t = sub.add_parser("tune", help="search the weights of a design on the linear model (prints YAML)")
+    t.add_argument("file")
+    t.add_argument("--comfort", nargs="+", default=["body_acc_wk_rms"], help="metrics to minimise (ratio)")
+    t.add_argument("--limit", nargs="*", default=["susp_travel_rms=0.95", "tyre_load_rms_ratio=1.07"],
+                   help="constraints METRIC=MAX_RATIO")
+    t.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"))
+    t.add_argument("--speed-kmh", type=float, default=72.0)
+    t.add_argument("--random", type=int, default=60)
+    t.add_argument("--iterations", type=int, default=250)
+    t.add_argument("--spread", type=float, default=1.0, help="decades of the random search around the file's values")
+    t.add_argument("--seed", type=int, default=0)
+    t.set_defaults(fn=cmd_tune)
     b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
     b.add_argument("--out", default=str(ROOT / "out" / "bench"))
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")

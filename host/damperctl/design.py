@@ -74,9 +74,12 @@ def load_design_file(path):
     return d
 
 
-def run_design(path) -> Design:
+def run_design(path, overrides: dict | None = None) -> Design:
+    """Synthesize the design of file ``path``; ``overrides`` replaces top-level keys (tuning)."""
     path = Path(path)
     d = load_design_file(path)
+    if overrides:
+        d = check(path, "", {**d, **overrides}, DESIGN_SPEC)
     plant_path = (ROOT / d["plant"]).resolve()
     if not plant_path.exists():
         raise ConfigError(path, "plant", d["plant"], "no such parameter file")

@@ -37,20 +37,36 @@ def peak(x):
     return float(np.max(np.abs(x))) if x.size else float("nan")
 
 
+def _named(z, prefix):
+    return [n for n in z if n == prefix or n.startswith(prefix + "_")]
+
+
+def _per(values, force_list=False):
+    return values if (len(values) > 1 or force_list) else values[0]
+
+
 def vehicle_metrics(arr, rate_hz):
-    """The quarter-car metric set (SI): see issue 2 / README."""
+    """The vehicle metric set (SI). Per-wheel metrics (travel, tyre load) are lists [front, rear]
+    on the half car and scalars on the quarter car; passenger metrics are lists, one per seat."""
     z = arr["z"]
     seqs = arr["sensor_seqs"]
     missing = sum(1 for s in set(seqs) if s not in arr["answered"])
-    static_tyre = arr["static"]["tyre_load"]
-    return {
+    travel, tyres = _named(z, "susp_travel"), _named(z, "tyre_load")
+    m = {
         "body_acc_rms": rms(z["body_acc"]),
         "body_acc_wk_rms": wk_rms(z["body_acc"], rate_hz, settle_s=0.0),
         "body_acc_peak": peak(z["body_acc"]),
-        "susp_travel_rms": rms(z["susp_travel"]),
-        "susp_travel_peak": peak(z["susp_travel"]),
-        "tyre_load_rms_ratio": rms(z["tyre_load"]) / static_tyre,
-        "force_rms": rms(arr["force"]),
+        "susp_travel_rms": _per([rms(z[n]) for n in travel]),
+        "susp_travel_peak": _per([peak(z[n]) for n in travel]),
+        "tyre_load_rms_ratio": _per([rms(z[n]) / arr["static"][n] for n in tyres]),
+        "force_rms": _per([rms(arr["force"][:, j]) for j in range(arr["force"].shape[1])] or [0.0]),
         "steps": len(set(seqs)),
         "commands_missing": missing,
     }
+    if "pitch_acc" in z:
+        m["pitch_acc_rms"] = rms(z["pitch_acc"])
+    seats = _named(z, "passenger_acc")
+    if seats:
+        m["passenger_acc_rms"] = [rms(z[n]) for n in seats]
+        m["passenger_acc_wk_rms"] = [wk_rms(z[n], rate_hz, settle_s=0.0) for n in seats]
+    return m

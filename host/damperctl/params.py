@@ -20,7 +20,14 @@ NONNEG = Field(float, lo=0.0)
 # Parameters of each plant kind: name -> Field. Variant-valued parameters list their variant key.
 PLANT_PARAMETERS = {
     "quarter_car": {"m": POS, "m_t": POS, "k": POS, "c": NONNEG, "k_t": POS, "c_t": NONNEG},
+    "quarter_car_passenger": {"m": POS, "m_t": POS, "m_p": POS, "k": POS, "c": NONNEG, "k_t": POS,
+                              "c_t": NONNEG, "k_p": POS, "c_p": NONNEG},
+    "half_car": {"m": POS, "I_p": POS, "m_t1": POS, "m_t2": POS, "k1": POS, "k2": POS, "c1": NONNEG,
+                 "c2": NONNEG, "k_t1": POS, "k_t2": POS, "c_t1": NONNEG, "c_t2": NONNEG, "b1": POS, "b2": POS},
 }
+PLANT_PARAMETERS["half_car_passenger"] = {
+    **PLANT_PARAMETERS["half_car"], "m_p1": POS, "m_p2": POS, "k_p1": POS, "k_p2": POS,
+    "c_p1": NONNEG, "c_p2": NONNEG, "d1": Field(float, lo=0.0), "d2": Field(float, lo=0.0)}
 VARIANT_KEYS = {"tyre": ("stiff", "soft")}
 ACTUATOR_SPEC = {"f_max": Field(float, positive=True, hi=1e6)}
 

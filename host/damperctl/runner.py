@@ -18,7 +18,8 @@ from .errors import DamperctlError
 from .metrics import log_arrays, vehicle_metrics
 from .scenario import ROOT, load_scenario, sim_road_args
 
-DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml"]
+DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger_hinf.yaml",
+                     "scenarios/half_hinf.yaml", "scenarios/half_passenger_hinf.yaml"]
 
 
 def _port(k: int) -> int:

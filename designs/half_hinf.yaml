@@ -1,0 +1,31 @@
+# H-infinity design (thesis ch. 4) for the half_car model: half car, measured chassis heave and pitch accelerations + both suspension deflections, two actuators.
+# Weighted: both strokes (W_zs), both tyre deflections (W_zu), comfort accelerations (W_zs2), both
+# actuator forces (W_u). See docs/DESIGN_NOTES.md.
+design: half_hinf
+description: half car, measured chassis heave and pitch accelerations + both suspension deflections, two actuators
+plant: params/half_car.yaml
+method: hinf
+measurements: [body_acc, pitch_acc, susp_travel_front, susp_travel_rear]
+sensor_ranges:
+  body_acc: [-50.0, 50.0]
+  pitch_acc: [-50.0, 50.0]
+  susp_travel_front: [-0.15, 0.15]
+  susp_travel_rear: [-0.15, 0.15]
+scaling: {force: 1000.0, body_acc: 1.0, pitch_acc: 1.0, passenger_acc_1: 1.0, passenger_acc_2: 1.0,
+          susp_travel_front: 100.0, susp_travel_rear: 100.0, tyre_defl_front: 100.0, tyre_defl_rear: 100.0}
+road_filter: {corner_hz: 0.5, gain: 1.0}
+performance:
+  - {signal: susp_travel_front, weight: W_zs}
+  - {signal: susp_travel_rear, weight: W_zs}
+  - {signal: tyre_defl_front, weight: W_zu}
+  - {signal: tyre_defl_rear, weight: W_zu}
+  - {signal: body_acc, weight: W_zs2}
+  - {signal: pitch_acc, weight: W_zs2}
+weights:
+  W_zs: {type: lowpass2, gain: 0.79, f_c: 1.6}
+  W_zu: {type: bandpass2, gain: 0.93, f_lo: 8.0, f_hi: 14.0}
+  W_zs2: {type: bandpass2, gain: 4.0, f_lo: 1.23, f_hi: 3.7}
+  W_u: {type: highpass1, gain: 0.82, f_c: 54.0}
+  W_n: {type: constant, gain: 0.0215}
+gamma_factor: 2.34
+discretization: {rate_hz: 1000.0, method: tustin}

@@ -1,0 +1,28 @@
+# Half car in the pitch plane (4 DOF: heave, pitch, front and rear axle), thesis table 2.2. SI.
+# Pitch positive nose up: front suspension deflection x + b1 theta - x_t1, rear x - b2 theta - x_t2.
+plant: half_car
+tyre: stiff                  # stiff: k_t1 = k_t2 = 500 kN/m (default) | soft: 101 115 N/m
+parameters:
+  m: 1794.0                  # [kg] chassis mass
+  I_p: 3443.0                # [kg m^2] chassis pitch inertia
+  m_t1: 87.15                # [kg] front axle mass
+  m_t2: 140.04               # [kg] rear axle mass
+  k1: 66824.0                # [N/m] front main stiffness
+  k2: 18615.0                # [N/m] rear main stiffness
+  c1: 1190.0                 # [N s/m] front main damping
+  c2: 1000.0                 # [N s/m] rear main damping
+  k_t1: {stiff: 500000.0, soft: 101115.0}  # [N/m] front tyre stiffness
+  k_t2: {stiff: 500000.0, soft: 101115.0}  # [N/m] rear tyre stiffness
+  c_t1: 1190.0               # [N s/m] front tyre damping (as printed; plausible magnitude)
+  c_t2: 1000.0               # [N s/m] rear tyre damping
+  b1: 1.271                  # [m] centre of gravity to front axle
+  b2: 1.713                  # [m] centre of gravity to rear axle
+actuator:
+  f_max: 4000.0              # [N] per actuator
+corrections:
+  - {key: k1, thesis: "66824.0 Kg", used: 66824.0, why: "unit typo: a stiffness in N/m"}
+  - {key: k2, thesis: "18615.0 Kg", used: 18615.0, why: "unit typo: a stiffness in N/m"}
+  - {key: k_t1.stiff, thesis: "500 N/m", used: 500000.0, why: "500 N/m gives metres of static tyre deflection; 500 kN/m gives the wheel hop near 12 Hz"}
+  - {key: k_t2.stiff, thesis: "500 N/m", used: 500000.0, why: "as k_t1"}
+  - {key: b1, thesis: "1271 m", used: 1.271, why: "the printed values are millimetres"}
+  - {key: b2, thesis: "1713 m", used: 1.713, why: "the printed values are millimetres"}

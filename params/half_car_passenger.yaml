@@ -1,0 +1,40 @@
+# Half car with two passengers (6 DOF), thesis table 2.4. SI units throughout.
+# Front passenger at +d1 ahead of the centre of gravity, rear passenger at -d2 (eq. 2.24).
+plant: half_car_passenger
+tyre: stiff                  # stiff: 500 kN/m (default) | soft: 101 115 N/m
+parameters:
+  m: 1794.0                  # [kg] chassis mass
+  I_p: 3443.0                # [kg m^2] chassis pitch inertia
+  m_t1: 87.15                # [kg] front axle mass
+  m_t2: 140.04               # [kg] rear axle mass
+  m_p1: 75.0                 # [kg] front passenger mass
+  m_p2: 75.0                 # [kg] rear passenger mass
+  k1: 66824.0                # [N/m] front main stiffness
+  k2: 18615.0                # [N/m] rear main stiffness
+  c1: 1190.0                 # [N s/m] front main damping
+  c2: 1000.0                 # [N s/m] rear main damping
+  k_t1: {stiff: 500000.0, soft: 101115.0}  # [N/m]
+  k_t2: {stiff: 500000.0, soft: 101115.0}  # [N/m]
+  c_t1: 1190.0               # [N s/m]
+  c_t2: 1000.0               # [N s/m]
+  k_p1: 14000.0              # [N/m] front seat stiffness
+  k_p2: 14000.0              # [N/m] rear seat stiffness
+  c_p1: 1000.0               # [N s/m] front seat damping
+  c_p2: 1000.0               # [N s/m] rear seat damping
+  b1: 1.271                  # [m]
+  b2: 1.713                  # [m]
+  d1: 0.481                  # [m] centre of gravity to front passenger (ahead)
+  d2: 1.313                  # [m] centre of gravity to rear passenger (behind)
+actuator:
+  f_max: 4000.0              # [N] per actuator
+corrections:
+  - {key: k1, thesis: "66824.0 Kg", used: 66824.0, why: "unit typo: a stiffness in N/m"}
+  - {key: k2, thesis: "18615.0 Kg", used: 18615.0, why: "unit typo: a stiffness in N/m"}
+  - {key: k_t1.stiff, thesis: "500 N/m", used: 500000.0, why: "500 kN/m gives the wheel hop near 12 Hz"}
+  - {key: k_t2.stiff, thesis: "500 N/m", used: 500000.0, why: "as k_t1"}
+  - {key: b1, thesis: "1271 m", used: 1.271, why: "the printed values are millimetres"}
+  - {key: b2, thesis: "1713 m", used: 1.713, why: "the printed values are millimetres"}
+  - {key: k_p1, thesis: "1190 N/m", used: 14000.0, why: "the printed numbers repeat c1, c2 (copy error); seat stiffness as table 2.3"}
+  - {key: k_p2, thesis: "1000 N/m", used: 14000.0, why: "as k_p1"}
+  - {key: c_p1, thesis: "(missing)", used: 1000.0, why: "seat damping as table 2.3"}
+  - {key: c_p2, thesis: "(missing)", used: 1000.0, why: "seat damping as table 2.3"}

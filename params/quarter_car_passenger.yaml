@@ -1,0 +1,25 @@
+# Quarter car with a passenger seat (3 DOF), thesis table 2.3. SI units throughout.
+# Corrections to the thesis (MODELS.md section 1) are listed under `corrections` and checked.
+plant: quarter_car_passenger
+tyre: stiff                  # stiff: k_t = 500 kN/m (default) | soft: 101 115 N/m
+parameters:
+  m: 900.0                   # [kg] chassis mass
+  m_t: 90.0                  # [kg] axle (unsprung) mass
+  m_p: 75.0                  # [kg] passenger mass
+  k: 18615.0                 # [N/m] main (suspension) stiffness
+  c: 1000.0                  # [N s/m] main damping
+  k_t: {stiff: 500000.0, soft: 101115.0}  # [N/m] tyre stiffness
+  c_t: 1100.0                # [N s/m] tyre damping
+  k_p: 14000.0               # [N/m] seat stiffness
+  c_p: 1000.0                # [N s/m] seat damping
+actuator:
+  f_max: 3000.0              # [N]
+corrections:
+  - key: k
+    thesis: "18615 Kg"
+    used: 18615.0
+    why: "unit typo: a stiffness in N/m"
+  - key: k_t.stiff
+    thesis: "500 N/m"
+    used: 500000.0
+    why: "500 N/m gives ~20 m of static tyre deflection; 500 kN/m gives the thesis's 12 Hz wheel hop"

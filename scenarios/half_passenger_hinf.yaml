@@ -1,0 +1,14 @@
+# half_car_passenger, passive vs H-infinity (half_passenger_hinf), through firmware and simulator over LCM (issue 3).
+scenario: half_passenger_hinf
+description: half_car_passenger on the thesis hump and an ISO 8608 class C road
+plant: half_car_passenger
+rate_hz: 1000.0
+substeps: 10
+mode: lockstep
+roads:
+  - {id: hump_70kmh, type: hump, speed_kmh: 70.0, duration_s: 5.0, height_m: 0.01, length_m: 0.10, start_s: 1.0}
+  - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 60.0, seed: 8608}
+cases:
+  - {id: passive, controller: passive}
+  - {id: hinf, controller: half_passenger_hinf}
+frequency_response: {road: iso_C_72kmh, output: passenger_acc_1, f_lo: 0.3, f_hi: 30.0}
