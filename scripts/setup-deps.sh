@@ -2,7 +2,7 @@
 # Installs (as root) or checks (otherwise) the Debian packages damperctl builds with.
 # usage: scripts/setup-deps.sh [--flash]   (--flash adds the Cortex-M4F toolchain and QEMU)
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libglib2.0-0 libeigen3-dev libcmocka-dev googletest libgtest-dev iproute2 util-linux)
+pkgs=(build-essential cmake pkg-config libglib2.0-0 libeigen3-dev nlohmann-json3-dev libcmocka-dev googletest libgtest-dev iproute2 util-linux)
 if [[ "${1:-}" == "--flash" ]]; then
   pkgs+=(gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)
 fi

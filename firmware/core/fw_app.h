@@ -10,66 +10,69 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "controller.h"
 #include "fw_config.h"
 #include "fw_gains.h"
+#include "fw_types.h"
+#include "supervisor.h"
 
-typedef struct {
-    int64_t utime;           /* [us] sample time */
-    int64_t seq;             /* [-] sample sequence number */
-    int8_t n_y;              /* [-] valid entries of y */
-    float y[FW_MAX_NY];      /* [SI] measurements, order per plant file */
-} fw_sample_t;
+#ifdef __cplusplus
+extern "C" {
+#endif
 
-typedef enum { FW_MODE_CONTROL = 0, FW_MODE_PASSIVE = 1, FW_MODE_FAILSAFE = 2 } fw_mode_t;
-
-typedef struct {
-    int64_t utime;           /* [us] utime of the answered sample */
-    int64_t seq;             /* [-] command sequence number */
-    int64_t sample_seq;      /* [-] seq of the answered sample */
-    int8_t mode;             /* [-] fw_mode_t */
-    int8_t n_u;              /* [-] valid entries */
-    float force[FW_MAX_NU];  /* [N] */
-    float voltage[FW_MAX_NU];/* [V] */
-} fw_command_t;
-
-/* Same meaning as damperctl_msgs.controller_status_t. */
-typedef enum { FW_STATE_INIT = 0, FW_STATE_RUN = 1, FW_STATE_FAILSAFE = 2, FW_STATE_PASSIVE = 3 } fw_state_t;
-enum {
-    FW_FAULT_NONFINITE = 1, FW_FAULT_RANGE = 2, FW_FAULT_STALE = 4,
-    FW_FAULT_COUNT = 8, FW_FAULT_OUTPUT = 16
-};
-typedef enum { FW_RX_MALFORMED, FW_RX_OVERSIZED } fw_rx_error_t;
-
-typedef struct {
-    int64_t utime;
-    int64_t seq;
-    int8_t state;
-    int32_t fault_reason;
-    const char *controller;
+/* Opaque-by-convention application state; defined here so it can live in static
+ * storage. Touch it only through the fw_app_* functions. */
+typedef struct fw_app {
+    const fw_gains_t *gains;      /* NULL: configured passive */
+    controller_t controller;
+    supervisor_t supervisor;
+    bool has_sample;              /* a first sample was accepted (leaves INIT) */
+    int64_t last_sample_seq;      /* -1 before the first sample */
+    int64_t next_command_seq;
     int64_t steps;
-    int64_t last_sample_seq;
     int32_t rx_malformed, rx_oversized, rx_duplicate, rx_out_of_order;
-    int32_t faults;
     int32_t deadline_overruns;
     int32_t step_time_max_ns;
-} fw_status_t;
+    bool transition_pending;      /* state changed since the last fw_app_take_transition() */
+} fw_app_t;
 
-/* Opaque-by-convention application state; defined here so it can live in static storage. */
-typedef struct fw_app fw_app_t;
+/* gains == NULL selects the passive controller (zero force, 0 V).
+ * Returns false when the gains fail the controller's test (dimensions, finiteness,
+ * limits, dt != FW_DT_S, unknown output_kind); the app is then set up passive, so
+ * it is still safe to run, but the caller should refuse to start. */
+bool fw_app_init(fw_app_t *self, const fw_gains_t *gains);
 
-/* gains == NULL selects the passive controller (zero force, 0 V). */
-void fw_app_init(fw_app_t *self, const fw_gains_t *gains);
+/* Why fw_app_init() would reject these gains, NULL if it would accept them. */
+const char *fw_app_check_gains(const fw_gains_t *gains);
 
 /* One controller step for one received sample. Returns true and fills *cmd when
  * the sample is accepted (every accepted sample gets exactly one command);
  * returns false for a duplicate or out-of-order sample (counted, ignored). */
 bool fw_app_on_sample(fw_app_t *self, const fw_sample_t *sample, fw_command_t *cmd);
 
-/* Called by a real-time HAL loop when no new sample arrived for a whole period. */
-void fw_app_on_missed_period(fw_app_t *self, int64_t now_us, fw_command_t *cmd);
+/* Called by a real-time HAL loop when no new sample arrived for a whole period.
+ * The controller does not step (there is no new information; the actuator keeps
+ * the last command). After FW_STALE_PERIODS such calls in a row the supervisor
+ * trips FAULT_STALE: then it returns true and fills *cmd with the passive
+ * failsafe command (utime = now_us), which the caller must send. Otherwise it
+ * returns false and *cmd is untouched. */
+bool fw_app_on_missed_period(fw_app_t *self, int64_t now_us, fw_command_t *cmd);
+
 void fw_app_note_rx_error(fw_app_t *self, fw_rx_error_t err);
 void fw_app_note_overrun(fw_app_t *self);
 void fw_app_note_step_time(fw_app_t *self, int32_t ns);
+
+/* Snapshot for controller_status_t; out->seq is left 0 (the publisher numbers them). */
 void fw_app_status(const fw_app_t *self, int64_t utime, fw_status_t *out);
+
+fw_state_t fw_app_state(const fw_app_t *self);
+
+/* True once after each state change (INIT->RUN, RUN->FAILSAFE, ...): the caller
+ * publishes a status on transitions. Clears the flag. */
+bool fw_app_take_transition(fw_app_t *self);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

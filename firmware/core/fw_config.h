@@ -7,6 +7,7 @@
 #endif
 #define FW_DT_S (1.0f / (float)FW_RATE_HZ)  /* [s] controller period */
 #define FW_PERIOD_US (1000000 / FW_RATE_HZ) /* [us] */
+#define FW_PERIOD_NS (1000000000L / FW_RATE_HZ) /* [ns] */
 
 #define FW_MAX_NX 32   /* controller states */
 #define FW_MAX_NY 8    /* measurements (= sensor_sample_t.y) */
@@ -14,5 +15,10 @@
 
 #define FW_STALE_PERIODS 5      /* missed periods before FAULT_STALE (real-time mode) */
 #define FW_RECOVER_SAMPLES 100  /* consecutive good samples to leave FAILSAFE */
+
+/* A design's dt must equal FW_DT_S within this relative tolerance: gains discretized
+ * for another period would silently give a different (possibly unstable) loop. The
+ * generator writes dt as a float literal, so only rounding differences are expected. */
+#define FW_DT_REL_TOL 1e-4f
 
 #endif

@@ -8,6 +8,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     FW_OUTPUT_FORCE = 0,           /* u is an actuator force [N] */
     FW_OUTPUT_CLIPPED_VOLTAGE = 1  /* u is the desired force f_c of an MR damper; clipped law gives V */
@@ -34,5 +38,9 @@ typedef struct {
 /* Generated table of every design (firmware/gen/fw_designs.c). */
 extern const fw_gains_t *const fw_designs[];
 extern const unsigned fw_n_designs;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -32,10 +32,15 @@ def cmd_gains(args):
     if codegen.write_if_changed(path, codegen.designs_table(names, digests)):
         written.append(path)
     for p in sorted((ROOT / "params").glob("*.yaml")):
-        plant = build_model(load_params(p))
-        path = plant_dir / f"{p.stem}.json"
-        if codegen.write_if_changed(path, codegen.plant_file(plant, codegen.input_hash([p]))):
-            written.append(path)
+        base = load_params(p)
+        # one plant file per device variant (building: mr_damper, ideal_force, hydraulic, none)
+        variants = [None] if "device" not in base.variants else \
+            [{"device": d} for d in ("mr_damper", "ideal_force", "hydraulic", "none")]
+        for over in variants:
+            plant = build_model(load_params(p, overrides=over))
+            path = plant_dir / f"{plant.model.name}.json"
+            if codegen.write_if_changed(path, codegen.plant_file(plant, codegen.input_hash([p]))):
+                written.append(path)
     for w in written:
         print(f"gains: wrote {w.relative_to(ROOT) if w.is_relative_to(ROOT) else w}", file=sys.stderr)
     if not written:

@@ -14,7 +14,7 @@ import numpy as np
 
 from . import __version__
 
-GENERATOR_SOURCES = ("codegen.py", "design.py", "models/assembly.py", "models/vehicles.py",
+GENERATOR_SOURCES = ("codegen.py", "design.py", "models/assembly.py", "models/vehicles.py", "models/building.py",
                      "synthesis/hinf.py", "synthesis/weights.py", "synthesis/discrete.py")
 HERE = Path(__file__).resolve().parent
 
@@ -100,7 +100,16 @@ def designs_table(names, digests) -> str:
 def _signal_row(sig):
     return {"name": sig.name, "unit": sig.unit,
             **{k: [float(v) for v in getattr(sig, k)] for k in ("q", "v", "a", "r", "rd", "f")},
-            "static": float(sig.static)}
+            "static": float(sig.static), "ag": float(sig.ag)}
+
+
+def _actuator(a, plant):
+    d = {"name": a.name, "type": a.kind, "f_max": float(a.f_max)}
+    if a.kind == "mr_damper":
+        d["mr"] = {k: float(v) for k, v in plant.params.devices["mr_damper"].items()}
+    elif a.kind == "hydraulic":
+        d["hydraulic"] = {k: float(v) for k, v in plant.params.devices["hydraulic"].items()}
+    return d
 
 
 def plant_file(plant, digest: str) -> str:
@@ -115,8 +124,9 @@ def plant_file(plant, digest: str) -> str:
         "M": mat(m.M), "C": mat(m.C), "K": mat(m.K),
         "road_inputs": [{"name": r.name, "offset_m": float(r.offset_m)} for r in m.roads],
         "Kr": mat(m.Kr), "Cr": mat(m.Cr),
-        "actuators": [{"name": a.name, "type": a.kind, "f_max": float(a.f_max)} for a in m.actuators],
+        "actuators": [_actuator(a, plant) for a in m.actuators],
         "Bf": mat(m.Bf),
+        "Bg": [float(v) for v in (m.Bg if m.Bg is not None else np.zeros(m.n))],
         "sensors": [_signal_row(plant.signal(s)) for s in plant.default_sensors],
         "outputs": [_signal_row(plant.signal(s)) for s in plant.default_outputs],
     }

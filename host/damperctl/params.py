@@ -25,10 +25,15 @@ PLANT_PARAMETERS = {
     "half_car": {"m": POS, "I_p": POS, "m_t1": POS, "m_t2": POS, "k1": POS, "k2": POS, "c1": NONNEG,
                  "c2": NONNEG, "k_t1": POS, "k_t2": POS, "c_t1": NONNEG, "c_t2": NONNEG, "b1": POS, "b2": POS},
 }
+PLANT_PARAMETERS["building"] = {k: (NONNEG if k.startswith("c") else POS)
+                                for k in ("m1", "m2", "m3", "k1", "k2", "k3", "c1", "c2", "c3")}
 PLANT_PARAMETERS["half_car_passenger"] = {
     **PLANT_PARAMETERS["half_car"], "m_p1": POS, "m_p2": POS, "k_p1": POS, "k_p2": POS,
     "c_p1": NONNEG, "c_p2": NONNEG, "d1": Field(float, lo=0.0), "d2": Field(float, lo=0.0)}
-VARIANT_KEYS = {"tyre": ("stiff", "soft")}
+VARIANT_KEYS = {"tyre": ("stiff", "soft"), "device": ("mr_damper", "ideal_force", "hydraulic", "none")}
+MR_SPEC = {k: POS for k in ("c0a", "c0b", "k0", "c1a", "c1b", "k1", "x0", "alpha_a", "alpha_b", "gamma",
+                             "beta", "A", "n", "eta", "v_max")}
+HYDRAULIC_SPEC = {k: POS for k in ("a1", "a2", "a3")}
 ACTUATOR_SPEC = {"f_max": Field(float, positive=True, hi=1e6)}
 
 
@@ -40,6 +45,7 @@ class PlantParams:
     variants: dict                     # variant key -> chosen variant, e.g. {"tyre": "stiff"}
     actuator: dict
     corrections: list = field(default_factory=list)
+    devices: dict = field(default_factory=dict)     # device section name -> checked values
 
     def __getitem__(self, key):
         return self.values[key]
@@ -50,7 +56,8 @@ def load_params(path, overrides: dict | None = None) -> PlantParams:
     path = Path(path)
     raw = load_yaml(path)
     top = {"plant": Field(str, choices=tuple(PLANT_PARAMETERS)), "parameters": Field(dict),
-           "actuator": Field(dict), "corrections": Field(list, required=False, default=[])}
+           "actuator": Field(dict), "corrections": Field(list, required=False, default=[]),
+           "mr_damper": Field(dict, required=False), "hydraulic": Field(dict, required=False)}
     for vk in VARIANT_KEYS:
         top[vk] = Field(str, required=False, choices=VARIANT_KEYS[vk])
     raw = dict(raw)
@@ -86,7 +93,17 @@ def load_params(path, overrides: dict | None = None) -> PlantParams:
             values[name] = float(check_value(path, key, v, f))
     actuator = check(path, "actuator", d["actuator"], ACTUATOR_SPEC)
     corrections = _check_corrections(path, d["corrections"], params)
-    return PlantParams(path, d["plant"], values, variants, actuator, corrections)
+    devices = {}
+    for name, spec in (("mr_damper", MR_SPEC), ("hydraulic", HYDRAULIC_SPEC)):
+        if d.get(name) is not None:
+            devices[name] = check(path, name, d[name], spec)
+    if d.get("device"):
+        variants["device"] = d["device"]
+        if d["device"] in devices or d["device"] in ("ideal_force", "none"):
+            pass
+        else:
+            raise ConfigError(path, "device", d["device"], f"no `{d['device']}` section with its parameters")
+    return PlantParams(path, d["plant"], values, variants, actuator, corrections, devices)
 
 
 def _check_corrections(path, corrections, params):

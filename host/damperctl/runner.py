@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -20,6 +21,18 @@ from .scenario import ROOT, load_scenario, sim_road_args
 
 DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger_hinf.yaml",
                      "scenarios/half_hinf.yaml", "scenarios/half_passenger_hinf.yaml"]
+
+
+# Lockstep: simulator and firmware wake each other once per message; on this kind of VM a
+# wake-up on the other CPU costs tens of microseconds, on the same CPU a few. So both run on
+# one CPU and lcm-logger (which must keep every message) on the other.
+LOOP_CPU, LOGGER_CPU = ("taskset", "-c", "1"), ("taskset", "-c", "0")
+LOGGER_RECV_BUF = 4 * 1024 * 1024  # [bytes] (net.core.rmem_max caps it)
+
+
+def _pin(cmd):
+    """CPU pinning prefix, when this machine has two CPUs and taskset."""
+    return cmd if (os.cpu_count() or 1) >= 2 and shutil.which("taskset") else ()
 
 
 def _port(k: int) -> int:
@@ -52,7 +65,10 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     try:
         if logger:
             part.unlink(missing_ok=True)
-            log_p = subprocess.Popen([lcmio.lcm_bin("lcm-logger"), "-f", "-q", "-l", url, str(part)],
+            # a larger receive buffer for the logger: it must keep every message of a lockstep
+            # run that goes many times faster than real time
+            log_url = url + "&recv_buf_size=" + str(LOGGER_RECV_BUF)
+            log_p = subprocess.Popen([*_pin(LOGGER_CPU), lcmio.lcm_bin("lcm-logger"), "-f", "-q", "-l", log_url, str(part)],
                                      env=env, start_new_session=True, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.PIPE)
             t0 = time.monotonic()
@@ -60,10 +76,10 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
                 if log_p.poll() is not None or time.monotonic() - t0 > 10:
                     raise DamperctlError(f"lcm-logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
                 time.sleep(0.02)
-        fw = subprocess.Popen([lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller",
+        fw = subprocess.Popen([*_pin(LOOP_CPU), lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller",
                                case["controller"], "--mode", scn.mode], env=env, start_new_session=True,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        sim_cmd = [lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.plant_file), *sim_road_args(road),
+        sim_cmd = [*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.plant_file), *sim_road_args(road),
                    "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps), "--lcm-url", url,
                    "--mode", scn.mode, "--summary-json", str(summary), *extra_sim_args]
         sim = subprocess.run(sim_cmd, env=env, capture_output=True, text=True,

@@ -81,6 +81,7 @@ class MechanicalModel:
     Bf: np.ndarray = None
     Kr: np.ndarray = None
     Cr: np.ndarray = None
+    Bg: np.ndarray = None  # (n,) generalized force per unit ground acceleration (None: no such input)
 
     @property
     def n(self) -> int:

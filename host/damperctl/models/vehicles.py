@@ -25,6 +25,7 @@ class Signal:
     rd: np.ndarray
     f: np.ndarray
     static: float = 0.0    # value at static equilibrium (e.g. static tyre load) [SI]
+    ag: float = 0.0        # coefficient of the ground acceleration (absolute accelerations) [-]
 
 
 @dataclass
@@ -174,9 +175,8 @@ def half_car(p) -> Plant:
     return plant
 
 
-BUILDERS = {"quarter_car": quarter_car, "quarter_car_passenger": quarter_car, "half_car": half_car,
-            "half_car_passenger": half_car}
-
-
 def build_model(params) -> Plant:
-    return BUILDERS[params.plant](params)
+    from .building import building
+    builders = {"quarter_car": quarter_car, "quarter_car_passenger": quarter_car, "half_car": half_car,
+                "half_car_passenger": half_car, "building": building}
+    return builders[params.plant](params)

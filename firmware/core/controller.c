@@ -1,0 +1,175 @@
+#include "controller.h"
+
+#include <math.h>
+#include <stddef.h>
+
+/* ---- passive ---------------------------------------------------------------- */
+
+static void passive_init(controller_t *self, const fw_gains_t *gains)
+{
+    ss_controller_init(&self->ss, gains);
+}
+
+static const char *passive_check(const fw_gains_t *gains)
+{
+    (void)gains;
+    return NULL;
+}
+
+static bool passive_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    (void)y;
+    controller_passive_output(self->ss.gains != NULL ? self->ss.gains->nu : 0u, out);
+    return true;
+}
+
+static void passive_reset(controller_t *self)
+{
+    (void)self;
+}
+
+/* ---- state space (force output) --------------------------------------------- */
+
+static void ss_init(controller_t *self, const fw_gains_t *gains)
+{
+    ss_controller_init(&self->ss, gains);
+}
+
+static const char *ss_check(const fw_gains_t *gains)
+{
+    const char *why = ss_controller_check_gains(gains);
+    if (why != NULL) {
+        return why;
+    }
+    if (fabsf(gains->dt - FW_DT_S) > FW_DT_REL_TOL * FW_DT_S) {
+        return "dt does not match FW_RATE_HZ";
+    }
+    return NULL;
+}
+
+static bool ss_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    unsigned i;
+    const bool ok = ss_controller_update(&self->ss, y, out->force);
+    out->n_u = self->ss.gains->nu;
+    for (i = 0; i < FW_MAX_NU; i++) {
+        out->voltage[i] = 0.0f;
+        if (i >= out->n_u) {
+            out->force[i] = 0.0f;
+        }
+    }
+    return ok;
+}
+
+static void ss_reset(controller_t *self)
+{
+    ss_controller_reset(&self->ss);
+}
+
+/* ---- clipped optimal (MR damper voltage) ------------------------------------ */
+
+float clipped_optimal_voltage(float f_c, float f_measured, float v_max)
+{
+    /* Strictly positive product only: H(0) = 0, and NaN compares false -> 0 V. */
+    return ((f_c - f_measured) * f_measured > 0.0f) ? v_max : 0.0f;
+}
+
+static const char *clipped_check(const fw_gains_t *gains)
+{
+    unsigned i;
+    const char *why = ss_check(gains);
+    if (why != NULL) {
+        return why;
+    }
+    if (!isfinite(gains->v_max) || !(gains->v_max > 0.0f)) {
+        return "v_max not finite and > 0";
+    }
+    if (gains->force_y_index == NULL) {
+        return "force_y_index missing";
+    }
+    for (i = 0; i < gains->nu; i++) {
+        if (gains->force_y_index[i] < 0 || gains->force_y_index[i] >= (int)gains->ny) {
+            return "force_y_index outside 0..ny-1";
+        }
+    }
+    return NULL;
+}
+
+static bool clipped_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    const fw_gains_t *g = self->ss.gains;
+    unsigned i;
+    const bool ok = ss_update(self, y, out); /* out->force = f_c */
+    for (i = 0; i < g->nu; i++) {
+        out->voltage[i] = clipped_optimal_voltage(out->force[i], y[g->force_y_index[i]], g->v_max);
+    }
+    return ok;
+}
+
+/* ---- table -------------------------------------------------------------------- */
+
+static const controller_fcns_t controller_functions[CONTROLLER_COUNT] = {
+    [CONTROLLER_PASSIVE] = {"passive", passive_init, passive_check, passive_update, passive_reset},
+    [CONTROLLER_STATE_SPACE] = {"state_space", ss_init, ss_check, ss_update, ss_reset},
+    [CONTROLLER_CLIPPED_OPTIMAL] = {"clipped_optimal", ss_init, clipped_check, clipped_update,
+                                    ss_reset},
+};
+
+controller_type_t controller_type_for(const fw_gains_t *gains)
+{
+    if (gains == NULL) {
+        return CONTROLLER_PASSIVE;
+    }
+    switch (gains->output_kind) {
+    case FW_OUTPUT_FORCE:
+        return CONTROLLER_STATE_SPACE;
+    case FW_OUTPUT_CLIPPED_VOLTAGE:
+        return CONTROLLER_CLIPPED_OPTIMAL;
+    default:
+        return CONTROLLER_COUNT;
+    }
+}
+
+const char *controller_name(controller_type_t type)
+{
+    return ((unsigned)type < (unsigned)CONTROLLER_COUNT) ? controller_functions[type].name : "invalid";
+}
+
+const char *controller_check(controller_type_t type, const fw_gains_t *gains)
+{
+    if ((unsigned)type >= (unsigned)CONTROLLER_COUNT) {
+        return "unknown output_kind";
+    }
+    return controller_functions[type].check(gains);
+}
+
+void controller_init(controller_t *self, controller_type_t type, const fw_gains_t *gains)
+{
+    self->type = type;
+    controller_functions[type].init(self, gains);
+}
+
+bool controller_test(const controller_t *self)
+{
+    return controller_check(self->type, self->ss.gains) == NULL;
+}
+
+bool controller_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    return controller_functions[self->type].update(self, y, out);
+}
+
+void controller_reset(controller_t *self)
+{
+    controller_functions[self->type].reset(self);
+}
+
+void controller_passive_output(uint8_t n_u, controller_output_t *out)
+{
+    unsigned i;
+    out->n_u = n_u;
+    for (i = 0; i < FW_MAX_NU; i++) {
+        out->force[i] = 0.0f;
+        out->voltage[i] = 0.0f;
+    }
+}

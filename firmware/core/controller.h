@@ -1,0 +1,72 @@
+/* Controller table, indexed by controller_type_t (crazyflie-firmware style):
+ * each entry is an init/test/update/reset set working on one controller_t. */
+#ifndef DAMPERCTL_CONTROLLER_H
+#define DAMPERCTL_CONTROLLER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fw_config.h"
+#include "fw_gains.h"
+#include "ss_controller.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    CONTROLLER_PASSIVE = 0,        /* zero force, 0 V (no gains) */
+    CONTROLLER_STATE_SPACE,        /* u = actuator force [N] */
+    CONTROLLER_CLIPPED_OPTIMAL,    /* u = desired force f_c [N]; clipped-optimal law -> MR voltage [V] */
+    CONTROLLER_COUNT
+} controller_type_t;
+
+typedef struct {
+    uint8_t n_u;                   /* valid entries */
+    float force[FW_MAX_NU];        /* [N] actuator force, or f_c for the clipped law */
+    float voltage[FW_MAX_NU];      /* [V] MR damper voltage, 0 for force actuators */
+} controller_output_t;
+
+typedef struct {
+    controller_type_t type;
+    ss_controller_t ss;            /* unused by CONTROLLER_PASSIVE */
+} controller_t;
+
+typedef struct {
+    const char *name;
+    void (*init)(controller_t *self, const fw_gains_t *gains);
+    /* NULL when usable, else why not (static string) */
+    const char *(*check)(const fw_gains_t *gains);
+    /* false when the output or state is not finite (caller resets) */
+    bool (*update)(controller_t *self, const float *y, controller_output_t *out);
+    void (*reset)(controller_t *self);
+} controller_fcns_t;
+
+/* Controller for gains->output_kind; gains == NULL -> CONTROLLER_PASSIVE; an unknown
+ * output_kind -> CONTROLLER_COUNT (invalid, fails controller_check). */
+controller_type_t controller_type_for(const fw_gains_t *gains);
+
+const char *controller_name(controller_type_t type);
+
+/* Why `type` cannot run these gains (NULL if it can). Includes dt == FW_DT_S. */
+const char *controller_check(controller_type_t type, const fw_gains_t *gains);
+
+/* type must be < CONTROLLER_COUNT. */
+void controller_init(controller_t *self, controller_type_t type, const fw_gains_t *gains);
+bool controller_test(const controller_t *self);
+bool controller_update(controller_t *self, const float *y, controller_output_t *out);
+void controller_reset(controller_t *self);
+
+/* Passive output: n_u entries of 0 N, 0 V. */
+void controller_passive_output(uint8_t n_u, controller_output_t *out);
+
+/* Clipped-optimal law (Dyke et al. 1996) for one MR damper:
+ * v = v_max * H((f_c - f) * f), H(0) = 0, f the measured damper force [N]:
+ * full voltage only while the damper force must grow in magnitude toward f_c. */
+float clipped_optimal_voltage(float f_c, float f_measured, float v_max);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,46 @@
+/* Discrete state-space controller on fw_gains_t, float32:
+ *   u = sat(C x + D y, u_min, u_max);   then   x = A x + B y
+ * (output first, so u[k] uses x[k]: no extra period of delay).
+ * init/test/update in crazyflie-firmware style, with an explicit self. */
+#ifndef DAMPERCTL_SS_CONTROLLER_H
+#define DAMPERCTL_SS_CONTROLLER_H
+
+#include <stdbool.h>
+
+#include "fw_config.h"
+#include "fw_gains.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    const fw_gains_t *gains;
+    float x[FW_MAX_NX];     /* controller state */
+} ss_controller_t;
+
+/* Stores the gains and zeroes the state; reads no matrix, so it is safe on bad gains. */
+void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains);
+
+/* true when self->gains passes ss_controller_check_gains(). */
+bool ss_controller_test(const ss_controller_t *self);
+
+/* NULL when the gains are usable, else a static string saying why not:
+ * dims within FW_MAX_*, every entry finite, u_min < u_max, y_min < y_max, dt > 0. */
+const char *ss_controller_check_gains(const fw_gains_t *gains);
+
+/* One step; y has gains->ny entries, u receives gains->nu entries.
+ * Returns false when an output or the new state is not finite (the caller must
+ * then reset); saturation lets NaN through on purpose so it is detected. */
+bool ss_controller_update(ss_controller_t *self, const float *y, float *u);
+
+void ss_controller_reset(ss_controller_t *self);
+
+/* Clamp to [lo, hi]; NaN stays NaN (comparisons with NaN are false). */
+float ss_saturate(float v, float lo, float hi);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

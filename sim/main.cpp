@@ -1,0 +1,339 @@
+// damperctl-sim: the plant, in lockstep or real time with the firmware over LCM
+// (docs/INTERFACES.md, "Lockstep protocol" and "Sim command line").
+#include <signal.h>
+#include <sys/prctl.h>
+#include <time.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+#include "lcm_util.hpp"
+#include "plant_file.hpp"
+#include "sim_app.hpp"
+
+extern "C" {
+#include "damperctl_msgs_controller_status_t.h"
+}
+
+using namespace damperctl::sim;
+
+namespace {
+
+constexpr const char* kProgram = "damperctl-sim";
+constexpr int kMaxConsecutiveTimeouts = 3;
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct CommandInbox {
+  bool realtime = false;
+  std::int64_t wanted_seq = -1;  // lockstep: the sample_seq being waited for
+  bool matched = false;          // lockstep: a command for wanted_seq arrived
+  bool fresh = false;            // real time: a command arrived since the last period
+  damperctl_msgs_actuator_command_t latest{};
+  std::int64_t undecodable = 0;
+};
+
+void on_command(const lcm_recv_buf_t* rbuf, const char*, void* user) {
+  auto* in = static_cast<CommandInbox*>(user);
+  damperctl_msgs_actuator_command_t msg;
+  if (damperctl_msgs_actuator_command_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &msg) < 0) {
+    ++in->undecodable;
+    return;
+  }
+  if (in->realtime) {
+    in->latest = msg;
+    in->fresh = true;
+  } else if (!in->matched && msg.sample_seq == in->wanted_seq) {
+    in->latest = msg;
+    in->matched = true;
+  }
+}
+
+void on_status(const lcm_recv_buf_t*, const char*, void* user) { *static_cast<bool*>(user) = true; }
+
+std::int64_t wall_utime() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+void usage() {
+  std::printf(
+      "usage: %s --plant FILE --road hump|sine|iso --speed-kmh V --duration S [options]\n"
+      "The plant side of the SIL loop: publishes TRUTH then SENSORS every period, takes the\n"
+      "force from COMMANDS (docs/INTERFACES.md).\n\n%s"
+      "  --lcm-url URL             (default %s)\n"
+      "  --mode lockstep|realtime  (default lockstep)\n"
+      "  --wait-ready-ms MS        wait for CONTROLLER_STATUS before the first sample (default 10000,\n"
+      "                            0 = do not wait)\n"
+      "  --command-timeout-ms MS   lockstep: wait per command (default 2000)\n"
+      "  --max-speed F             lockstep at most F x real time (0 = unlimited; a logger must keep up)\n"
+      "  --cpu N                   pin to CPU N. Start the firmware (and lcm-logger) on the same CPU\n"
+      "                            (e.g. taskset -c N): on a VM, cross-CPU wake-ups dominate the\n"
+      "                            LCM round trip\n\n"
+      "exit: 0 done, 2 bad option or plant file, 3 LCM unusable or firmware not ready,\n"
+      "      4 firmware stopped answering (3 consecutive timeouts), 130 interrupted\n",
+      kProgram, sim_options_help().c_str(), kDefaultLcmUrl);
+}
+
+// Pre-encoded fixed-size messages: encode into these buffers, never allocate in the loop.
+struct Outbox {
+  std::vector<unsigned char> truth, sensors;
+  damperctl_msgs_plant_truth_t truth_msg{};
+  damperctl_msgs_sensor_sample_t sensor_msg{};
+  Outbox() {
+    truth.resize(static_cast<std::size_t>(damperctl_msgs_plant_truth_t_encoded_size(&truth_msg)));
+    sensors.resize(static_cast<std::size_t>(damperctl_msgs_sensor_sample_t_encoded_size(&sensor_msg)));
+  }
+};
+
+class LcmRun {
+ public:
+  LcmRun(const SimOptions& opt, SimSession& session, lcm_t* lcm)
+      : opt_(opt), session_(session), lcm_(lcm), fd_(lcm_get_fileno(lcm)) {
+    inbox_.realtime = opt.mode == RunMode::realtime;
+  }
+
+  // Returns an exit code.
+  int run(RunSummary& summary) {
+    if (opt_.wait_ready_ms > 0 && !wait_ready()) {
+      std::fprintf(stderr, "%s: firmware not ready on %s (no CONTROLLER_STATUS within %d ms)\n", kProgram,
+                   opt_.lcm_url.c_str(), opt_.wait_ready_ms);
+      return kExitLcm;
+    }
+    lcm_subscription_t* sub = lcm_subscribe(lcm_, "COMMANDS", on_command, &inbox_);
+    const double wall0 = monotonic_s();
+    const int rc = opt_.mode == RunMode::lockstep ? lockstep(summary) : realtime(summary);
+    summary.wall_s = monotonic_s() - wall0;
+    summary.sim_s = static_cast<double>(summary.steps) * session_.period_s();
+    summary.commands_invalid += inbox_.undecodable;
+    lcm_unsubscribe(lcm_, sub);
+    return rc;
+  }
+
+ private:
+  bool wait_ready() {
+    bool ready = false;
+    lcm_subscription_t* sub = lcm_subscribe(lcm_, "CONTROLLER_STATUS", on_status, &ready);
+    const double deadline = monotonic_s() + 1e-3 * opt_.wait_ready_ms;
+    while (!ready && !g_stop && monotonic_s() < deadline) handle_one_until(lcm_, fd_, deadline);
+    lcm_unsubscribe(lcm_, sub);  // later statuses are dropped by LCM, never decoded here
+    return ready;
+  }
+
+  // Truth then sensors at t_k. Returns false if LCM refused to publish.
+  bool publish(std::int64_t k, std::int64_t sensor_utime) {
+    const double c0 = monotonic_s();
+    session_.observe(k, sample_, y_);
+    session_.fill_truth(k, sample_, out_.truth_msg);
+    session_.fill_sensors(k, sensor_utime, y_, out_.sensor_msg);
+    const int nt = damperctl_msgs_plant_truth_t_encode(out_.truth.data(), 0, static_cast<int>(out_.truth.size()),
+                                                       &out_.truth_msg);
+    const int ns = damperctl_msgs_sensor_sample_t_encode(out_.sensors.data(), 0,
+                                                         static_cast<int>(out_.sensors.size()), &out_.sensor_msg);
+    if (nt < 0 || ns < 0) return false;
+    compute_s_ += monotonic_s() - c0;
+    return lcm_publish(lcm_, "TRUTH", out_.truth.data(), static_cast<unsigned>(nt)) == 0 &&
+           lcm_publish(lcm_, "SENSORS", out_.sensors.data(), static_cast<unsigned>(ns)) == 0;
+  }
+
+  void progress(std::int64_t k, const RunSummary& s, double wall0) {
+    if (!opt_.progress) return;
+    const std::int64_t every = std::llround(10.0 / session_.period_s());  // 10 s simulated
+    if (k == 0 || every < 1 || k % every != 0) return;
+    const double t = session_.time_of(k);
+    std::fprintf(stderr, "%s: t = %.0f / %.0f s, commands missing %lld, %.1fx real time\n", kProgram, t,
+                 opt_.duration_s, static_cast<long long>(s.commands_missing), t / (monotonic_s() - wall0));
+  }
+
+  int lockstep(RunSummary& s) {
+    const std::int64_t n = session_.steps();
+    const double timeout_s = 1e-3 * opt_.command_timeout_ms;
+    const double wall0 = monotonic_s();
+    int consecutive_timeouts = 0;
+    for (std::int64_t k = 0; k < n; ++k) {
+      if (g_stop) return kExitInterrupted;
+      inbox_.wanted_seq = k;
+      inbox_.matched = false;
+      if (!publish(k, session_.utime_of(k))) return publish_failed();
+      const double deadline = monotonic_s();
+      while (!inbox_.matched && !g_stop && handle_one_until(lcm_, fd_, deadline + timeout_s)) {
+      }
+      if (inbox_.matched) {
+        consecutive_timeouts = 0;
+        if (!session_.hold(inbox_.latest)) ++s.commands_invalid;  // keeps the last force
+      } else if (!g_stop) {
+        ++s.commands_missing;
+        if (++consecutive_timeouts >= kMaxConsecutiveTimeouts) {
+          std::fprintf(stderr, "%s: firmware stopped answering (no COMMANDS for samples %lld..%lld within %d ms)\n",
+                       kProgram, static_cast<long long>(k - kMaxConsecutiveTimeouts + 1),
+                       static_cast<long long>(k), opt_.command_timeout_ms);
+          s.steps = k + 1;
+          s.sim_step_us = 1e6 * compute_s_ / static_cast<double>(k + 1);
+          return kExitFirmwareStopped;
+        }
+      }
+      const double c1 = monotonic_s();
+      session_.advance(k);
+      compute_s_ += monotonic_s() - c1;
+      s.steps = k + 1;
+      progress(k + 1, s, wall0);
+      pace(k + 1, wall0);
+    }
+    s.sim_step_us = 1e6 * compute_s_ / static_cast<double>(n);
+    return kExitOk;
+  }
+
+  int realtime(RunSummary& s) {
+    const std::int64_t n = session_.steps();
+    const double period = session_.period_s();
+    prctl(PR_SET_TIMERSLACK, 1000UL);  // [ns] default slack is 50 us, 5 % of a period
+    const double wall0 = monotonic_s();
+    double deadline = wall0;
+    s.deadline_overruns = 0;
+    for (std::int64_t k = 0; k < n; ++k) {
+      if (g_stop) return kExitInterrupted;
+      if (!publish(k, wall_utime())) return publish_failed();
+      deadline += period;
+      while (!g_stop && monotonic_s() < deadline) handle_one_until(lcm_, fd_, deadline);
+      // The most recent command, whatever sample it answers, acts over this period.
+      if (inbox_.fresh) {
+        inbox_.fresh = false;
+        if (!session_.hold(inbox_.latest)) ++s.commands_invalid;
+      } else {
+        ++s.commands_missing;
+      }
+      session_.advance(k);
+      // Woken or finished more than half a period late. The schedule stays absolute: after a
+      // stall the plant catches up (simulated time keeps pace with the wall clock).
+      if (monotonic_s() > deadline + 0.5 * period) ++s.deadline_overruns;
+      s.steps = k + 1;
+      progress(k + 1, s, wall0);
+    }
+    return kExitOk;
+  }
+
+  // --max-speed F: keep lockstep at most F times faster than real time (0 = unlimited), so an
+  // lcm-logger on the same bus keeps every message (its subscription queue is bounded). Sleeps
+  // only when more than 2 ms ahead: this VM's sleeps are coarse.
+  void pace(std::int64_t steps_done, double wall0) {
+    if (max_speed_ <= 0.0) return;
+    const double ahead = session_.time_of(steps_done) / max_speed_ - (monotonic_s() - wall0);
+    if (ahead > 2e-3) {
+      struct timespec ts;
+      ts.tv_sec = static_cast<time_t>(ahead);
+      ts.tv_nsec = static_cast<long>((ahead - static_cast<double>(ts.tv_sec)) * 1e9);
+      nanosleep(&ts, nullptr);
+    }
+  }
+
+ public:
+  double max_speed_ = 0.0;
+
+ private:
+  int publish_failed() {
+    std::fprintf(stderr, "%s: LCM publish failed on %s (multicast route? ip route add 224.0.0.0/4 dev lo)\n",
+                 kProgram, opt_.lcm_url.c_str());
+    return kExitLcm;
+  }
+
+  const SimOptions& opt_;
+  SimSession& session_;
+  lcm_t* lcm_;
+  int fd_;
+  double compute_s_ = 0.0;  // [s] plant, sensors and encoding, without LCM calls
+  CommandInbox inbox_;
+  Outbox out_;
+  PlantSample sample_;
+  float y_[kMaxSensors] = {};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SimOptions opt;
+  long long cpu = -1;
+  double max_speed = 0.0;
+  try {
+    parse_sim_options(argc, argv, opt, [&](const std::string& o, ArgCursor& args) {
+      if (o == "--max-speed") {
+        max_speed = parse_number(o, args.value(o));
+        if (!(max_speed >= 0.0)) throw UsageError("option --max-speed: must be >= 0 (0 = unlimited)");
+        return true;
+      }
+      if (o != "--cpu") return false;
+      cpu = parse_integer(o, args.value(o));
+      if (cpu < 0 || cpu >= CPU_SETSIZE) throw UsageError("option --cpu: must be a CPU number >= 0");
+      return true;
+    });
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return kExitUsage;
+  }
+  if (opt.help) {
+    usage();
+    return kExitOk;
+  }
+
+  std::unique_ptr<SimSession> session;
+  try {
+    session = std::make_unique<SimSession>(opt);
+  } catch (const PlantFileError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return kExitUsage;
+  }
+
+  try {
+    if (!opt.dump_road_path.empty()) {
+      dump_road(opt, *session);
+      return kExitOk;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return kExitRuntime;
+  }
+
+  // Before lcm_create: LCM's receive thread inherits the CPU.
+  if (cpu >= 0 && !pin_to_cpu(static_cast<int>(cpu))) {
+    std::fprintf(stderr, "%s: option --cpu: cannot pin to CPU %lld\n", kProgram, cpu);
+    return kExitUsage;
+  }
+  lcm_t* lcm = open_lcm_or_explain(kProgram, opt.lcm_url.c_str());
+  if (!lcm) return kExitLcm;
+
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;  // no SA_RESTART: a blocked ppoll returns at once
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  RunSummary summary;
+  int rc;
+  {
+    LcmRun run(opt, *session, lcm);
+    run.max_speed_ = max_speed;
+    rc = run.run(summary);
+  }
+  lcm_destroy(lcm);
+  if (rc == kExitLcm && summary.steps == 0 && summary.wall_s == 0.0) return rc;
+  print_summary(kProgram, summary);
+  if (!opt.summary_json_path.empty()) {
+    try {
+      write_summary_json(opt.summary_json_path, summary);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+      if (rc == kExitOk) rc = kExitRuntime;
+    }
+  }
+  return rc;
+}

@@ -1,0 +1,80 @@
+// Plant description as read from a plant file (docs/INTERFACES.md, "Plant file").
+// Plain data, no Eigen: only the few translation units that integrate include Eigen.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace damperctl::sim {
+
+// Limits fixed by the LCM messages (lcmtypes/*.lcm).
+constexpr std::size_t kMaxDof = 16;          // plant_truth_t.x[32] = [q; q_dot]
+constexpr std::size_t kMaxStates = 2 * kMaxDof;
+constexpr std::size_t kMaxRoadInputs = 4;    // plant_truth_t.road[4]
+constexpr std::size_t kMaxActuators = 4;     // actuator_command_t.force[4]
+constexpr std::size_t kMaxSensors = 8;       // sensor_sample_t.y[8]
+constexpr std::size_t kMaxOutputs = 16;      // plant_truth_t.z[16]
+// Input vector u = [f; r; r_dot].
+constexpr std::size_t kMaxInputs = kMaxActuators + 2 * kMaxRoadInputs;
+
+// Dense row-major matrix, only used to carry plant data.
+struct Matrix {
+  std::size_t rows = 0, cols = 0;
+  std::vector<double> data;
+
+  Matrix() = default;
+  Matrix(std::size_t r, std::size_t c) : rows(r), cols(c), data(r * c, 0.0) {}
+  double operator()(std::size_t r, std::size_t c) const { return data[r * cols + c]; }
+  double& operator()(std::size_t r, std::size_t c) { return data[r * cols + c]; }
+};
+
+struct RoadInputSpec {
+  std::string name;
+  double offset_m = 0.0;  // [m] distance behind the front input point
+};
+
+struct ActuatorSpec {
+  std::string name;
+  std::string type;                      // "ideal_force" (more device types later)
+  double f_max = 0.0;                    // [N] force limit (ideal_force)
+  std::map<std::string, double> params;  // every other numeric field, for device models
+};
+
+// One sensor or output: value = q.q + v.q_dot + a.q_ddot + r.r + rd.r_dot + f.f
+// (deviation from static equilibrium; the total is static_value + value).
+struct SignalRow {
+  std::string name, unit;
+  std::vector<double> q, v, a;  // [n]
+  std::vector<double> r, rd;    // [n_r]
+  std::vector<double> f;        // [n_a]
+  double static_value = 0.0;
+};
+
+// M q_dd + C q_d + K q = Bf f + Kr r + Cr r_d
+struct PlantModel {
+  std::string source;  // file it was read from (for messages)
+  std::string name;
+  std::string input_sha256;
+  std::vector<std::string> dof;
+  Matrix M, C, K;    // n x n   [kg, N s/m, N/m] (or rotational equivalents)
+  Matrix Kr, Cr;     // n x n_r
+  Matrix Bf;         // n x n_a
+  std::vector<RoadInputSpec> road_inputs;
+  std::vector<ActuatorSpec> actuators;
+  std::vector<SignalRow> sensors;  // order of sensor_sample_t.y
+  std::vector<SignalRow> outputs;  // order of plant_truth_t.z
+
+  std::size_t n_q() const { return dof.size(); }
+  std::size_t n_x() const { return 2 * dof.size(); }
+  std::size_t n_r() const { return road_inputs.size(); }
+  std::size_t n_a() const { return actuators.size(); }
+  double max_road_offset_m() const {
+    double m = 0.0;
+    for (const auto& r : road_inputs) m = r.offset_m > m ? r.offset_m : m;
+    return m;
+  }
+};
+
+}  // namespace damperctl::sim

@@ -1,0 +1,111 @@
+// Road profiles. The front road input is at position x = V t [m]; input j sees the road at
+// s = V t - offset_j, and the road is flat (0) where s < 0.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace damperctl::sim {
+
+enum class RoadKind { hump, sine, iso };
+
+struct RoadConfig {
+  RoadKind kind = RoadKind::hump;
+  double speed_mps = 0.0;      // [m/s] V
+  double duration_s = 0.0;     // [s] driving time to cover (sizes the ISO grid)
+  double hump_height_m = 0.01;   // [m] h
+  double hump_length_m = 0.10;   // [m] L
+  double hump_start_s = 2.0;     // [s] driving time before the front input reaches the hump
+  double sine_amplitude_m = 0.01;
+  double sine_frequency_hz = 1.0;
+  char iso_class = 'C';          // ISO 8608 class A..H
+  double iso_n_min = 0.01;       // [cycles/m] synthesized band
+  double iso_n_max = 10.0;       // [cycles/m]
+  double iso_fade_in_m = 0.0;    // [m] raised-cosine fade-in of the profile (0: none)
+  std::uint64_t seed = 1;
+};
+
+class Road {
+ public:
+  virtual ~Road() = default;
+  // Road displacement r [m] and its rate r_dot [m/s] under a point `offset_m` behind the
+  // front input, at time t [s].
+  virtual void sample(double t, double offset_m, double& r, double& r_dot) const = 0;
+};
+
+// Raised cosine: r = h/2 (1 - cos(2 pi (s - s0) / L)) on s0 <= s <= s0 + L, s0 = V * start.
+class HumpRoad final : public Road {
+ public:
+  HumpRoad(double speed_mps, double height_m, double length_m, double start_s);
+  void sample(double t, double offset_m, double& r, double& r_dot) const override;
+  double start_m() const { return start_m_; }
+
+ private:
+  double speed_, height_, length_, start_m_;
+};
+
+// r = a sin(2 pi f (t - offset / V)) once the input has reached the start (t >= offset / V);
+// at V = 0 every input is shaken in phase (a shaker rig).
+class SineRoad final : public Road {
+ public:
+  SineRoad(double speed_mps, double amplitude_m, double frequency_hz);
+  void sample(double t, double offset_m, double& r, double& r_dot) const override;
+
+ private:
+  double speed_, amplitude_, omega_;
+};
+
+// ISO 8608 random road: r(s) = sum_i A_i cos(2 pi n_i s + phi_i) - r0 over the band, with
+// A_i = sqrt(2 G_d(n_i) dn), n_i = i dn, phases uniform from the seed, r0 the sum at s = 0 (so
+// the road meets the flat approach without a step; its slope still jumps there unless a
+// fade-in length is given). Realised exactly on a periodic spatial grid
+// by two inverse real FFTs (profile and slope) and read back by cubic Hermite interpolation, so
+// a sub-step costs a few multiplies. The grid covers the drive when it fits kMaxGridPoints;
+// beyond that the (periodic, seamless) profile repeats.
+class IsoRoad final : public Road {
+ public:
+  static constexpr std::size_t kMaxGridPoints = std::size_t(1) << 22;
+  static constexpr double kPointsPerShortestWave = 8.0;
+  static constexpr double kMinWavesOfLongest = 10.0;  // grid period >= 10 / n_min
+
+  IsoRoad(double speed_mps, char iso_class, double n_min, double n_max, std::uint64_t seed,
+          double length_needed_m, double fade_in_m = 0.0);
+  void sample(double t, double offset_m, double& r, double& r_dot) const override;
+
+  // Profile r [m] and slope dr/ds [-] at s >= 0 (interpolated).
+  void profile(double s, double& r, double& slope) const;
+  // The same sum of sinusoids evaluated directly (slow; for tests).
+  double direct_sum(double s) const;
+
+  double grid_spacing_m() const { return ds_; }
+  std::size_t grid_points() const { return n_grid_; }
+  double period_m() const { return ds_ * static_cast<double>(n_grid_); }
+  double grid_value(std::size_t i) const { return nodes_[i].r; }
+  std::size_t n_components() const { return amplitude_.size(); }
+  double frequency_step() const { return 1.0 / period_m(); }   // [cycles/m] dn
+  // Variance of the profile over one period, sum A_i^2 / 2 [m^2].
+  double band_variance() const;
+
+ private:
+  struct Node {
+    double r, slope;
+  };
+  double speed_, ds_, fade_in_m_;
+  std::size_t n_grid_;
+  std::size_t first_index_;  // n_i = (first_index_ + k) dn
+  std::vector<double> amplitude_, phase_;
+  double r0_ = 0.0;
+  std::vector<Node> nodes_;  // n_grid_ + 1 (last = first, for the wrap)
+};
+
+// G_d(n0) [m^3] of an ISO 8608 class ('A'..'H'), n0 = 0.1 cycles/m.
+double iso8608_gd_n0(char iso_class);
+constexpr double kIsoN0 = 0.1;  // [cycles/m]
+
+bool parse_road_kind(const std::string& s, RoadKind& kind);
+std::unique_ptr<Road> make_road(const RoadConfig& cfg);
+
+}  // namespace damperctl::sim

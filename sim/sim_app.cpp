@@ -1,0 +1,324 @@
+#include "sim_app.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <sstream>
+
+#include "plant_file.hpp"
+
+namespace damperctl::sim {
+
+std::string ArgCursor::value(const std::string& name) {
+  if (has_inline_) {
+    has_inline_ = false;
+    return inline_value_;
+  }
+  if (done()) throw UsageError("option " + name + " needs a value");
+  return next();
+}
+
+double parse_number(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    throw UsageError("option " + option + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+long long parse_integer(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    throw UsageError("option " + option + ": '" + text + "' is not an integer");
+  return v;
+}
+
+std::string sim_options_help() {
+  return
+      "  --plant FILE              plant file (sim/plants/<plant>.json)\n"
+      "  --road hump|sine|iso      road profile\n"
+      "  --speed-kmh V             [km/h] driving speed\n"
+      "  --duration S              [s] simulated time\n"
+      "  --rate HZ                 [Hz] control/sample rate (default 1000)\n"
+      "  --substeps N              RK4 sub-steps per period (default 10)\n"
+      "  --seed N                  seed of the ISO road and the sensor noise (default 1)\n"
+      "  --iso-class A..H          ISO 8608 class (default C)\n"
+      "  --iso-n-min N --iso-n-max N  [cycles/m] synthesized band (default 0.01, 10)\n"
+      "  --iso-fade-in M           [m] raised-cosine fade-in, so r_dot does not jump where the\n"
+      "                            road starts (default 0: r starts at 0, its slope jumps)\n"
+      "  --hump-height H           [m] (default 0.01)\n"
+      "  --hump-length L           [m] (default 0.10)\n"
+      "  --hump-start S            [s] of driving before the hump (default 2.0)\n"
+      "  --sine-amplitude A        [m] (default 0.01)\n"
+      "  --sine-frequency F        [Hz] (default 1.0)\n"
+      "  --sensor-noise SIGMA...   Gaussian noise, one sigma for all sensors or one per sensor\n"
+      "                            (plant file units; values or a comma list; default 0)\n"
+      "  --dump-road FILE          write t,x_m,r0,rd0,... per sub-step for the duration and exit\n"
+      "  --summary-json FILE       write {steps, commands_missing, wall_s, sim_s, realtime_factor}\n"
+      "  --progress                progress on stderr once per 10 s simulated\n"
+      "  --help                    this text\n";
+}
+
+namespace {
+
+void add_noise_values(const std::string& option, const std::string& text, std::vector<double>& out) {
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const double v = parse_number(option, item);
+    if (v < 0.0) throw UsageError("option " + option + ": sigma '" + item + "' is negative");
+    out.push_back(v);
+  }
+}
+
+}  // namespace
+
+void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHandler& extra) {
+  ArgCursor args(argc, argv);
+  while (!args.done()) {
+    std::string opt = args.next();
+    if (opt.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + opt + "'");
+    const auto eq = opt.find('=');
+    if (eq != std::string::npos) {
+      args.set_inline_value(opt.substr(eq + 1));
+      opt = opt.substr(0, eq);
+    }
+    if (opt == "--help") o.help = true;
+    else if (opt == "--plant") o.plant_path = args.value(opt);
+    else if (opt == "--road") {
+      const std::string v = args.value(opt);
+      if (!parse_road_kind(v, o.road.kind))
+        throw UsageError("option --road: unknown road '" + v + "' (hump, sine or iso)");
+      o.road_given = true;
+    } else if (opt == "--speed-kmh") {
+      o.speed_kmh = parse_number(opt, args.value(opt));
+      if (o.speed_kmh < 0.0) throw UsageError("option --speed-kmh: must be >= 0");
+    } else if (opt == "--duration") {
+      o.duration_s = parse_number(opt, args.value(opt));
+      if (!(o.duration_s > 0.0)) throw UsageError("option --duration: must be > 0");
+    } else if (opt == "--rate") {
+      o.rate_hz = parse_number(opt, args.value(opt));
+      if (!(o.rate_hz > 0.0) || o.rate_hz > 1e6) throw UsageError("option --rate: must be in (0, 1e6] Hz");
+    } else if (opt == "--substeps") {
+      const long long n = parse_integer(opt, args.value(opt));
+      if (n < 1 || n > 100000) throw UsageError("option --substeps: must be 1..100000");
+      o.substeps = static_cast<int>(n);
+    } else if (opt == "--lcm-url") o.lcm_url = args.value(opt);
+    else if (opt == "--mode") {
+      const std::string v = args.value(opt);
+      if (v == "lockstep") o.mode = RunMode::lockstep;
+      else if (v == "realtime") o.mode = RunMode::realtime;
+      else throw UsageError("option --mode: unknown mode '" + v + "' (lockstep or realtime)");
+    } else if (opt == "--seed") {
+      const long long s = parse_integer(opt, args.value(opt));
+      if (s < 0) throw UsageError("option --seed: must be >= 0");
+      o.seed = static_cast<std::uint64_t>(s);
+    } else if (opt == "--iso-class") {
+      const std::string v = args.value(opt);
+      if (v.size() != 1 || v[0] < 'A' || v[0] > 'H')
+        throw UsageError("option --iso-class: '" + v + "' is not an ISO 8608 class A..H");
+      o.road.iso_class = v[0];
+    } else if (opt == "--iso-n-min") o.road.iso_n_min = parse_number(opt, args.value(opt));
+    else if (opt == "--iso-n-max") o.road.iso_n_max = parse_number(opt, args.value(opt));
+    else if (opt == "--iso-fade-in") {
+      o.road.iso_fade_in_m = parse_number(opt, args.value(opt));
+      if (o.road.iso_fade_in_m < 0.0) throw UsageError("option --iso-fade-in: must be >= 0");
+    }
+    else if (opt == "--hump-height") o.road.hump_height_m = parse_number(opt, args.value(opt));
+    else if (opt == "--hump-length") {
+      o.road.hump_length_m = parse_number(opt, args.value(opt));
+      if (!(o.road.hump_length_m > 0.0)) throw UsageError("option --hump-length: must be > 0");
+    } else if (opt == "--hump-start") o.road.hump_start_s = parse_number(opt, args.value(opt));
+    else if (opt == "--sine-amplitude") o.road.sine_amplitude_m = parse_number(opt, args.value(opt));
+    else if (opt == "--sine-frequency") o.road.sine_frequency_hz = parse_number(opt, args.value(opt));
+    else if (opt == "--dump-road") o.dump_road_path = args.value(opt);
+    else if (opt == "--sensor-noise") {
+      o.sensor_noise.clear();
+      add_noise_values(opt, args.value(opt), o.sensor_noise);
+      while (!args.has_inline_value() && args.value_follows()) add_noise_values(opt, args.next(), o.sensor_noise);
+    } else if (opt == "--wait-ready-ms") {
+      const long long v = parse_integer(opt, args.value(opt));
+      if (v < 0 || v > 3600000) throw UsageError("option --wait-ready-ms: must be 0..3600000");
+      o.wait_ready_ms = static_cast<int>(v);
+    } else if (opt == "--command-timeout-ms") {
+      const long long v = parse_integer(opt, args.value(opt));
+      if (v < 1 || v > 3600000) throw UsageError("option --command-timeout-ms: must be 1..3600000");
+      o.command_timeout_ms = static_cast<int>(v);
+    } else if (opt == "--progress") o.progress = true;
+    else if (opt == "--summary-json") o.summary_json_path = args.value(opt);
+    else if (!(extra && extra(opt, args))) throw UsageError("unknown option '" + opt + "' (see --help)");
+    if (args.has_inline_value()) throw UsageError("option " + opt + " takes no value");
+  }
+  if (o.help) return;
+  if (o.plant_path.empty()) throw UsageError("option --plant is required");
+  if (!o.road_given) throw UsageError("option --road is required (hump, sine or iso)");
+  if (o.speed_kmh < 0.0) throw UsageError("option --speed-kmh is required");
+  if (o.duration_s < 0.0) throw UsageError("option --duration is required");
+  if (!(o.road.iso_n_min > 0.0) || !(o.road.iso_n_max > o.road.iso_n_min))
+    throw UsageError("options --iso-n-min/--iso-n-max: need 0 < n_min < n_max");
+  o.road.speed_mps = o.speed_kmh / 3.6;
+  o.road.duration_s = o.duration_s;
+  o.road.seed = o.seed;
+}
+
+SimSession::SimSession(const SimOptions& opt)
+    : plant_(read_plant_file(opt.plant_path)), noise_rng_(opt.seed, kStreamSensorNoise) {
+  try {
+    road_ = make_road(opt.road);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("road: ") + e.what());
+  }
+  if (const auto* iso = dynamic_cast<const IsoRoad*>(road_.get())) {
+    const double drive_m = opt.road.speed_mps * opt.duration_s;
+    if (drive_m > iso->period_m())
+      std::fprintf(stderr, "note: the ISO road repeats every %.0f m (grid limit), the drive is %.0f m\n",
+                   iso->period_m(), drive_m);
+  }
+  sim_ = std::make_unique<PlantSimulator>(plant_, *road_);
+  rate_hz_ = opt.rate_hz;
+  period_s_ = 1.0 / opt.rate_hz;
+  substeps_ = opt.substeps;
+  steps_ = std::llround(opt.duration_s * opt.rate_hz);
+  if (steps_ < 1) throw UsageError("option --duration: shorter than one period at --rate");
+
+  const std::size_t n_y = plant_.sensors.size();
+  if (opt.sensor_noise.size() == 1) noise_sigma_.assign(n_y, opt.sensor_noise[0]);
+  else if (opt.sensor_noise.empty()) noise_sigma_.assign(n_y, 0.0);
+  else if (opt.sensor_noise.size() == n_y) noise_sigma_ = opt.sensor_noise;
+  else
+    throw UsageError("option --sensor-noise: " + std::to_string(opt.sensor_noise.size()) +
+                     " values, expected 1 or " + std::to_string(n_y) + " (one per sensor of '" +
+                     opt.plant_path + "')");
+  for (double s : noise_sigma_) any_noise_ = any_noise_ || s > 0.0;
+}
+
+std::int64_t SimSession::utime_of(std::int64_t k) const {
+  return std::llround(static_cast<double>(k) * 1e6 / rate_hz_);
+}
+
+void SimSession::observe(std::int64_t k, PlantSample& truth, float* y) {
+  sim_->evaluate(time_of(k), truth);
+  for (std::size_t i = 0; i < truth.n_y; ++i) {
+    double v = truth.y[i];
+    if (any_noise_ && noise_sigma_[i] > 0.0) v += noise_sigma_[i] * noise_rng_.gaussian();
+    y[i] = static_cast<float>(v);
+  }
+}
+
+bool SimSession::hold(const damperctl_msgs_actuator_command_t& cmd) {
+  ActuatorCommand c[kMaxActuators];
+  const std::size_t n_a = plant_.n_a();
+  const std::size_t n = cmd.n_u < 0 ? 0 : static_cast<std::size_t>(cmd.n_u);
+  for (std::size_t i = 0; i < n_a; ++i) {
+    if (i < n && i < kMaxActuators) {
+      c[i].force = cmd.force[i];
+      c[i].voltage = cmd.voltage[i];
+      if (!std::isfinite(c[i].force) || !std::isfinite(c[i].voltage)) return false;
+    }
+  }
+  sim_->set_command(c, n < n_a ? n : n_a);
+  return true;
+}
+
+void SimSession::fill_truth(std::int64_t k, const PlantSample& s, damperctl_msgs_plant_truth_t& m) const {
+  m.utime = utime_of(k);
+  m.seq = k;
+  m.n_x = static_cast<int8_t>(s.n_x);
+  for (std::size_t i = 0; i < kMaxStates; ++i) m.x[i] = i < s.n_x ? s.x[i] : 0.0;
+  m.n_z = static_cast<int8_t>(s.n_z);
+  for (std::size_t i = 0; i < kMaxOutputs; ++i) m.z[i] = i < s.n_z ? s.z[i] : 0.0;
+  m.n_r = static_cast<int8_t>(s.n_r);
+  for (std::size_t i = 0; i < kMaxRoadInputs; ++i) m.road[i] = i < s.n_r ? s.road[i] : 0.0;
+  m.n_u = static_cast<int8_t>(s.n_a);
+  // Before the first period there is no mean yet: the force applied now, no power.
+  const double* f = k == 0 ? s.force : sim_->mean_force();
+  const double* p = sim_->mean_power();
+  for (std::size_t i = 0; i < kMaxActuators; ++i) {
+    m.force_applied[i] = i < s.n_a ? f[i] : 0.0;
+    m.power[i] = (i < s.n_a && k > 0) ? p[i] : 0.0;
+  }
+}
+
+void SimSession::fill_sensors(std::int64_t k, std::int64_t utime, const float* y,
+                              damperctl_msgs_sensor_sample_t& m) const {
+  const std::size_t n_y = plant_.sensors.size();
+  m.utime = utime;
+  m.seq = k;
+  m.n_y = static_cast<int8_t>(n_y);
+  for (std::size_t i = 0; i < kMaxSensors; ++i) m.y[i] = i < n_y ? y[i] : 0.0f;
+}
+
+void dump_road(const SimOptions& opt, const SimSession& session) {
+  FILE* f = std::fopen(opt.dump_road_path.c_str(), "w");
+  if (!f) throw std::runtime_error("--dump-road: cannot write '" + opt.dump_road_path + "'");
+  static char buffer[1 << 20];
+  std::setvbuf(f, buffer, _IOFBF, sizeof buffer);
+  const PlantModel& p = session.plant();
+  std::fprintf(f, "t,x_m");
+  for (std::size_t j = 0; j < p.n_r(); ++j) std::fprintf(f, ",r%zu,rd%zu", j, j);
+  std::fprintf(f, "\n");
+  const std::int64_t rows = session.steps() * session.substeps();
+  const double h = session.period_s() / session.substeps();  // [s] uniform sub-step
+  for (std::int64_t i = 0; i < rows; ++i) {
+    const double t = static_cast<double>(i) * h;
+    std::fprintf(f, "%.9e,%.9e", t, opt.road.speed_mps * t);
+    for (std::size_t j = 0; j < p.n_r(); ++j) {
+      double r, rd;
+      session.road().sample(t, p.road_inputs[j].offset_m, r, rd);
+      std::fprintf(f, ",%.9e,%.9e", r, rd);
+    }
+    std::fputc('\n', f);
+  }
+  const bool ok = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("--dump-road: error writing '" + opt.dump_road_path + "'");
+}
+
+void print_summary(const char* program, const RunSummary& s) {
+  std::fprintf(stderr,
+               "%s: steps %lld, commands missing %lld, invalid %lld, wall %.3f s, sim %.3f s, "
+               "realtime factor %.1f",
+               program, static_cast<long long>(s.steps), static_cast<long long>(s.commands_missing),
+               static_cast<long long>(s.commands_invalid), s.wall_s, s.sim_s, s.realtime_factor());
+  if (s.sim_step_us >= 0.0) std::fprintf(stderr, ", plant %.2f us/step", s.sim_step_us);
+  if (s.deadline_overruns >= 0) std::fprintf(stderr, ", overruns %lld", static_cast<long long>(s.deadline_overruns));
+  std::fprintf(stderr, "\n");
+}
+
+void write_summary_json(const std::string& path, const RunSummary& s) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("--summary-json: cannot write '" + path + "'");
+  std::fprintf(f,
+               "{\"steps\": %lld, \"commands_missing\": %lld, \"commands_invalid\": %lld, "
+               "\"wall_s\": %.6f, \"sim_s\": %.6f, \"realtime_factor\": %.3f",
+               static_cast<long long>(s.steps), static_cast<long long>(s.commands_missing),
+               static_cast<long long>(s.commands_invalid), s.wall_s, s.sim_s, s.realtime_factor());
+  if (s.sim_step_us >= 0.0) std::fprintf(f, ", \"sim_step_us\": %.4f", s.sim_step_us);
+  if (s.deadline_overruns >= 0)
+    std::fprintf(f, ", \"deadline_overruns\": %lld", static_cast<long long>(s.deadline_overruns));
+  if (!s.controller.empty()) {
+    // Design names are identifiers; escape the two JSON specials anyway.
+    std::string esc;
+    for (char c : s.controller) {
+      if (c == '"' || c == '\\') esc += '\\';
+      esc += c;
+    }
+    std::fprintf(f, ", \"controller\": \"%s\"", esc.c_str());
+  }
+  std::fprintf(f, "}\n");
+  const bool ok = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("--summary-json: error writing '" + path + "'");
+}
+
+double monotonic_s() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace damperctl::sim

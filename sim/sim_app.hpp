@@ -1,0 +1,147 @@
+// What damperctl-sim and damperctl-sil-inproc share: command line, plant/road/noise set-up,
+// the per-step observe/hold/advance sequence, message filling, summary, --dump-road.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "plant_model.hpp"
+#include "plant_sim.hpp"
+#include "rng.hpp"
+#include "road.hpp"
+
+extern "C" {
+#include "damperctl_msgs_actuator_command_t.h"
+#include "damperctl_msgs_plant_truth_t.h"
+#include "damperctl_msgs_sensor_sample_t.h"
+}
+
+namespace damperctl::sim {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitRuntime = 1,          // unexpected failure (I/O, ...)
+  kExitUsage = 2,            // bad option or plant file
+  kExitLcm = 3,              // LCM not usable, or firmware not ready
+  kExitFirmwareStopped = 4,  // 3 consecutive command timeouts
+  kExitInterrupted = 130,    // SIGINT / SIGTERM
+};
+
+// Bad command line or plant file: the message names the option or key and the value.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class RunMode { lockstep, realtime };
+
+struct SimOptions {
+  std::string plant_path;
+  RoadConfig road;          // kind, speed, duration, road parameters, seed
+  double speed_kmh = -1.0;  // [km/h]
+  double duration_s = -1.0; // [s]
+  bool road_given = false;
+  double rate_hz = 1000.0;
+  int substeps = 10;
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  RunMode mode = RunMode::lockstep;
+  std::uint64_t seed = 1;
+  std::string dump_road_path;
+  std::vector<double> sensor_noise;  // [SI] one sigma for all sensors, or one per sensor
+  int wait_ready_ms = 10000;
+  int command_timeout_ms = 2000;
+  bool progress = false;
+  std::string summary_json_path;
+  bool help = false;
+};
+
+// Reads one option's value(s); lets a program add options of its own.
+class ArgCursor {
+ public:
+  ArgCursor(int argc, char** argv) : args_(argv + 1, argv + argc) {}
+  bool done() const { return i_ >= args_.size(); }
+  std::string next() { return args_[i_++]; }
+  // The value of option `name` (from "--name value" or "--name=value").
+  std::string value(const std::string& name);
+  bool value_follows() const { return i_ < args_.size() && args_[i_].rfind("--", 0) != 0; }
+  void set_inline_value(std::string v) { inline_value_ = std::move(v); has_inline_ = true; }
+  bool has_inline_value() const { return has_inline_; }
+  void clear_inline_value() { has_inline_ = false; }
+
+ private:
+  std::vector<std::string> args_;
+  std::size_t i_ = 0;
+  std::string inline_value_;
+  bool has_inline_ = false;
+};
+
+double parse_number(const std::string& option, const std::string& text);
+long long parse_integer(const std::string& option, const std::string& text);
+
+// Returns true if the option was consumed.
+using ExtraOptionHandler = std::function<bool(const std::string& option, ArgCursor& args)>;
+void parse_sim_options(int argc, char** argv, SimOptions& out, const ExtraOptionHandler& extra = {});
+std::string sim_options_help();
+
+// Plant + road + devices + sensor noise for one run.
+class SimSession {
+ public:
+  explicit SimSession(const SimOptions& opt);  // throws UsageError / PlantFileError
+
+  const PlantModel& plant() const { return plant_; }
+  const Road& road() const { return *road_; }
+  PlantSimulator& simulator() { return *sim_; }
+  std::int64_t steps() const { return steps_; }
+  double period_s() const { return period_s_; }
+  int substeps() const { return substeps_; }
+  double time_of(std::int64_t k) const { return static_cast<double>(k) / rate_hz_; }
+  std::int64_t utime_of(std::int64_t k) const;  // [us] simulated time
+
+  // State at t_k (truth) and its noisy sensors.
+  void observe(std::int64_t k, PlantSample& truth, float* y);
+  // Hold a decoded command from now on; returns false (and holds nothing new) if it is unusable.
+  bool hold(const damperctl_msgs_actuator_command_t& cmd);
+  void advance(std::int64_t k) { sim_->advance(time_of(k), period_s_, substeps_); }
+
+  void fill_truth(std::int64_t k, const PlantSample& s, damperctl_msgs_plant_truth_t& m) const;
+  void fill_sensors(std::int64_t k, std::int64_t utime, const float* y,
+                    damperctl_msgs_sensor_sample_t& m) const;
+
+ private:
+  PlantModel plant_;
+  std::unique_ptr<Road> road_;
+  std::unique_ptr<PlantSimulator> sim_;
+  Xoshiro256 noise_rng_;
+  std::vector<double> noise_sigma_;
+  bool any_noise_ = false;
+  std::int64_t steps_ = 0;
+  double rate_hz_ = 0.0, period_s_ = 0.0;
+  int substeps_ = 1;
+  bool first_period_ = true;
+};
+
+// Writes the road under every input (t,x_m,r0,rd0,...), one row per sub-step over [0, duration).
+void dump_road(const SimOptions& opt, const SimSession& session);
+
+struct RunSummary {
+  std::int64_t steps = 0;
+  std::int64_t commands_missing = 0;
+  std::int64_t commands_invalid = 0;  // undecodable, or non-finite force
+  double wall_s = 0.0;
+  double sim_s = 0.0;
+  double sim_step_us = -1.0;   // [us] plant compute per step (< 0: not measured)
+  std::int64_t deadline_overruns = -1;  // real-time mode only
+  std::string controller;      // in-process bench only
+  double realtime_factor() const { return wall_s > 0.0 ? sim_s / wall_s : 0.0; }
+};
+void print_summary(const char* program, const RunSummary& s);
+void write_summary_json(const std::string& path, const RunSummary& s);  // throws on I/O error
+
+// Monotonic clock [s].
+double monotonic_s();
+
+}  // namespace damperctl::sim

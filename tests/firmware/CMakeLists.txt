@@ -1,0 +1,53 @@
+# Firmware unit tests (CMocka) and damperctl-fw command-line tests; run with ctest.
+find_path(CMOCKA_INCLUDE_DIR cmocka.h)
+find_library(CMOCKA_LIBRARY cmocka)
+if(NOT CMOCKA_INCLUDE_DIR OR NOT CMOCKA_LIBRARY)
+  message(FATAL_ERROR "CMocka not found (Debian: libcmocka-dev; `make deps` installs it)")
+endif()
+
+add_library(fw_test_fixture STATIC fixture_gains.c)
+target_link_libraries(fw_test_fixture PUBLIC damperctl_fw_core)
+target_compile_options(fw_test_fixture PRIVATE -Wall -Wextra -Werror -pedantic)
+
+# name -> sources; every test links the core, the fixture gains and CMocka
+function(fw_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE fw_test_fixture damperctl_fw_core ${CMOCKA_LIBRARY})
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+fw_unit_test(fw_test_ss_controller test_ss_controller.c)
+fw_unit_test(fw_test_controller test_controller.c)
+fw_unit_test(fw_test_supervisor test_supervisor.c)
+fw_unit_test(fw_test_app test_app.c)
+fw_unit_test(fw_test_hal_lcm test_hal_lcm.c)
+target_link_libraries(fw_test_hal_lcm PRIVATE damperctl_fw_hal_lcm)
+
+# CLI: exit codes and messages (no LCM traffic: all exit before lcm_create).
+# fw_cli_check EXPECTED_RC REGEX ARGS...: passes when rc matches and output matches REGEX.
+set(FW_CLI_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.sh)
+function(fw_cli_test name rc regex)
+  add_test(NAME ${name} COMMAND sh ${FW_CLI_CHECK} ${rc} ${regex} $<TARGET_FILE:damperctl-fw> ${ARGN})
+endfunction()
+fw_cli_test(fw_cli_help 0 "usage: damperctl-fw" --help)
+fw_cli_test(fw_cli_list 0 "nx=[0-9]+ ny=[0-9]+ nu=[0-9]+" --list)
+fw_cli_test(fw_cli_unknown_option 2 "--bogus" --bogus --controller passive)
+fw_cli_test(fw_cli_unknown_controller 2 "no_such_design" --controller no_such_design)
+fw_cli_test(fw_cli_bad_mode 2 "--mode 'warp'" --controller passive --mode warp)
+fw_cli_test(fw_cli_bad_status_every 2 "--status-every '-3'" --controller passive --status-every -3)
+fw_cli_test(fw_cli_missing_value 2 "--lcm-url: missing value" --controller passive --lcm-url)
+fw_cli_test(fw_cli_missing_controller 2 "--controller" --mode lockstep)
+
+# The core must stay portable: cross-compile and link it for the Cortex-M4F target
+# (skipped when arm-none-eabi-gcc is not installed; `scripts/setup-deps.sh --flash`).
+find_program(ARM_NONE_EABI_GCC arm-none-eabi-gcc)
+if(ARM_NONE_EABI_GCC)
+  add_test(NAME fw_core_cortex_m4
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cortex_m4_check.sh ${ARM_NONE_EABI_GCC}
+            ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware/core ${CMAKE_CURRENT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/cortex_m4)
+else()
+  message(STATUS "arm-none-eabi-gcc not found: skipping fw_core_cortex_m4")
+endif()

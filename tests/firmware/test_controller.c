@@ -1,0 +1,169 @@
+/* Controller table: selection, checks, passive output, clipped-optimal law. */
+#include <math.h>
+
+#include "test_common.h"
+#include "controller.h"
+#include "fixture_gains.h"
+
+static const float V_MAX = 2.25f;
+
+typedef struct {
+    float f_c, f;   /* [N] desired, measured */
+    float v;        /* [V] expected */
+} clipped_case_t;
+
+/* v = v_max * H((f_c - f) f), H(0) = 0: every sign combination and the zeros. */
+static void test_clipped_optimal_truth_table(void **state)
+{
+    static const clipped_case_t cases[] = {
+        {100.0f, 50.0f, 2.25f},    /* (+)(+): |f| must grow toward f_c -> full voltage */
+        {50.0f, 100.0f, 0.0f},     /* (-)(+): damper force too large -> 0 V */
+        {-100.0f, -50.0f, 2.25f},  /* (-)(-) > 0 */
+        {-50.0f, -100.0f, 0.0f},   /* (+)(-) < 0 */
+        {100.0f, -50.0f, 0.0f},    /* opposite signs: (+)(-) < 0 */
+        {-100.0f, 50.0f, 0.0f},    /* (-)(+) < 0 */
+        {100.0f, 0.0f, 0.0f},      /* f = 0: product 0, H(0) = 0 */
+        {-100.0f, 0.0f, 0.0f},
+        {0.0f, 0.0f, 0.0f},
+        {80.0f, 80.0f, 0.0f},      /* f_c = f: product 0 */
+        {-80.0f, -80.0f, 0.0f},
+        {0.0f, 30.0f, 0.0f},       /* f_c = 0: (-f) f < 0 */
+        {0.0f, -30.0f, 0.0f},
+        {1e-3f, 1e-4f, 2.25f},     /* tiny but positive */
+    };
+    unsigned i;
+    (void)state;
+    for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+        const float v = clipped_optimal_voltage(cases[i].f_c, cases[i].f, V_MAX);
+        if (v != cases[i].v) {
+            fail_msg("case %u: f_c=%g f=%g -> %g V, expected %g V", i, (double)cases[i].f_c,
+                     (double)cases[i].f, (double)v, (double)cases[i].v);
+        }
+    }
+    assert_true(clipped_optimal_voltage(NAN, 10.0f, V_MAX) == 0.0f);
+    assert_true(clipped_optimal_voltage(10.0f, NAN, V_MAX) == 0.0f);
+}
+
+static void test_type_for_output_kind(void **state)
+{
+    fw_gains_t g = fixture_force_gains;
+    (void)state;
+    assert_int_equal(controller_type_for(NULL), CONTROLLER_PASSIVE);
+    assert_int_equal(controller_type_for(&fixture_force_gains), CONTROLLER_STATE_SPACE);
+    assert_int_equal(controller_type_for(&fixture_clipped_gains), CONTROLLER_CLIPPED_OPTIMAL);
+    g.output_kind = 7;
+    assert_int_equal(controller_type_for(&g), CONTROLLER_COUNT);
+    assert_non_null(controller_check(CONTROLLER_COUNT, &g));
+    assert_string_equal(controller_name(CONTROLLER_CLIPPED_OPTIMAL), "clipped_optimal");
+    assert_string_equal(controller_name(CONTROLLER_COUNT), "invalid");
+}
+
+static void test_checks(void **state)
+{
+    static const int8_t index_too_big[] = {2};
+    static const int8_t index_negative[] = {-1};
+    fw_gains_t g;
+    (void)state;
+    assert_null(controller_check(CONTROLLER_PASSIVE, NULL));
+    assert_null(controller_check(CONTROLLER_STATE_SPACE, &fixture_force_gains));
+    assert_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &fixture_clipped_gains));
+    /* the force design lacks force_y_index and v_max */
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &fixture_force_gains));
+
+    g = fixture_force_gains; g.dt = 0.002f; /* gains for 500 Hz on a 1 kHz loop */
+    assert_non_null(controller_check(CONTROLLER_STATE_SPACE, &g));
+    g = fixture_clipped_gains; g.dt = 0.0011f;
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+    g = fixture_clipped_gains; g.force_y_index = NULL;
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+    g = fixture_clipped_gains; g.force_y_index = index_too_big;
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+    g = fixture_clipped_gains; g.force_y_index = index_negative;
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+    g = fixture_clipped_gains; g.v_max = 0.0f;
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+    g = fixture_clipped_gains; g.v_max = NAN;
+    assert_non_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+}
+
+static void test_passive_outputs_zero(void **state)
+{
+    controller_t c;
+    controller_output_t out;
+    const float y[2] = {40.0f, 0.1f};
+    unsigned i;
+    (void)state;
+    controller_init(&c, CONTROLLER_PASSIVE, NULL);
+    assert_true(controller_test(&c));
+    out.n_u = 9;
+    for (i = 0; i < FW_MAX_NU; i++) {
+        out.force[i] = out.voltage[i] = 123.0f;
+    }
+    assert_true(controller_update(&c, y, &out));
+    assert_int_equal(out.n_u, 0);
+    for (i = 0; i < FW_MAX_NU; i++) {
+        assert_true(out.force[i] == 0.0f && out.voltage[i] == 0.0f);
+    }
+}
+
+static void test_state_space_has_zero_voltage(void **state)
+{
+    controller_t c;
+    controller_output_t out;
+    const float y[2] = {3.0f, 0.0f};
+    (void)state;
+    controller_init(&c, CONTROLLER_STATE_SPACE, &fixture_force_gains);
+    assert_true(controller_test(&c));
+    assert_true(controller_update(&c, y, &out));
+    assert_int_equal(out.n_u, 1);
+    assert_true(out.force[0] == -30.0f);
+    assert_true(out.voltage[0] == 0.0f);
+    assert_true(out.force[1] == 0.0f); /* unused entries are zero */
+}
+
+/* Through the table: force[] carries f_c, voltage[] the clipped law on y[force_y_index]. */
+static void test_clipped_through_table(void **state)
+{
+    controller_t c;
+    controller_output_t out;
+    float y[2];
+    (void)state;
+    controller_init(&c, CONTROLLER_CLIPPED_OPTIMAL, &fixture_clipped_gains);
+    assert_true(controller_test(&c));
+
+    y[0] = 2.0f; y[1] = 50.0f;       /* f_c = 200 N, f = 50 N: (150)(50) > 0 */
+    assert_true(controller_update(&c, y, &out));
+    assert_true(out.force[0] == 200.0f);
+    assert_true(out.voltage[0] == V_MAX);
+
+    y[0] = 2.0f; y[1] = 300.0f;      /* f too large: 0 V */
+    assert_true(controller_update(&c, y, &out));
+    assert_true(out.force[0] == 200.0f);
+    assert_true(out.voltage[0] == 0.0f);
+
+    y[0] = 2.0f; y[1] = 0.0f;        /* H(0) = 0 */
+    assert_true(controller_update(&c, y, &out));
+    assert_true(out.voltage[0] == 0.0f);
+
+    y[0] = -20.0f; y[1] = -100.0f;   /* f_c = -2000 -> saturated to -1000 N; (-900)(-100) > 0 */
+    assert_true(controller_update(&c, y, &out));
+    assert_true(out.force[0] == -1000.0f);
+    assert_true(out.voltage[0] == V_MAX);
+
+    y[0] = -20.0f; y[1] = -1500.0f;  /* saturated f_c is what the law uses: (500)(-1500) < 0 */
+    assert_true(controller_update(&c, y, &out));
+    assert_true(out.voltage[0] == 0.0f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_clipped_optimal_truth_table),
+        cmocka_unit_test(test_type_for_output_kind),
+        cmocka_unit_test(test_checks),
+        cmocka_unit_test(test_passive_outputs_zero),
+        cmocka_unit_test(test_state_space_has_zero_voltage),
+        cmocka_unit_test(test_clipped_through_table),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

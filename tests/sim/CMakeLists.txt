@@ -1,0 +1,39 @@
+# Simulator tests (GoogleTest from Debian's googletest/libgtest-dev). No test times anything.
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+include(GoogleTest)
+
+set(SIM_TEST_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+
+foreach(name plant_file road integrator session)
+  add_executable(sim_${name}_test test_${name}.cpp)
+  target_link_libraries(sim_${name}_test PRIVATE damperctl_sim GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(sim_${name}_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}")
+  target_compile_options(sim_${name}_test PRIVATE -Wall -Wextra -Werror)
+  gtest_discover_tests(sim_${name}_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
+endforeach()
+
+# A stand-in firmware for the lockstep protocol tests over LCM.
+add_executable(sim_fake_fw fake_fw.cpp)
+target_include_directories(sim_fake_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
+target_link_libraries(sim_fake_fw PRIVATE damperctl_msgs_c lcm_shared)
+target_compile_options(sim_fake_fw PRIVATE -Wall -Wextra -Werror)
+
+# Command line (no LCM): plant file errors exit 2 naming the key; --dump-road rows.
+add_test(NAME sim_cli_plant_error
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh plant_error $<TARGET_FILE:damperctl-sim> ${SIM_TEST_FIXTURES})
+add_test(NAME sim_cli_dump_road
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh dump_road $<TARGET_FILE:damperctl-sim> ${SIM_TEST_FIXTURES})
+add_test(NAME sim_cli_usage
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh usage $<TARGET_FILE:damperctl-sim> ${SIM_TEST_FIXTURES})
+
+# Lockstep protocol over LCM, in a private network namespace (skipped where none can be made).
+add_test(NAME sim_lockstep_lcm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/netns-run sh ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.sh
+          $<TARGET_FILE:damperctl-sim> $<TARGET_FILE:sim_fake_fw> ${SIM_TEST_FIXTURES})
+set_tests_properties(sim_lockstep_lcm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+if(TARGET damperctl-sil-inproc)
+  add_test(NAME sim_inproc_passive
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh inproc $<TARGET_FILE:damperctl-sil-inproc> ${SIM_TEST_FIXTURES})
+endif()

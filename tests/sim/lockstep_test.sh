@@ -1,0 +1,52 @@
+#!/bin/sh
+# Lockstep protocol of damperctl-sim over LCM against sim_fake_fw, in a private network
+# namespace (run through scripts/netns-run, which sets DAMPERCTL_IN_NETNS). Exit 77 = skipped.
+# usage: lockstep_test.sh SIM FAKE_FW FIXTURES_DIR
+set -u
+sim=$1; fw=$2; fixtures=$3
+if [ -z "${DAMPERCTL_IN_NETNS:-}" ]; then
+  echo "SKIP: not in a private network namespace (needs root for unshare -n)"
+  exit 77
+fi
+tmp=$(mktemp -d)
+fw_pid=
+cleanup() { [ -n "$fw_pid" ] && kill "$fw_pid" 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+plant="$fixtures/two_dof_oscillator.json"
+common="--plant $plant --road hump --speed-kmh 70 --hump-start 0.2"
+
+# 1. Every sample answered: exit 0, nothing missing, TRUTH before SENSORS (fake fw checks).
+url='udpm://239.255.76.67:7701?ttl=0'
+"$fw" --lcm-url "$url" --force 50 --idle-exit-ms 1000 & fw_pid=$!
+"$sim" $common --duration 2 --lcm-url "$url" --summary-json "$tmp/s1.json" || fail "run 1: exit $?"
+wait "$fw_pid" || fail "fake firmware saw TRUTH/SENSORS out of order"
+fw_pid=
+cat "$tmp/s1.json"
+grep -q '"steps": 2000,' "$tmp/s1.json" || fail "run 1: steps"
+grep -q '"commands_missing": 0,' "$tmp/s1.json" || fail "run 1: commands missing"
+
+# 2. One sample never answered: counted, the run goes on.
+url='udpm://239.255.76.67:7702?ttl=0'
+"$fw" --lcm-url "$url" --drop-seq 100 --idle-exit-ms 1000 & fw_pid=$!
+"$sim" $common --duration 0.5 --lcm-url "$url" --command-timeout-ms 50 --summary-json "$tmp/s2.json" \
+  || fail "run 2: exit $?"
+wait "$fw_pid"; fw_pid=
+grep -q '"commands_missing": 1,' "$tmp/s2.json" || fail "run 2: $(cat "$tmp/s2.json")"
+
+# 3. Firmware goes silent: 3 consecutive timeouts -> exit 4.
+url='udpm://239.255.76.67:7703?ttl=0'
+"$fw" --lcm-url "$url" --stop-after 100 --idle-exit-ms 1000 & fw_pid=$!
+"$sim" $common --duration 1 --lcm-url "$url" --command-timeout-ms 50 2>"$tmp/err3"
+rc=$?
+wait "$fw_pid"; fw_pid=
+[ $rc -eq 4 ] || fail "run 3: exit $rc, expected 4"
+grep -q 'firmware stopped answering' "$tmp/err3" || fail "run 3: $(cat "$tmp/err3")"
+
+# 4. No firmware at all: exit 3.
+url='udpm://239.255.76.67:7704?ttl=0'
+"$sim" $common --duration 1 --lcm-url "$url" --wait-ready-ms 200 2>"$tmp/err4"
+rc=$?
+[ $rc -eq 3 ] || fail "run 4: exit $rc, expected 3"
+grep -q 'firmware not ready' "$tmp/err4" || fail "run 4: $(cat "$tmp/err4")"
+echo "PASS: lockstep"

@@ -1,0 +1,181 @@
+// Plant file reader: accepts the fixture, and every error names the file, the key and the value.
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "plant_file.hpp"
+
+using damperctl::sim::PlantFileError;
+using damperctl::sim::PlantModel;
+using damperctl::sim::parse_plant_json;
+using damperctl::sim::read_plant_file;
+using nlohmann::json;
+
+namespace {
+
+const std::string kFixture = std::string(SIM_TEST_FIXTURES) + "/two_dof_oscillator.json";
+
+json fixture() {
+  std::ifstream in(kFixture);
+  return json::parse(in);
+}
+
+// The reader's message for `doc`, or "" if it was accepted.
+std::string error_of(const json& doc, const std::string& label = "test.json") {
+  try {
+    parse_plant_json(doc.dump(), label);
+  } catch (const PlantFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string error_of_text(const std::string& text) {
+  try {
+    parse_plant_json(text, "text.json");
+  } catch (const PlantFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(PlantFile, ReadsFixture) {
+  const PlantModel p = read_plant_file(kFixture);
+  EXPECT_EQ(p.name, "two_dof_oscillator");
+  ASSERT_EQ(p.n_q(), 2u);
+  EXPECT_EQ(p.n_r(), 1u);
+  EXPECT_EQ(p.n_a(), 1u);
+  EXPECT_DOUBLE_EQ(p.M(0, 0), 250.0);
+  EXPECT_DOUBLE_EQ(p.K(1, 1), 176000.0);
+  EXPECT_DOUBLE_EQ(p.Kr(1, 0), 160000.0);
+  EXPECT_DOUBLE_EQ(p.Bf(1, 0), -1.0);
+  EXPECT_EQ(p.actuators[0].type, "ideal_force");
+  EXPECT_DOUBLE_EQ(p.actuators[0].f_max, 2000.0);
+  ASSERT_EQ(p.sensors.size(), 2u);
+  ASSERT_EQ(p.outputs.size(), 4u);
+  EXPECT_EQ(p.outputs[2].name, "tyre_load");
+  EXPECT_DOUBLE_EQ(p.outputs[2].static_value, 2795.85);
+}
+
+TEST(PlantFile, MissingTopLevelKeysAreNamed) {
+  for (const char* key : {"name", "dof", "M", "C", "K", "road_inputs", "Kr", "Cr", "actuators", "Bf",
+                          "sensors", "outputs"}) {
+    json doc = fixture();
+    doc.erase(key);
+    const std::string msg = error_of(doc, "missing.json");
+    EXPECT_NE(msg.find(std::string("\"") + key + "\""), std::string::npos) << key << ": " << msg;
+    EXPECT_NE(msg.find("missing"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("missing.json"), std::string::npos) << msg;
+  }
+}
+
+TEST(PlantFile, FileNameInMessages) {
+  const std::string bad = std::string(SIM_TEST_FIXTURES) + "/bad_missing_k.json";
+  try {
+    read_plant_file(bad);
+    FAIL() << "accepted a plant without K";
+  } catch (const PlantFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"K\""), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_plant_file("/nonexistent/plant.json"), PlantFileError);
+}
+
+TEST(PlantFile, WrongDimensionsNameKeyAndSizes) {
+  json doc = fixture();
+  doc["M"].push_back({0.0, 0.0});  // 3 rows for 2 dof
+  std::string msg = error_of(doc);
+  EXPECT_NE(msg.find("\"M\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("3 rows"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["Kr"][1].push_back(1.0);  // 2 columns for 1 road input
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"Kr[1]\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("got 2"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["Bf"] = json::array({json::array({1.0, 0.0}), json::array({-1.0, 0.0})});  // 2 actuators' worth
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"Bf[0]\""), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["sensors"][1]["q"] = {1.0, -1.0, 0.0};
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("sensors[1] (\"susp_defl\").q"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("got 3"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["outputs"][2].erase("rd");
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("outputs[2] (\"tyre_load\").rd"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, NonFiniteAndNonNumbers) {
+  // 1e999 overflows a double: JSON allows the text, the reader must not (the JSON parser
+  // stops at it, so the message names the value and the file, not the key).
+  std::string text = fixture().dump();
+  const std::string from = "176000.0";
+  const auto pos = text.find(from);
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, from.size(), "1e999");
+  std::string msg = error_of_text(text);
+  EXPECT_NE(msg.find("1e999"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("text.json"), std::string::npos) << msg;
+
+  // Python's json.dump writes NaN, which is not JSON.
+  text = fixture().dump();
+  text.replace(text.find(from), from.size(), "NaN");
+  msg = error_of_text(text);
+  EXPECT_NE(msg.find("not valid JSON"), std::string::npos) << msg;
+
+  json doc = fixture();
+  doc["C"][0][0] = "1000";
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"C[0][0]\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("\"1000\""), std::string::npos) << msg;
+}
+
+TEST(PlantFile, PhysicalChecks) {
+  json doc = fixture();
+  doc["K"][0][1] = -15000.0;
+  std::string msg = error_of(doc);
+  EXPECT_NE(msg.find("\"K\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not symmetric"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("-15000"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["M"][1][1] = -35.0;
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"M\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("positive definite"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["actuators"][0]["type"] = "magic";
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("actuators[0].type"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("magic"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["actuators"][0]["f_max"] = 0.0;
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("actuators[0].f_max"), std::string::npos) << msg;
+
+  doc = fixture();
+  doc["road_inputs"][0]["offset_m"] = -1.0;
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("road_inputs[0].offset_m"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, MessageLimits) {
+  json doc = fixture();
+  for (int i = 0; i < 7; ++i) doc["sensors"].push_back(doc["sensors"][0]);  // 9 > sensor_sample_t.y[8]
+  const std::string msg = error_of(doc);
+  EXPECT_NE(msg.find("\"sensors\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("at most 8"), std::string::npos) << msg;
+}
