@@ -49,7 +49,7 @@ def closed_loop(plant, K, sensors, outputs):
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
-def iso_rms(cl, outputs, road_class, speed_mps, weighted=(), f_lo=0.05, f_hi=200.0, nf=4000,
+def iso_rms(cl, outputs, road_class, speed_mps, weighted=(), f_lo=0.05, f_hi=150.0, nf=4000,
             n_roads=1, road_delays_s=None):
     """RMS of each closed-loop output (and force) on an ISO road, from the PSD integral.
 
@@ -76,11 +76,17 @@ def road_delays(plant, speed_mps):
     return [r.offset_m / speed_mps for r in plant.model.roads]
 
 
-def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000):
+def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000, dt=None):
     """Predicted vehicle metrics (names as ``metrics.vehicle_metrics``) on an ISO road from the
-    linear model: the passive plant with K=None. Rear roads delayed by offset / V."""
+    linear model: the passive plant with K=None. Rear roads delayed by offset / V.
+    With ``dt``, K is the discrete controller and the loop is the sampled one the firmware and
+    simulator run (``synthesis.discrete.discrete_closed_loop``)."""
     outs = plant.default_outputs
-    cl = closed_loop(plant, K, sensors, outs)
+    if dt is not None and K is not None:
+        from .synthesis.discrete import discrete_closed_loop
+        cl = discrete_closed_loop(plant, K, sensors, outs, dt)
+    else:
+        cl = closed_loop(plant, K, sensors, outs)
     weighted = [o for o in outs if o == "body_acc" or o.startswith("passenger_acc")]
     r = iso_rms(cl, outs, road_class, speed_mps, weighted=weighted, nf=nf, n_roads=len(plant.model.roads),
                 road_delays_s=road_delays(plant, speed_mps))

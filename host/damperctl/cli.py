@@ -54,9 +54,10 @@ def cmd_design(args):
     print(d.summary())
     V = args.speed_kmh / 3.6
     p = linear_metrics(d.plant, None, [], args.iso_class, V)
-    a = linear_metrics(d.plant, d.K, d.measurements, args.iso_class, V)
+    a = linear_metrics(d.plant, d.Kd, d.measurements, args.iso_class, V, dt=d.dt)
     r = ratios(a, p)
-    print(f"linear model, ISO class {args.iso_class} at {args.speed_kmh:g} km/h: closed loop, passive, ratio")
+    print(f"linear model (sampled loop at {1 / d.dt:g} Hz), ISO class {args.iso_class} at {args.speed_kmh:g} km/h: "
+          "closed loop, passive, ratio")
     for k in a:
         fmt = lambda v: "[" + ", ".join(f"{x:.4g}" for x in v) + "]" if isinstance(v, list) else f"{v:.4g}"  # noqa: E731
         print(f"  {k:<22} {fmt(a[k]):>22} {fmt(p[k]):>22} {fmt(r.get(k, float('nan'))):>18}")

@@ -1,4 +1,4 @@
-"""Running scenarios: simulator + firmware + lcm-logger per (road, case), on a private LCM URL.
+"""Running scenarios: simulator + firmware + damperctl-logger per (road, case), on a private LCM URL.
 
 Each run writes ``out/<scenario>/<road>__<case>.lcmlog`` (renamed from ``.part`` only when the
 run succeeded); ``metrics.json`` is computed from the logs and written atomically at the end.
@@ -25,7 +25,7 @@ DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger
 
 # Lockstep: simulator and firmware wake each other once per message; on this kind of VM a
 # wake-up on the other CPU costs tens of microseconds, on the same CPU a few. So both run on
-# one CPU and lcm-logger (which must keep every message) on the other.
+# one CPU and the logger (which must keep every message) on the other.
 LOOP_CPU, LOGGER_CPU = ("taskset", "-c", "1"), ("taskset", "-c", "0")
 LOGGER_RECV_BUF = 4 * 1024 * 1024  # [bytes] (net.core.rmem_max caps it)
 
@@ -65,16 +65,16 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     try:
         if logger:
             part.unlink(missing_ok=True)
-            # a larger receive buffer for the logger: it must keep every message of a lockstep
-            # run that goes many times faster than real time
+            # damperctl-logger: lcm-logger's file format with an unbounded subscription queue
+            # (tools/damperctl_logger.c says why), and a larger socket receive buffer
             log_url = url + "&recv_buf_size=" + str(LOGGER_RECV_BUF)
-            log_p = subprocess.Popen([*_pin(LOGGER_CPU), lcmio.lcm_bin("lcm-logger"), "-f", "-q", "-l", log_url, str(part)],
-                                     env=env, start_new_session=True, stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.PIPE)
+            log_p = subprocess.Popen([*_pin(LOGGER_CPU), lcmio.binary("tools/damperctl-logger"), "--lcm-url",
+                                      log_url, str(part)], env=env, start_new_session=True,
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
             t0 = time.monotonic()
             while not part.exists():
                 if log_p.poll() is not None or time.monotonic() - t0 > 10:
-                    raise DamperctlError(f"lcm-logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
+                    raise DamperctlError(f"logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
                 time.sleep(0.02)
         fw = subprocess.Popen([*_pin(LOOP_CPU), lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller",
                                case["controller"], "--mode", scn.mode], env=env, start_new_session=True,
@@ -94,8 +94,10 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
         if fw.returncode not in (0, -signal.SIGTERM):
             raise DamperctlError(f"firmware exited {fw.returncode} on {stem}: {fw.stderr.read().decode()[-400:]}")
         if log_p is not None:
-            time.sleep(0.3)  # let the logger drain its socket and flush before it is stopped
+            time.sleep(0.2)  # the firmware's last status is in flight
             _stop(log_p, signal.SIGINT)
+            if log_p.returncode != 0:
+                raise DamperctlError(f"logger failed on {stem}: {log_p.stderr.read().decode()[-400:]}")
             part.replace(final)
         result = json.loads(summary.read_text())
         summary.unlink()

@@ -49,7 +49,8 @@ def road_frequency_response(sys, freqs_hz, n_roads=1, road_gains=None):
     default: all inputs see the same road.
     """
     w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)
-    H = sys(1j * w)  # (n_out, n_in, n_f)
+    # continuous: H(j w); sampled (dt > 0): H(exp(j w dt)), the inputs held over each period
+    H = sys(np.exp(1j * w * sys.dt)) if sys.isdtime(strict=True) else sys(1j * w)  # (n_out, n_in, n_f)
     if H.ndim == 1:
         H = H.reshape(1, 1, -1)
     out = np.zeros((H.shape[0], len(w)), dtype=complex)

@@ -26,7 +26,7 @@ def sampled_plant(plant, sensors, outputs, dt):
     G = plant_ss(plant, list(outputs) + list(sensors))
     n_a = len(plant.model.actuators)
     n_w = G.B.shape[1] - n_a
-    Gd = control.c2d(G, dt, method="zoh")
+    Gd = control.c2d(control.ss(G.A, G.B, G.C, G.D), dt, method="zoh")  # names may repeat: drop them
     n = G.A.shape[0]
     Ad = np.block([[Gd.A, np.zeros((n, n_a))], [np.zeros((n_a, n + n_a))]])
     Bw = np.vstack([Gd.B[:, :n_w], np.zeros((n_a, n_w))])

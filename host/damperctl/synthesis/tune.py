@@ -49,7 +49,7 @@ def score(path, d, comfort, limits, road_class, speed_mps, passive):
         des = run_design(path, overrides={k: d[k] for k in ("weights", "gamma_factor")})
     except DamperctlError:
         return math.inf, None
-    m = linear_metrics(des.plant, des.K, des.measurements, road_class, speed_mps, nf=600)
+    m = linear_metrics(des.plant, des.Kd, des.measurements, road_class, speed_mps, nf=600, dt=des.dt)
     r = ratios(m, passive)
     s = max(max(_flat(r[k])) for k in comfort)
     for k, lim in limits.items():

@@ -1,0 +1,97 @@
+/* damperctl-logger: records every message on an LCM URL to a standard LCM log file.
+ *
+ * Same file format as lcm-logger (read by lcm-logplayer, lcm-spy, lcm.EventLog), one change
+ * that matters here: an unbounded subscription queue. lcm-logger keeps LCM's default queue of
+ * 30 messages; a lockstep run publishes ~3 messages per simulated millisecond at 20-40x real
+ * time, and on this kind of VM a thread woken late by 10 ms or more is common, so lcm-logger
+ * drops bursts of messages (measured: 2-10 % of a run, even when paced at 3x real time).
+ * The file is created only after the subscription exists, so its existence means "listening".
+ *
+ * usage: damperctl-logger --lcm-url URL FILE   (SIGINT/SIGTERM: flush, close, print count)
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/time.h>
+
+#include <lcm/lcm.h>
+
+static volatile sig_atomic_t g_stop = 0;
+static void on_signal(int sig) { (void)sig; g_stop = 1; }
+
+typedef struct {
+    lcm_eventlog_t *log;
+    long long events;
+    int write_failed;
+} logger_t;
+
+static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    logger_t *lg = (logger_t *)user;
+    lcm_eventlog_event_t ev;
+    memset(&ev, 0, sizeof ev);
+    ev.timestamp = rbuf->recv_utime;
+    ev.channellen = (int32_t)strlen(channel);
+    ev.channel = (char *)channel;
+    ev.datalen = (int32_t)rbuf->data_size;
+    ev.data = rbuf->data;
+    if (lcm_eventlog_write_event(lg->log, &ev) != 0) lg->write_failed = 1;
+    else lg->events++;
+}
+
+int main(int argc, char **argv)
+{
+    const char *url = NULL, *path = NULL;
+    for (int i = 1; i < argc; ++i) {
+        if (!strcmp(argv[i], "--lcm-url") && i + 1 < argc) url = argv[++i];
+        else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+            printf("usage: damperctl-logger --lcm-url URL FILE\n"
+                   "Records every LCM message on URL to FILE (LCM log format) until SIGINT/SIGTERM.\n");
+            return 0;
+        } else if (argv[i][0] == '-') {
+            fprintf(stderr, "damperctl-logger: unknown option '%s'\n", argv[i]);
+            return 2;
+        } else if (!path) path = argv[i];
+        else { fprintf(stderr, "damperctl-logger: one FILE only ('%s')\n", argv[i]); return 2; }
+    }
+    if (!url || !path) { fprintf(stderr, "damperctl-logger: usage: --lcm-url URL FILE\n"); return 2; }
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    lcm_t *lcm = lcm_create(url);
+    if (!lcm) {
+        fprintf(stderr, "damperctl-logger: cannot open LCM on %s (multicast route? as root: "
+                        "ip route add 224.0.0.0/4 dev lo)\n", url);
+        return 3;
+    }
+    logger_t lg = {0};
+    lcm_subscription_t *sub = lcm_subscribe(lcm, ".*", on_message, &lg);
+    lcm_subscription_set_queue_capacity(sub, 0); /* unbounded: keep every message */
+    lg.log = lcm_eventlog_create(path, "w");
+    if (!lg.log) {
+        fprintf(stderr, "damperctl-logger: cannot create %s: %s\n", path, strerror(errno));
+        lcm_destroy(lcm);
+        return 1;
+    }
+    struct pollfd pfd = {lcm_get_fileno(lcm), POLLIN, 0};
+    while (!g_stop) {
+        int r = poll(&pfd, 1, 100);
+        if (r > 0 && lcm_handle(lcm) != 0) break;
+    }
+    /* drain what is already queued before closing */
+    while (lcm_handle_timeout(lcm, 50) > 0) {
+    }
+    lcm_eventlog_destroy(lg.log);
+    lcm_unsubscribe(lcm, sub);
+    lcm_destroy(lcm);
+    fprintf(stderr, "damperctl-logger: %lld events -> %s\n", lg.events, path);
+    return lg.write_failed ? 1 : 0;
+}
