@@ -1,7 +1,8 @@
 # H-infinity mixed-sensitivity design for the quarter car (thesis ch. 4, weight structure of 4.1).
-# Tuned (see docs/DESIGN_NOTES.md) so that on an ISO 8608 class C road at 72 km/h the linear model
-# predicts W_k body acceleration RMS 0.68 x passive with suspension travel RMS 0.86 x and tyre load
-# RMS 1.07 x passive (acceptance: <= 0.70, <= 1.0, <= 1.1 through the firmware).
+# Tuned with `damperctl tune` (see docs/DESIGN_NOTES.md) so that on an ISO 8608 class C road at
+# 72 km/h the sampled loop (1 kHz) predicts W_k body acceleration RMS 0.67 x passive with
+# suspension travel RMS 0.86 x and tyre load RMS 1.085 x passive (acceptance through the
+# firmware: <= 0.70, <= 1.0, <= 1.1). W_k and tyre load trade against each other here.
 design: quarter_hinf
 description: quarter car, measured body acceleration + suspension deflection, one actuator
 plant: params/quarter_car.yaml
@@ -24,10 +25,10 @@ performance:
   - {signal: tyre_defl, weight: W_zu}     # wheel hop band 8-14 Hz (road holding)
   - {signal: body_acc, weight: W_zs2}     # comfort
 weights:
-  W_zs: {type: lowpass2, gain: 0.79, f_c: 1.6}
-  W_zu: {type: bandpass2, gain: 0.93, f_lo: 8.0, f_hi: 14.0}
-  W_zs2: {type: bandpass2, gain: 4.0, f_lo: 1.23, f_hi: 3.7}
-  W_u: {type: highpass1, gain: 0.82, f_c: 54.0}
-  W_n: {type: constant, gain: 0.0215}
-gamma_factor: 2.34
+  W_zs: {type: lowpass2, gain: 0.794, f_c: 1.61}
+  W_zu: {type: bandpass2, gain: 0.935, f_lo: 6.89, f_hi: 12.77}
+  W_zs2: {type: bandpass2, gain: 4.09, f_lo: 1.224, f_hi: 3.53}
+  W_u: {type: highpass1, gain: 0.821, f_c: 104.0}
+  W_n: {type: constant, gain: 0.0131}
+gamma_factor: 2.35
 discretization: {rate_hz: 1000.0, method: tustin}

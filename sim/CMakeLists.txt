@@ -8,6 +8,8 @@ set(DAMPERCTL_SIM_WARNINGS -Wall -Wextra -Werror)
 # Eigen is confined to plant_sim.cpp and road.cpp (slow to compile), JSON to plant_file.cpp.
 add_library(damperctl_sim STATIC
   actuator.cpp
+  ground_motion.cpp
+  mr_characterize.cpp
   plant_file.cpp
   plant_sim.cpp
   road.cpp
@@ -21,6 +23,11 @@ target_compile_options(damperctl_sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 add_executable(damperctl-sim main.cpp)
 target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared)
 target_compile_options(damperctl-sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
+
+# MR damper characterisation (the device alone under an imposed stroke): CSV for plots.
+add_executable(damperctl-mr-char mr_char_main.cpp)
+target_link_libraries(damperctl-mr-char PRIVATE damperctl_sim)
+target_compile_options(damperctl-mr-char PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 add_executable(damperctl-lcm-pingpong pingpong.cpp)
 target_include_directories(damperctl-lcm-pingpong PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

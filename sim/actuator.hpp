@@ -1,4 +1,5 @@
-// Actuator devices between the controller's command and the force on the structure.
+// Actuator devices between the controller's command and the force on the structure f_dev
+// (along the device's column of Bf; the stroke x = Bf[:,j]^T q).
 //
 // A device may carry internal states (an MR damper's Bouc-Wen z and filtered voltage, a
 // hydraulic actuator's pressure force); the integrator appends them to the plant state and
@@ -34,6 +35,15 @@ class Actuator {
                        const ActuatorCommand& cmd) const = 0;
   virtual void state_derivative(const double* /*xa*/, double /*stroke*/, double /*stroke_rate*/,
                                 const ActuatorCommand& /*cmd*/, double* /*xa_dot*/) const {}
+  // Both at once (one integrator stage): returns force(), writes state_derivative().
+  virtual double evaluate(const double* xa, double stroke, double stroke_rate, const ActuatorCommand& cmd,
+                          double* xa_dot) const {
+    state_derivative(xa, stroke, stroke_rate, cmd, xa_dot);
+    return force(xa, stroke, stroke_rate, cmd);
+  }
+  // Largest integration step [s] the device's states allow (0: no limit of its own). The
+  // integrator splits every RK4 sub-step of the plant into equal steps no longer than this.
+  virtual double max_step_s() const { return 0.0; }
 };
 
 // Applies the commanded force exactly, limited to +/- f_max.
@@ -50,6 +60,71 @@ class IdealForceActuator final : public Actuator {
  private:
   double f_max_;
 };
+
+// Spencer, Dyke, Sain & Carlson 1997 phenomenological MR damper (docs/INTERFACES.md, issue 4;
+// /work/shared/spec/MODELS.md section 4), SI. States [y, z, u]: the internal displacement y [m],
+// the Bouc-Wen variable z [m] and the filtered voltage u [V]:
+//   y_dot = (alpha z + c0 x_dot + k0 (x - y)) / (c0 + c1)
+//   z_dot = -gamma |x_dot - y_dot| z |z|^(n-1) - beta (x_dot - y_dot) |z|^n + A (x_dot - y_dot)
+//   u_dot = -eta (u - v),  v = commanded voltage clamped to [0, v_max]
+//   alpha = alpha_a + alpha_b u,  c1 = c1a + c1b u,  c0 = c0a + c0b u
+//   F = c1 y_dot + k1 x   (the accumulator preload k1 x0 removed: x is the deviation from static)
+// x is the stroke (extension) and F the damper force resisting it; the device pushes on the
+// structure with f_dev = -F. The Bouc-Wen state is stiff: max_step_s() = the "substep_s".
+struct MrParams {
+  double c0a = 0, c0b = 0, k0 = 0, c1a = 0, c1b = 0, k1 = 0, x0 = 0;
+  double alpha_a = 0, alpha_b = 0, gamma = 0, beta = 0, A = 0, n = 2, eta = 0, v_max = 0;
+  double substep_s = 1e-5;
+};
+
+class MrDamper final : public Actuator {
+ public:
+  explicit MrDamper(const MrParams& p);
+  const char* type() const override { return "mr_damper"; }
+  int state_size() const override { return 3; }
+  double force(const double* xa, double stroke, double stroke_rate, const ActuatorCommand& cmd) const override;
+  void state_derivative(const double* xa, double stroke, double stroke_rate, const ActuatorCommand& cmd,
+                        double* xa_dot) const override;
+  double evaluate(const double* xa, double stroke, double stroke_rate, const ActuatorCommand& cmd,
+                  double* xa_dot) const override;
+  double max_step_s() const override { return p_.substep_s; }
+
+  // Spencer force F [N] (damper convention, preload removed) and the state derivative.
+  double damper_force(const double* xa, double x, double x_dot, double voltage, double* xa_dot) const;
+  double clamp_voltage(double v) const { return v > p_.v_max ? p_.v_max : (v > 0.0 ? v : 0.0); }
+  const MrParams& params() const { return p_; }
+
+ private:
+  MrParams p_;
+  int n_kind_;  // 1 or 2: |z|^n without pow; 0: general n
+};
+
+// Hydraulic actuator, thesis eq. 5.3: f_dot = a1 (u - x) - a2 x_dot - a3 f, with u the
+// command's force field read as a displacement command [m], x the stroke, f_dev = f (state).
+struct HydraulicParams {
+  double a1 = 0, a2 = 0, a3 = 0;  // [N/(m s)], [N/m], [1/s]
+  double substep_s = 0.0;         // 0: the plant's RK4 sub-steps alone
+};
+
+class HydraulicActuator final : public Actuator {
+ public:
+  explicit HydraulicActuator(const HydraulicParams& p) : p_(p) {}
+  const char* type() const override { return "hydraulic"; }
+  int state_size() const override { return 1; }
+  double force(const double* xa, double, double, const ActuatorCommand&) const override { return xa[0]; }
+  void state_derivative(const double* xa, double stroke, double stroke_rate, const ActuatorCommand& cmd,
+                        double* xa_dot) const override {
+    xa_dot[0] = p_.a1 * (cmd.force - stroke) - p_.a2 * stroke_rate - p_.a3 * xa[0];
+  }
+  double max_step_s() const override { return p_.substep_s; }
+  const HydraulicParams& params() const { return p_; }
+
+ private:
+  HydraulicParams p_;
+};
+
+MrParams mr_params(const ActuatorSpec& spec);  // from the plant file's "mr" object
+HydraulicParams hydraulic_params(const ActuatorSpec& spec);
 
 std::unique_ptr<Actuator> make_actuator(const ActuatorSpec& spec);
 

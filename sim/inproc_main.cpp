@@ -28,6 +28,7 @@ void usage() {
   std::printf(
       "usage: %s --plant FILE --road hump|sine|iso --speed-kmh V --duration S\n"
       "       --controller NAME|passive [options]\n"
+      "   or: --road earthquake --record FILE --record-dt S --time-scale K instead of the road\n"
       "Plant and firmware core in one process, lockstep, messages encoded and decoded as over LCM.\n\n%s"
       "  --controller NAME|passive design from fw_designs[] (see --list), or passive\n"
       "  --list                    list the designs and exit\n"
@@ -206,7 +207,7 @@ int main(int argc, char** argv) {
     s.steps = k + 1;
     if (opt.progress && progress_every > 0 && s.steps % progress_every == 0)
       std::fprintf(stderr, "%s: t = %.0f / %.0f s, commands missing %lld\n", kProgram,
-                   session->time_of(s.steps), opt.duration_s, static_cast<long long>(s.commands_missing));
+                   session->time_of(s.steps), session->duration_s(), static_cast<long long>(s.commands_missing));
   }
   s.wall_s = monotonic_s() - wall0;
   s.sim_s = static_cast<double>(s.steps) * session->period_s();

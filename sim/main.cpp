@@ -64,6 +64,7 @@ std::int64_t wall_utime() {
 void usage() {
   std::printf(
       "usage: %s --plant FILE --road hump|sine|iso --speed-kmh V --duration S [options]\n"
+      "       %s --plant FILE --road earthquake --record FILE --record-dt S --time-scale K [options]\n"
       "The plant side of the SIL loop: publishes TRUTH then SENSORS every period, takes the\n"
       "force from COMMANDS (docs/INTERFACES.md).\n\n%s"
       "  --lcm-url URL             (default %s)\n"
@@ -77,7 +78,7 @@ void usage() {
       "                            LCM round trip\n\n"
       "exit: 0 done, 2 bad option or plant file, 3 LCM unusable or firmware not ready,\n"
       "      4 firmware stopped answering (3 consecutive timeouts), 130 interrupted\n",
-      kProgram, sim_options_help().c_str(), kDefaultLcmUrl);
+      kProgram, kProgram, sim_options_help().c_str(), kDefaultLcmUrl);
 }
 
 // Pre-encoded fixed-size messages: encode into these buffers, never allocate in the loop.
@@ -147,7 +148,7 @@ class LcmRun {
     if (k == 0 || every < 1 || k % every != 0) return;
     const double t = session_.time_of(k);
     std::fprintf(stderr, "%s: t = %.0f / %.0f s, commands missing %lld, %.1fx real time\n", kProgram, t,
-                 opt_.duration_s, static_cast<long long>(s.commands_missing), t / (monotonic_s() - wall0));
+                 session_.duration_s(), static_cast<long long>(s.commands_missing), t / (monotonic_s() - wall0));
   }
 
   int lockstep(RunSummary& s) {

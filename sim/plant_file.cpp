@@ -131,8 +131,87 @@ class Reader {
     row.r = vector(member(v, "r", p + ".r"), n_r, p + ".r", "one per road input");
     row.rd = vector(member(v, "rd", p + ".rd"), n_r, p + ".rd", "one per road input");
     row.f = vector(member(v, "f", p + ".f"), n_a, p + ".f", "one per actuator");
+    if (v.contains("ag")) row.ag = number(v["ag"], p + ".ag");
     row.static_value = number(member(v, "static", p + ".static"), p + ".static");
     return row;
+  }
+
+  // Parameter object `key` of a device: every name in `required` present, a finite number,
+  // nothing else numeric (a misspelt parameter must not fall back silently).
+  void device_params(const json& act, const std::string& key, const std::string& path,
+                     const std::vector<const char*>& required, ActuatorSpec& a) const {
+    const std::string obj_path = path + "." + key;
+    const json& obj = member(act, key, obj_path);
+    if (!obj.is_object()) fail(obj_path, "expected an object, got " + show(obj));
+    for (const char* name : required)
+      a.params[name] = number(member(obj, name, obj_path + "." + name), obj_path + "." + name);
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      if (it.key() == "substep_s" || !it.value().is_number()) continue;  // strings: comments
+      if (a.params.count(it.key()) == 0) {
+        std::string known;
+        for (const char* name : required) known += std::string(known.empty() ? "" : ", ") + name;
+        fail(obj_path + "." + it.key(), "unknown parameter (known: " + known + ", substep_s)");
+      }
+    }
+  }
+
+  void require(const ActuatorSpec& a, const std::string& path, const char* name, bool ok,
+               const char* what) const {
+    if (!ok) fail(path + "." + name, "value " + fmt_number(a.params.at(name)) + " " + what);
+  }
+
+  // "substep_s" may sit in the device's parameter object or beside it, not in both.
+  double substep(const json& act, const std::string& key, const std::string& path, double fallback) const {
+    const json* where = nullptr;
+    std::string at;
+    if (act.contains("substep_s")) where = &act["substep_s"], at = path + ".substep_s";
+    if (act.contains(key) && act[key].is_object() && act[key].contains("substep_s")) {
+      if (where) fail(path + "." + key + ".substep_s", "given twice (also " + at + ")");
+      where = &act[key]["substep_s"];
+      at = path + "." + key + ".substep_s";
+    }
+    if (!where) return fallback;
+    const double h = number(*where, at);
+    if (!(h > 0.0) || h > 1e-3) fail(at, "value " + fmt_number(h) + " must be in (0, 1e-3] s");
+    return h;
+  }
+
+  ActuatorSpec actuator(const json& act, std::size_t i) const {
+    const std::string path = "actuators[" + std::to_string(i) + "]";
+    if (!act.is_object()) fail(path, "expected an object, got " + show(act));
+    ActuatorSpec a;
+    a.name = string(member(act, "name", path + ".name"), path + ".name");
+    a.type = string(member(act, "type", path + ".type"), path + ".type");
+    if (act.contains("f_max")) a.f_max = number(act["f_max"], path + ".f_max");
+    if (a.type == "ideal_force") {
+      a.f_max = number(member(act, "f_max", path + ".f_max"), path + ".f_max");
+      if (!(a.f_max > 0.0)) fail(path + ".f_max", "value " + fmt_number(a.f_max) + " must be > 0");
+    } else if (a.type == "mr_damper") {
+      const std::string mp = path + ".mr";
+      device_params(act, "mr", path,
+                    {"c0a", "c0b", "k0", "c1a", "c1b", "k1", "x0", "alpha_a", "alpha_b", "gamma", "beta",
+                     "A", "n", "eta", "v_max"},
+                    a);
+      auto& q = a.params;
+      require(a, mp, "c0a", q["c0a"] > 0.0, "must be > 0");
+      require(a, mp, "c1a", q["c1a"] > 0.0, "must be > 0");
+      for (const char* k : {"c0b", "c1b", "k0", "k1", "alpha_a", "alpha_b"})
+        require(a, mp, k, q[k] >= 0.0, "must be >= 0");
+      require(a, mp, "n", q["n"] >= 1.0, "must be >= 1");
+      require(a, mp, "eta", q["eta"] > 0.0, "must be > 0");
+      require(a, mp, "v_max", q["v_max"] > 0.0, "must be > 0");
+      a.substep_s = substep(act, "mr", path, 1e-5);
+    } else if (a.type == "hydraulic") {
+      const std::string hp = path + ".hydraulic";
+      device_params(act, "hydraulic", path, {"a1", "a2", "a3"}, a);
+      require(a, hp, "a1", a.params["a1"] > 0.0, "must be > 0");
+      require(a, hp, "a2", a.params["a2"] >= 0.0, "must be >= 0");
+      require(a, hp, "a3", a.params["a3"] >= 0.0, "must be >= 0");
+      a.substep_s = substep(act, "hydraulic", path, 0.0);
+    } else {
+      fail(path + ".type", "unknown actuator type \"" + a.type + "\" (known: ideal_force, mr_damper, hydraulic)");
+    }
+    return a;
   }
 
   std::vector<SignalRow> signal_rows(const json& doc, const std::string& key, std::size_t max_rows,
@@ -176,22 +255,7 @@ class Reader {
     const json& acts = array(member(doc, "actuators", "actuators"), "actuators");
     if (acts.size() > kMaxActuators)
       fail("actuators", std::to_string(acts.size()) + " entries, at most " + std::to_string(kMaxActuators));
-    for (std::size_t i = 0; i < acts.size(); ++i) {
-      const std::string path = "actuators[" + std::to_string(i) + "]";
-      if (!acts[i].is_object()) fail(path, "expected an object, got " + show(acts[i]));
-      ActuatorSpec a;
-      a.name = string(member(acts[i], "name", path + ".name"), path + ".name");
-      a.type = string(member(acts[i], "type", path + ".type"), path + ".type");
-      for (auto it = acts[i].begin(); it != acts[i].end(); ++it)
-        if (it.value().is_number()) a.params[it.key()] = number(it.value(), path + "." + it.key());
-      if (a.type == "ideal_force") {
-        a.f_max = number(member(acts[i], "f_max", path + ".f_max"), path + ".f_max");
-        if (!(a.f_max > 0.0)) fail(path + ".f_max", "value " + fmt_number(a.f_max) + " must be > 0");
-      } else {
-        fail(path + ".type", "unknown actuator type \"" + a.type + "\" (known: ideal_force)");
-      }
-      p.actuators.push_back(a);
-    }
+    for (std::size_t i = 0; i < acts.size(); ++i) p.actuators.push_back(actuator(acts[i], i));
     const std::size_t n_r = p.road_inputs.size(), n_a = p.actuators.size();
 
     p.M = matrix(doc, "M", n, n, "n x n, n = len(dof)");
@@ -200,6 +264,7 @@ class Reader {
     p.Kr = matrix(doc, "Kr", n, n_r, "n x n_r, n_r = len(road_inputs)");
     p.Cr = matrix(doc, "Cr", n, n_r, "n x n_r, n_r = len(road_inputs)");
     p.Bf = matrix(doc, "Bf", n, n_a, "n x n_a, n_a = len(actuators)");
+    p.Bg = doc.contains("Bg") ? vector(doc["Bg"], n, "Bg", "one per dof") : std::vector<double>(n, 0.0);
     check_symmetric(p.M, "M");
     check_symmetric(p.C, "C");
     check_symmetric(p.K, "K");

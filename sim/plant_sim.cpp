@@ -1,6 +1,7 @@
 #include "plant_sim.hpp"
 
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -15,11 +16,12 @@ constexpr int kDyn = Eigen::Dynamic;
 template <int R, int C, int MR, int MC>
 using Mat = Eigen::Matrix<double, R, C, (MR == 1 && MC != 1) ? Eigen::RowMajor : Eigen::ColMajor, MR, MC>;
 
-// The plant reduced once to x_dot = [q_dot; Aq x + Bq u], u = [f; r; r_dot], and every sensor
-// and output row to value = Cx x + Du u (q_ddot substituted), so a stage needs no solve.
+// The plant reduced once to x_dot = [q_dot; Aq x + Bq u], u = [f; r; r_dot] (+ a_g when the
+// plant has a ground input), and every sensor and output row to value = Cx x + Du u (q_ddot
+// substituted), so a stage needs no solve.
 struct Reduced {
   Eigen::MatrixXd Aq;   // n x 2n   -M^-1 [K C]
-  Eigen::MatrixXd Bq;   // n x n_u  M^-1 [Bf Kr Cr]
+  Eigen::MatrixXd Bq;   // n x n_u  M^-1 [Bf Kr Cr (Bg)]
   Eigen::MatrixXd BfT;  // n_a x n
   Eigen::MatrixXd Cy, Dy, Cz, Dz;
 };
@@ -36,6 +38,15 @@ class PlantCore {
 
   std::size_t n_x = 0, n_a = 0;
   bool force_held = true;
+  double max_step = 0.0;  // [s] smallest device step limit (0: none)
+
+  // Equal steps per sub-step h so that none is longer than max_step (a relative 1e-9 slack
+  // keeps h = k max_step from rounding up to k + 1).
+  int fine_steps(double h) const {
+    if (max_step <= 0.0) return 1;
+    const double n = std::ceil(h / max_step * (1.0 - 1e-9));
+    return n < 1.0 ? 1 : (n > 1e6 ? 1000000 : static_cast<int>(n));
+  }
   std::array<double, kMaxActuators> mean_force{}, mean_power{};
 };
 
@@ -66,7 +77,8 @@ class PlantCoreT final : public PlantCore {
     nq_ = static_cast<int>(p.n_q());
     nr_ = static_cast<int>(p.n_r());
     na_ = static_cast<int>(p.n_a());
-    nu_ = na_ + 2 * nr_;
+    ground_ = p.has_ground_input();
+    nu_ = na_ + 2 * nr_ + (ground_ ? 1 : 0);
     n_x = p.n_x();
     n_a = p.n_a();
     aq_ = red.Aq;
@@ -84,6 +96,8 @@ class PlantCoreT final : public PlantCore {
       if (actuators_[i]->state_size() > kMaxActuatorStates)
         throw std::invalid_argument("actuator device has too many internal states");
       force_held = force_held && actuators_[i]->force_depends_on_command_only();
+      const double m = actuators_[i]->max_step_s();
+      if (m > 0.0 && (max_step == 0.0 || m < max_step)) max_step = m;
     }
     reset();
   }
@@ -119,6 +133,7 @@ class PlantCoreT final : public PlantCore {
       u[i] = actuators_[i]->force(xa_.data() + xa_offset_[i], stroke[i], rate[i], cmd_[i]);
     fill_road(t, u);
     const VecQ qdd = aq_ * x_ + bq_ * u;
+    out.ground_acc = ground_ ? u[nu_ - 1] : road_.ground_acceleration(t);
     out.t = t;
     out.n_x = n_x;
     out.n_r = static_cast<std::size_t>(nr_);
@@ -139,6 +154,7 @@ class PlantCoreT final : public PlantCore {
   const double* state() const override { return x_.data(); }
 
  private:
+
   // q and q_dot parts of a state, fixed-size blocks where the size is known.
   template <class V>
   auto top(V& v) const {
@@ -153,6 +169,7 @@ class PlantCoreT final : public PlantCore {
 
   void fill_road(double t, VecU& u) const {
     for (int j = 0; j < nr_; ++j) road_.sample(t, offsets_[j], u[na_ + j], u[na_ + nr_ + j]);
+    if (ground_) u[nu_ - 1] = road_.ground_acceleration(t);
   }
 
   // x_dot for a given generalized input acceleration bu = Bq u.
@@ -207,9 +224,7 @@ class PlantCoreT final : public PlantCore {
     u.setZero(nu_);
     const VecA stroke = bft_ * top(x), rate = bft_ * bottom(x);
     for (int i = 0; i < na_; ++i) {
-      const double* xi = xa + xa_offset_[i];
-      u[i] = actuators_[i]->force(xi, stroke[i], rate[i], cmd_[i]);
-      actuators_[i]->state_derivative(xi, stroke[i], rate[i], cmd_[i], out.dxa.data() + xa_offset_[i]);
+      u[i] = actuators_[i]->evaluate(xa + xa_offset_[i], stroke[i], rate[i], cmd_[i], out.dxa.data() + xa_offset_[i]);
       out.force[i] = u[i];
       out.power[i] = u[i] * rate[i];
     }
@@ -217,13 +232,16 @@ class PlantCoreT final : public PlantCore {
     out.dx = derivative(x, bq_ * u);
   }
 
-  // Devices with internal state or motion-dependent force: their states join the RK4 stages.
+  // Devices with internal state or motion-dependent force: their states join the RK4 stages,
+  // and a device's step limit splits every sub-step into `fine` equal steps.
   void advance_with_devices(double t0, double period_s, int substeps) {
-    const double h = period_s / substeps;
+    const int fine = fine_steps(period_s / substeps);
+    const int steps = substeps * fine;
+    const double h = period_s / steps;
     std::array<double, kMaxActuators> work{}, impulse{};
     std::array<double, kMaxDeviceStates> xa_stage{};
     Stage k1, k2, k3, k4;
-    for (int s = 0; s < substeps; ++s) {
+    for (int s = 0; s < steps; ++s) {
       const double ts = t0 + s * h;
       stage(ts, x_, xa_.data(), k1);
       for (int i = 0; i < n_xa_; ++i) xa_stage[i] = xa_[i] + 0.5 * h * k1.dxa[i];
@@ -250,6 +268,7 @@ class PlantCoreT final : public PlantCore {
   const Road& road_;
   std::vector<std::unique_ptr<Actuator>> actuators_;
   int nq_ = 0, nr_ = 0, na_ = 0, nu_ = 0, n_xa_ = 0;
+  bool ground_ = false;
   MatQX aq_;
   MatQU bq_;
   MatAQ bft_;
@@ -275,7 +294,7 @@ Eigen::RowVectorXd to_row(const std::vector<double>& v) {
   return e;
 }
 
-void reduce_rows(const std::vector<SignalRow>& rows, const Reduced& red, Eigen::MatrixXd& cx,
+void reduce_rows(const std::vector<SignalRow>& rows, const Reduced& red, bool ground, Eigen::MatrixXd& cx,
                  Eigen::MatrixXd& du) {
   const Eigen::Index nx = red.Aq.cols(), nu = red.Bq.cols();
   cx.setZero(rows.size(), nx);
@@ -285,7 +304,8 @@ void reduce_rows(const std::vector<SignalRow>& rows, const Reduced& red, Eigen::
     const Eigen::RowVectorXd a = to_row(r.a);
     cx.row(i) << to_row(r.q), to_row(r.v);
     cx.row(i) += a * red.Aq;
-    du.row(i) << to_row(r.f), to_row(r.r), to_row(r.rd);
+    du.row(i).head(nu - (ground ? 1 : 0)) << to_row(r.f), to_row(r.r), to_row(r.rd);
+    if (ground) du(i, nu - 1) = r.ag;
     du.row(i) += a * red.Bq;
   }
 }
@@ -304,18 +324,23 @@ std::unique_ptr<PlantCore> make_core(const PlantModel& p, const Road& road,
   Eigen::MatrixXd kc(n, 2 * n);
   kc << to_eigen(p.K), to_eigen(p.C);
   red.Aq = -m_inv * kc;
-  const Eigen::Index nu = static_cast<Eigen::Index>(p.n_a() + 2 * p.n_r());
-  Eigen::MatrixXd bu(n, nu);
-  bu << to_eigen(p.Bf), to_eigen(p.Kr), to_eigen(p.Cr);
+  const bool ground = p.has_ground_input();
+  const Eigen::Index nu = static_cast<Eigen::Index>(p.n_a() + 2 * p.n_r() + (ground ? 1 : 0));
+  Eigen::MatrixXd bu = Eigen::MatrixXd::Zero(n, nu);
+  bu.leftCols(nu - (ground ? 1 : 0)) << to_eigen(p.Bf), to_eigen(p.Kr), to_eigen(p.Cr);
+  if (ground)
+    for (Eigen::Index i = 0; i < n; ++i) bu(i, nu - 1) = p.Bg.empty() ? 0.0 : p.Bg[static_cast<std::size_t>(i)];
   red.Bq = m_inv * bu;
   red.BfT = to_eigen(p.Bf).transpose();
-  reduce_rows(p.sensors, red, red.Cy, red.Dy);
-  reduce_rows(p.outputs, red, red.Cz, red.Dz);
+  reduce_rows(p.sensors, red, ground, red.Cy, red.Dy);
+  reduce_rows(p.outputs, red, ground, red.Cz, red.Dz);
 
   if (n == 2 && nu == 3) return std::make_unique<PlantCoreT<2, 3>>(p, road, std::move(acts), red);
   if (n == 3 && nu == 3) return std::make_unique<PlantCoreT<3, 3>>(p, road, std::move(acts), red);
   if (n == 4 && nu == 6) return std::make_unique<PlantCoreT<4, 6>>(p, road, std::move(acts), red);
   if (n == 6 && nu == 6) return std::make_unique<PlantCoreT<6, 6>>(p, road, std::move(acts), red);
+  // Three-story building, one device, ground acceleration, no road inputs.
+  if (n == 3 && nu == 2) return std::make_unique<PlantCoreT<3, 2>>(p, road, std::move(acts), red);
   return std::make_unique<PlantCoreT<kDyn, kDyn>>(p, road, std::move(acts), red);
 }
 
@@ -352,5 +377,6 @@ const double* PlantSimulator::mean_power() const { return core_->mean_power.data
 std::size_t PlantSimulator::n_x() const { return core_->n_x; }
 std::size_t PlantSimulator::n_a() const { return core_->n_a; }
 bool PlantSimulator::force_held_per_period() const { return core_->force_held; }
+int PlantSimulator::fine_steps(double substep_s) const { return core_->fine_steps(substep_s); }
 
 }  // namespace damperctl::sim

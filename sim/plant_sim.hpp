@@ -1,5 +1,6 @@
-// Linear plant M q_dd + C q_d + K q = Bf f + Kr r + Cr r_d, state x = [q; q_dot], driven by a
-// road and by actuator devices, integrated by fixed-step RK4.
+// Linear plant M q_dd + C q_d + K q = Bf f_dev + Kr r + Cr r_d + Bg a_g, state x = [q; q_dot],
+// driven by a road (or a ground acceleration) and by actuator devices, integrated by fixed-step
+// RK4; device states join the RK4 state, and a device's max_step_s() splits the sub-steps.
 //
 // Eigen stays inside plant_sim.cpp (PIMPL): the loop is specialised there for fixed sizes of the
 // project's plants, so a 4-state quarter car step is a few dozen unrolled multiply-adds.
@@ -23,7 +24,8 @@ struct PlantSample {
   double q_ddot[kMaxDof] = {};
   double road[kMaxRoadInputs] = {};     // [m] under each input point
   double road_rate[kMaxRoadInputs] = {};  // [m/s]
-  double force[kMaxActuators] = {};     // [N] applied at this instant
+  double ground_acc = 0.0;              // [m/s^2] a_g (earthquake roads)
+  double force[kMaxActuators] = {};     // [N] f_dev applied at this instant
   double y[kMaxSensors] = {};           // sensors, deviation (no "static")
   double z[kMaxOutputs] = {};           // outputs, deviation (no "static")
 };
@@ -47,13 +49,16 @@ class PlantSimulator {
   // Held from now on, until the next call.
   void set_command(const ActuatorCommand* cmd, std::size_t n);
   // Integrates [t0, t0 + period] with `substeps` RK4 steps, road sampled at every stage time.
+  // With devices that limit the step (MR damper), each sub-step is split into
+  // fine_steps(period_s / substeps) equal RK4 steps.
   void advance(double t0, double period_s, int substeps);
+  int fine_steps(double substep_s) const;
   // Sensors and outputs at time t from the current state and the command held.
   void evaluate(double t, PlantSample& out) const;
 
   const double* state() const;
   // Over the last advance(): mean applied force [N] and mean power into the structure
-  // f . (Bf^T q_dot) [W], per actuator.
+  // f_dev . (Bf^T q_dot) [W], per actuator.
   const double* mean_force() const;
   const double* mean_power() const;
 

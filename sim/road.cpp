@@ -6,6 +6,7 @@
 
 #include <unsupported/Eigen/FFT>
 
+#include "ground_motion.hpp"
 #include "rng.hpp"
 
 namespace damperctl::sim {
@@ -153,6 +154,7 @@ bool parse_road_kind(const std::string& s, RoadKind& kind) {
   if (s == "hump") kind = RoadKind::hump;
   else if (s == "sine") kind = RoadKind::sine;
   else if (s == "iso") kind = RoadKind::iso;
+  else if (s == "earthquake") kind = RoadKind::earthquake;
   else return false;
   return true;
 }
@@ -168,6 +170,10 @@ std::unique_ptr<Road> make_road(const RoadConfig& c) {
       // +1 m: the last sub-step may look a little past the end of the drive.
       return std::make_unique<IsoRoad>(c.speed_mps, c.iso_class, c.iso_n_min, c.iso_n_max, c.seed,
                                        c.speed_mps * c.duration_s + 1.0, c.iso_fade_in_m);
+    case RoadKind::earthquake:
+      return std::make_unique<EarthquakeRoad>(
+          read_ground_record(c.record_path, c.record_in_g ? kStandardGravity : 1.0), c.record_dt_s,
+          c.time_scale);
   }
   throw std::invalid_argument("unknown road kind");
 }

@@ -10,7 +10,7 @@
 
 namespace damperctl::sim {
 
-enum class RoadKind { hump, sine, iso };
+enum class RoadKind { hump, sine, iso, earthquake };
 
 struct RoadConfig {
   RoadKind kind = RoadKind::hump;
@@ -26,6 +26,11 @@ struct RoadConfig {
   double iso_n_max = 10.0;       // [cycles/m]
   double iso_fade_in_m = 0.0;    // [m] raised-cosine fade-in of the profile (0: none)
   std::uint64_t seed = 1;
+  // earthquake: a_g(t) = record(t / time_scale), record sampled every record_dt [s].
+  std::string record_path;
+  double record_dt_s = 0.0;
+  double time_scale = 0.0;
+  bool record_in_g = false;  // values in g (else m/s^2)
 };
 
 class Road {
@@ -34,6 +39,9 @@ class Road {
   // Road displacement r [m] and its rate r_dot [m/s] under a point `offset_m` behind the
   // front input, at time t [s].
   virtual void sample(double t, double offset_m, double& r, double& r_dot) const = 0;
+  // Ground acceleration a_g [m/s^2] at time t (earthquake roads; 0 for the others).
+  virtual double ground_acceleration(double /*t*/) const { return 0.0; }
+  virtual bool has_ground_acceleration() const { return false; }
 };
 
 // Raised cosine: r = h/2 (1 - cos(2 pi (s - s0) / L)) on s0 <= s <= s0 + L, s0 = V * start.

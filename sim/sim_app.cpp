@@ -41,9 +41,9 @@ long long parse_integer(const std::string& option, const std::string& text) {
 std::string sim_options_help() {
   return
       "  --plant FILE              plant file (sim/plants/<plant>.json)\n"
-      "  --road hump|sine|iso      road profile\n"
-      "  --speed-kmh V             [km/h] driving speed\n"
-      "  --duration S              [s] simulated time\n"
+      "  --road hump|sine|iso|earthquake  road profile, or a ground acceleration record\n"
+      "  --speed-kmh V             [km/h] driving speed (not for earthquake)\n"
+      "  --duration S              [s] simulated time (earthquake: default the scaled record + 2 s)\n"
       "  --rate HZ                 [Hz] control/sample rate (default 1000)\n"
       "  --substeps N              RK4 sub-steps per period (default 10)\n"
       "  --seed N                  seed of the ISO road and the sensor noise (default 1)\n"
@@ -56,6 +56,11 @@ std::string sim_options_help() {
       "  --hump-start S            [s] of driving before the hump (default 2.0)\n"
       "  --sine-amplitude A        [m] (default 0.01)\n"
       "  --sine-frequency F        [Hz] (default 1.0)\n"
+      "  --record FILE             earthquake: ground acceleration record (one or more values a\n"
+      "                            line, '#' lines skipped)\n"
+      "  --record-dt S             earthquake: [s] sample interval of the record\n"
+      "  --time-scale K            earthquake: a_g(t) = record(t / K) (0.2: five times faster)\n"
+      "  --record-units m/s2|g     earthquake: units of the record (default m/s2)\n"
       "  --sensor-noise SIGMA...   Gaussian noise, one sigma for all sensors or one per sensor\n"
       "                            (plant file units; values or a comma list; default 0)\n"
       "  --dump-road FILE          write t,x_m,r0,rd0,... per sub-step for the duration and exit\n"
@@ -94,7 +99,7 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
     else if (opt == "--road") {
       const std::string v = args.value(opt);
       if (!parse_road_kind(v, o.road.kind))
-        throw UsageError("option --road: unknown road '" + v + "' (hump, sine or iso)");
+        throw UsageError("option --road: unknown road '" + v + "' (hump, sine, iso or earthquake)");
       o.road_given = true;
     } else if (opt == "--speed-kmh") {
       o.speed_kmh = parse_number(opt, args.value(opt));
@@ -138,6 +143,19 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
     else if (opt == "--sine-amplitude") o.road.sine_amplitude_m = parse_number(opt, args.value(opt));
     else if (opt == "--sine-frequency") o.road.sine_frequency_hz = parse_number(opt, args.value(opt));
     else if (opt == "--dump-road") o.dump_road_path = args.value(opt);
+    else if (opt == "--record") o.road.record_path = args.value(opt);
+    else if (opt == "--record-dt") {
+      o.road.record_dt_s = parse_number(opt, args.value(opt));
+      if (!(o.road.record_dt_s > 0.0)) throw UsageError("option --record-dt: must be > 0");
+    } else if (opt == "--time-scale") {
+      o.road.time_scale = parse_number(opt, args.value(opt));
+      if (!(o.road.time_scale > 0.0)) throw UsageError("option --time-scale: must be > 0");
+    } else if (opt == "--record-units") {
+      const std::string v = args.value(opt);
+      if (v == "m/s2" || v == "m/s^2") o.road.record_in_g = false;
+      else if (v == "g") o.road.record_in_g = true;
+      else throw UsageError("option --record-units: unknown unit '" + v + "' (m/s2 or g)");
+    }
     else if (opt == "--sensor-noise") {
       o.sensor_noise.clear();
       add_noise_values(opt, args.value(opt), o.sensor_noise);
@@ -157,9 +175,17 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
   }
   if (o.help) return;
   if (o.plant_path.empty()) throw UsageError("option --plant is required");
-  if (!o.road_given) throw UsageError("option --road is required (hump, sine or iso)");
-  if (o.speed_kmh < 0.0) throw UsageError("option --speed-kmh is required");
-  if (o.duration_s < 0.0) throw UsageError("option --duration is required");
+  if (!o.road_given) throw UsageError("option --road is required (hump, sine, iso or earthquake)");
+  if (o.road.kind == RoadKind::earthquake) {
+    if (o.road.record_path.empty()) throw UsageError("option --record is required for --road earthquake");
+    if (!(o.road.record_dt_s > 0.0)) throw UsageError("option --record-dt is required for --road earthquake");
+    if (!(o.road.time_scale > 0.0)) throw UsageError("option --time-scale is required for --road earthquake");
+    if (o.speed_kmh < 0.0) o.speed_kmh = 0.0;
+  } else {
+    if (!o.road.record_path.empty()) throw UsageError("option --record: only with --road earthquake");
+    if (o.speed_kmh < 0.0) throw UsageError("option --speed-kmh is required");
+    if (o.duration_s < 0.0) throw UsageError("option --duration is required");
+  }
   if (!(o.road.iso_n_min > 0.0) || !(o.road.iso_n_max > o.road.iso_n_min))
     throw UsageError("options --iso-n-min/--iso-n-max: need 0 < n_min < n_max");
   o.road.speed_mps = o.speed_kmh / 3.6;
@@ -173,6 +199,16 @@ SimSession::SimSession(const SimOptions& opt)
     road_ = make_road(opt.road);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("road: ") + e.what());
+  } catch (const RecordFileError& e) {
+    throw UsageError(e.what());
+  }
+  duration_s_ = opt.duration_s;
+  earthquake_ = dynamic_cast<const EarthquakeRoad*>(road_.get());
+  if (earthquake_) {
+    if (!plant_.has_ground_input())
+      throw UsageError("--road earthquake: plant '" + opt.plant_path +
+                       "' has no ground acceleration input (\"Bg\" missing or zero)");
+    if (duration_s_ < 0.0) duration_s_ = earthquake_->scaled_length_s() + kEarthquakeTailS;
   }
   if (const auto* iso = dynamic_cast<const IsoRoad*>(road_.get())) {
     const double drive_m = opt.road.speed_mps * opt.duration_s;
@@ -184,7 +220,7 @@ SimSession::SimSession(const SimOptions& opt)
   rate_hz_ = opt.rate_hz;
   period_s_ = 1.0 / opt.rate_hz;
   substeps_ = opt.substeps;
-  steps_ = std::llround(opt.duration_s * opt.rate_hz);
+  steps_ = std::llround(duration_s_ * opt.rate_hz);
   if (steps_ < 1) throw UsageError("option --duration: shorter than one period at --rate");
 
   const std::size_t n_y = plant_.sensors.size();
@@ -235,6 +271,10 @@ void SimSession::fill_truth(std::int64_t k, const PlantSample& s, damperctl_msgs
   for (std::size_t i = 0; i < kMaxOutputs; ++i) m.z[i] = i < s.n_z ? s.z[i] : 0.0;
   m.n_r = static_cast<int8_t>(s.n_r);
   for (std::size_t i = 0; i < kMaxRoadInputs; ++i) m.road[i] = i < s.n_r ? s.road[i] : 0.0;
+  if (earthquake_) {  // road[0] carries a_g; the displacement inputs are 0 under an earthquake
+    if (m.n_r < 1) m.n_r = 1;
+    m.road[0] = s.ground_acc;
+  }
   m.n_u = static_cast<int8_t>(s.n_a);
   // Before the first period there is no mean yet: the force applied now, no power.
   const double* f = k == 0 ? s.force : sim_->mean_force();
@@ -262,7 +302,8 @@ void dump_road(const SimOptions& opt, const SimSession& session) {
   const PlantModel& p = session.plant();
   std::fprintf(f, "t,x_m");
   for (std::size_t j = 0; j < p.n_r(); ++j) std::fprintf(f, ",r%zu,rd%zu", j, j);
-  std::fprintf(f, "\n");
+  const bool ag = session.earthquake() != nullptr;
+  std::fprintf(f, ag ? ",ag\n" : "\n");
   const std::int64_t rows = session.steps() * session.substeps();
   const double h = session.period_s() / session.substeps();  // [s] uniform sub-step
   for (std::int64_t i = 0; i < rows; ++i) {
@@ -273,6 +314,7 @@ void dump_road(const SimOptions& opt, const SimSession& session) {
       session.road().sample(t, p.road_inputs[j].offset_m, r, rd);
       std::fprintf(f, ",%.9e,%.9e", r, rd);
     }
+    if (ag) std::fprintf(f, ",%.9e", session.road().ground_acceleration(t));
     std::fputc('\n', f);
   }
   const bool ok = std::ferror(f) == 0;

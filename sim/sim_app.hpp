@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ground_motion.hpp"
 #include "plant_model.hpp"
 #include "plant_sim.hpp"
 #include "rng.hpp"
@@ -42,8 +43,8 @@ enum class RunMode { lockstep, realtime };
 struct SimOptions {
   std::string plant_path;
   RoadConfig road;          // kind, speed, duration, road parameters, seed
-  double speed_kmh = -1.0;  // [km/h]
-  double duration_s = -1.0; // [s]
+  double speed_kmh = -1.0;  // [km/h] (earthquake: optional, 0)
+  double duration_s = -1.0; // [s] (earthquake: optional, see SimSession::duration_s())
   bool road_given = false;
   double rate_hz = 1000.0;
   int substeps = 10;
@@ -96,6 +97,9 @@ class SimSession {
   const Road& road() const { return *road_; }
   PlantSimulator& simulator() { return *sim_; }
   std::int64_t steps() const { return steps_; }
+  double duration_s() const { return duration_s_; }  // [s] given, or the earthquake default
+  // The earthquake road (nullptr for the others).
+  const EarthquakeRoad* earthquake() const { return earthquake_; }
   double period_s() const { return period_s_; }
   int substeps() const { return substeps_; }
   double time_of(std::int64_t k) const { return static_cast<double>(k) / rate_hz_; }
@@ -114,6 +118,8 @@ class SimSession {
  private:
   PlantModel plant_;
   std::unique_ptr<Road> road_;
+  const EarthquakeRoad* earthquake_ = nullptr;
+  double duration_s_ = 0.0;
   std::unique_ptr<PlantSimulator> sim_;
   Xoshiro256 noise_rng_;
   std::vector<double> noise_sigma_;
@@ -124,7 +130,8 @@ class SimSession {
   bool first_period_ = true;
 };
 
-// Writes the road under every input (t,x_m,r0,rd0,...), one row per sub-step over [0, duration).
+// Writes the road under every input (t,x_m,r0,rd0,...; earthquake: and ag), one row per
+// sub-step over [0, duration).
 void dump_road(const SimOptions& opt, const SimSession& session);
 
 struct RunSummary {

@@ -13,19 +13,20 @@ import time
 from pathlib import Path
 
 from . import lcmio
-from .runner import _port, _stop, run_one, write_json_atomic
+from .runner import LOOP_CPU, _pin, _port, _stop, run_one, write_json_atomic
 from .scenario import ROOT, load_scenario
 
 
 def roundtrip(url, count=20000):
     env = lcmio.env_with_lcm_lib()
     exe = lcmio.binary("sim/damperctl-lcm-pingpong")
-    echo = subprocess.Popen([exe, "--role", "echo", "--lcm-url", url], env=env, start_new_session=True,
+    # both ends on one CPU, as the SIL loop runs (runner.LOOP_CPU)
+    echo = subprocess.Popen([*_pin(LOOP_CPU), exe, "--role", "echo", "--lcm-url", url], env=env, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         time.sleep(0.3)
         out = Path("/tmp") / f"damperctl-pingpong-{_port(99)}.json"
-        subprocess.run([exe, "--role", "ping", "--count", str(count), "--lcm-url", url, "--json", str(out)],
+        subprocess.run([*_pin(LOOP_CPU), exe, "--role", "ping", "--count", str(count), "--lcm-url", url, "--json", str(out)],
                        env=env, check=True, capture_output=True, timeout=120)
         res = json.loads(out.read_text())
         out.unlink()
@@ -48,7 +49,7 @@ def run_bench(outdir: Path, seconds=20.0):
     summ = outdir / ".inproc.json"
     from .scenario import sim_road_args
     inproc_road = dict(road, duration_s=max(seconds, 10 * seconds))
-    subprocess.run([lcmio.binary("sim/damperctl-sil-inproc"), "--plant", str(scn.plant_file),
+    subprocess.run([*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sil-inproc"), "--plant", str(scn.plant_file),
                     *sim_road_args(inproc_road), "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps),
                     "--controller", case["controller"], "--summary-json", str(summ)],
                    check=True, capture_output=True, timeout=600, env=lcmio.env_with_lcm_lib())

@@ -73,6 +73,15 @@ def cmd_run(args):
         res = run_scenario(ROOT / f if not Path(f).is_absolute() else f, out_root=out, plots=not args.no_plots)
         print(table(res))
         print(f"-> {out / res['scenario'] / 'metrics.json'}")
+    if args.default:
+        from .family import family_report
+        checks = family_report(out / "family")
+        for sc, c in checks.items():
+            if c:
+                print(f"{sc}: SIL vs host frequency response, worst of comfort outputs ({c['output']}), 0.5-15 Hz: "
+                      f"{c['max_abs_db']:.2f} dB at {c['at_hz']:.2f} Hz ({'PASS' if c['pass'] else 'FAIL'} <= 1 dB; "
+                      f"{c['notch_bins_excluded']} of {c['bins']} bins in wheelbase notches excluded)")
+        print(f"-> {out / 'family' / 'report.html'}")
 
 
 def cmd_tune(args):

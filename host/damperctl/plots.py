@@ -12,25 +12,33 @@ import scipy.signal  # noqa: E402
 from . import lcmio  # noqa: E402
 from .metrics import log_arrays  # noqa: E402
 
-SIGNALS = [("body_acc", "body acc [m/s^2]"), ("susp_travel", "susp. travel [m]"),
-           ("tyre_load", "dyn. tyre load [N]")]
+# signal groups plotted per axis: every truth output whose name starts with the prefix
+GROUPS = [("body_acc", "body acc [m/s^2]"), ("pitch_acc", "pitch acc [rad/s^2]"),
+          ("passenger_acc", "passenger acc [m/s^2]"), ("susp_travel", "susp. travel [m]"),
+          ("tyre_load", "dyn. tyre load [N]"), ("disp", "floor disp. [m]"), ("abs_acc", "floor abs. acc [m/s^2]")]
 
 
 def time_histories(outdir, road_id, arrays, title):
-    fig, axes = plt.subplots(len(SIGNALS) + 1, 1, figsize=(9, 9), sharex=True)
+    first = next(iter(arrays.values()))
+    groups = [(p, l, [n for n in first["z"] if n == p or n.startswith(p)]) for p, l in GROUPS]
+    groups = [g for g in groups if g[2]]
+    fig, axes = plt.subplots(len(groups) + 1, 1, figsize=(9, 2.2 * (len(groups) + 1)), sharex=True)
     for case, arr in arrays.items():
         t = arr["t"]
-        for ax, (name, label) in zip(axes, SIGNALS):
-            ax.plot(t, arr["z"][name], lw=0.7, label=case)
+        for ax, (_, label, names) in zip(axes, groups):
+            for n in names:
+                ax.plot(t, arr["z"][n], lw=0.7, label=f"{case} {n}" if len(names) > 1 else case)
             ax.set_ylabel(label)
-        axes[-1].plot(t, arr["force"][:, 0] if arr["force"].size else np.zeros_like(t), lw=0.7, label=case)
-    axes[-1].set_ylabel("actuator force [N]")
+        for j in range(arr["force"].shape[1]):
+            axes[-1].plot(t, arr["force"][:, j], lw=0.7, label=f"{case} {j}")
+    axes[-1].set_ylabel("device force [N]")
     axes[-1].set_xlabel("time [s]")
-    axes[0].legend(loc="upper right")
+    for ax in axes:
+        ax.legend(loc="upper right", fontsize=7)
     axes[0].set_title(title)
     fig.tight_layout()
     p = outdir / f"time_{road_id}.png"
-    fig.savefig(p, dpi=110)
+    fig.savefig(p, dpi=100)
     plt.close(fig)
     return p
 
@@ -77,11 +85,11 @@ def scenario_plots(scn, outdir, plant_file, runs):
     from .design import ROOT, run_design
     from .models.statespace import road_frequency_response
     f = np.geomspace(fr["f_lo"], fr["f_hi"], 400)
+    speed = next(r for r in scn.roads if r["id"] == fr["road"])["speed_kmh"] / 3.6
     model_curves, sil_curves = {}, {}
     for case in scn.cases:
         if case["controller"] == "passive":
-            plant = None
-            K, sensors = None, []
+            plant, K, sensors = None, None, []
         else:
             d = run_design(ROOT / "designs" / f"{case['controller']}.yaml")
             plant, K, sensors = d.plant, d.K, d.measurements
@@ -90,7 +98,9 @@ def scenario_plots(scn, outdir, plant_file, runs):
             from .params import load_params
             plant = build_model(load_params(ROOT / "params" / f"{scn.plant}.yaml"))
         cl = closed_loop(plant, K, sensors, [fr["output"]])
-        model_curves[case["id"]] = (f, road_frequency_response(cl, f)[0])
+        nr = len(plant.model.roads)
+        gains = np.array([np.exp(-2j * np.pi * f * r.offset_m / speed) for r in plant.model.roads])
+        model_curves[case["id"]] = (f, road_frequency_response(cl, f, nr, gains)[0])
         if fr["road"] in arrays and case["id"] in arrays[fr["road"]]:
             sil_curves[case["id"]] = estimate_frf(arrays[fr["road"]][case["id"]], fr["output"], scn.rate_hz)
     frequency_response(outdir, f"{scn.name}: passive vs closed loop", model_curves, sil_curves, fr["output"],

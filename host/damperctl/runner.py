@@ -146,12 +146,15 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
 
 
 def table(result) -> str:
-    keys = ["body_acc_rms", "body_acc_wk_rms", "body_acc_peak", "susp_travel_rms", "susp_travel_peak",
-            "tyre_load_rms_ratio", "force_rms", "steps", "commands_missing"]
-    head = f"{'road':<14} {'case':<8} " + " ".join(f"{k:>19}" for k in keys)
-    rows = [f"== {result['scenario']} ==", head]
+    """The metrics table of a scenario: one row per run, every metric (lists joined by '/')."""
+    keys = []
     for r in result["runs"]:
-        m = r["metrics"]
-        rows.append(f"{r['road']:<14} {r['case']:<8} " + " ".join(
-            f"{m[k]:>19d}" if isinstance(m[k], int) else f"{m[k]:>19.5g}" for k in keys))
-    return "\n".join(rows)
+        keys += [k for k in r["metrics"] if k not in keys]
+    fmt = lambda v: "/".join(f"{x:.4g}" for x in v) if isinstance(v, list) else (  # noqa: E731
+        str(v) if isinstance(v, int) else f"{v:.5g}")
+    cells = [[r["road"], r["case"]] + [fmt(r["metrics"].get(k, "")) if k in r["metrics"] else "-" for k in keys]
+             for r in result["runs"]]
+    head = ["road", "case"] + keys
+    widths = [max(len(str(c)) for c in col) for col in zip(head, *cells)]
+    line = lambda row: "  ".join(str(c).rjust(w) if i > 1 else str(c).ljust(w) for i, (c, w) in enumerate(zip(row, widths)))  # noqa: E731
+    return "\n".join([f"== {result['scenario']} ==", line(head)] + [line(c) for c in cells])

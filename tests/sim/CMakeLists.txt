@@ -5,7 +5,7 @@ include(GoogleTest)
 
 set(SIM_TEST_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 
-foreach(name plant_file road integrator session)
+foreach(name plant_file road integrator session devices ground)
   add_executable(sim_${name}_test test_${name}.cpp)
   target_link_libraries(sim_${name}_test PRIVATE damperctl_sim GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(sim_${name}_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}")

@@ -1,0 +1,253 @@
+"""The thesis's vehicle-family results (issue 3): frequency responses passive vs active (figs.
+4.2-4.5, 4.7-4.12), passenger positions over the hump (figs. 4.6, 4.13), the ISO 2631 comfort
+table, the check that the firmware runs the design (SIL-estimated vs host frequency response)
+and one report page. Everything is written under out/family/ as PNG + CSV + report.md/.html.
+"""
+from __future__ import annotations
+
+import csv
+import html
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import lcmio  # noqa: E402
+from .analysis import closed_loop, linear_metrics, ratios  # noqa: E402
+from .design import ROOT, run_design  # noqa: E402
+from .metrics import log_arrays  # noqa: E402
+from .models.statespace import road_frequency_response  # noqa: E402
+from .plots import estimate_frf  # noqa: E402
+from .synthesis.discrete import discrete_closed_loop  # noqa: E402
+
+# scenario -> (design, comfort signals for the plots)
+FAMILY = {
+    "quarter_hinf": "quarter_hinf",
+    "quarter_passenger_hinf": "quarter_passenger_hinf",
+    "half_hinf": "half_hinf",
+    "half_passenger_hinf": "half_passenger_hinf",
+}
+FRF_SIGNALS = ("body_pos", "body_acc", "pitch_acc", "passenger_acc", "passenger_acc_1", "passenger_acc_2")
+CLASSES, SPEEDS_KMH = "ABCD", (36.0, 72.0, 108.0)
+FRF_BAND = (0.5, 15.0)      # [Hz] where the SIL estimate must match the host model within 1 dB
+FRF_TOL_DB = 1.0
+
+
+def _csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def road_gains(plant, f, speed_mps):
+    return np.array([np.exp(-2j * np.pi * f * r.offset_m / speed_mps) for r in plant.model.roads])
+
+
+def frf_figure(outdir: Path, design, speed_kmh=72.0):
+    """|signal / front road| passive and H-infinity (continuous host model), one PNG + CSV."""
+    plant = design.plant
+    sigs = [s for s in FRF_SIGNALS if s in plant.signals]
+    f = np.geomspace(0.1, 30.0, 500)
+    g = road_gains(plant, f, speed_kmh / 3.6)
+    nr = len(plant.model.roads)
+    Hp = road_frequency_response(closed_loop(plant, None, [], sigs), f, nr, g)
+    Ha = road_frequency_response(closed_loop(plant, design.K, design.measurements, sigs), f, nr, g)
+    fig, axes = plt.subplots(len(sigs), 1, figsize=(8, 2.6 * len(sigs)), sharex=True)
+    axes = np.atleast_1d(axes)
+    for i, (ax, s) in enumerate(zip(axes, sigs)):
+        ax.loglog(f, np.abs(Hp[i]), label="passive")
+        ax.loglog(f, np.abs(Ha[i]), label="H-infinity")
+        ax.set_ylabel(f"|{s} / road|\n[{plant.signal(s).unit}/m]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend()
+    axes[0].set_title(f"{design.name}: road to chassis / passenger" + (f" (rear road delayed, {speed_kmh:g} km/h)" if nr > 1 else ""))
+    axes[-1].set_xlabel("frequency [Hz]")
+    fig.tight_layout()
+    png = outdir / f"frf_{design.name}.png"
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    _csv(outdir / f"frf_{design.name}.csv", ["f_hz"] + [f"{c}_{s}" for s in sigs for c in ("passive", "hinf")],
+         [[fi] + [v for i in range(len(sigs)) for v in (abs(Hp[i, k]), abs(Ha[i, k]))] for k, fi in enumerate(f)])
+    return png
+
+
+def hump_positions_figure(outdir: Path, scenario: str, plant_file: dict):
+    """Passenger (or chassis) positions over the hump from the SIL logs (figs. 4.6, 4.13)."""
+    runs = {}
+    for case in ("passive", "hinf"):
+        log = ROOT / "out" / scenario / f"hump_70kmh__{case}.lcmlog"
+        if log.exists():
+            runs[case] = log_arrays(lcmio.read_log(log), plant_file)
+    if not runs:
+        return None
+    names = [n for n in next(iter(runs.values()))["z"] if n.startswith("passenger_pos")] or ["body_pos"]
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.8 * len(names)), sharex=True)
+    axes = np.atleast_1d(axes)
+    rows = []
+    for case, arr in runs.items():
+        for ax, n in zip(axes, names):
+            ax.plot(arr["t"], 1e3 * arr["z"][n], label=case)
+            ax.set_ylabel(f"{n} [mm]")
+    t = next(iter(runs.values()))["t"]
+    for k in range(0, len(t), 10):
+        rows.append([t[k]] + [runs[c]["z"][n][k] for c in runs for n in names])
+    axes[0].legend()
+    axes[0].set_title(f"{scenario}: 1 cm x 10 cm hump at 70 km/h (SIL, through the firmware)")
+    axes[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    png = outdir / f"hump_positions_{scenario}.png"
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    _csv(outdir / f"hump_positions_{scenario}.csv", ["t_s"] + [f"{c}_{n}_m" for c in runs for n in names], rows)
+    return png
+
+
+FRF_NPERSEG = 16384         # [samples] 16.4 s Welch segments: the rear-wheel delay (0.15 s) biases
+                            # shorter segments (bias ~ delay / segment length)
+FRF_NOTCH = 0.1             # bins where |H_model| < 0.1 x its band median (wheelbase-filter notches of
+                            # the half car, where front and rear paths cancel) are excluded and counted
+
+
+def sil_frf_check(scenario: str, design, plant_file: dict, outputs):
+    """Worst |dB| difference over 0.5-15 Hz between the H1 frequency response estimated from the
+    ISO-road SIL log of the H-infinity run and the host model's sampled closed loop."""
+    log = ROOT / "out" / scenario / "iso_C_72kmh__hinf.lcmlog"
+    if not log.exists():
+        return None
+    arr = log_arrays(lcmio.read_log(log), plant_file)
+    plant = design.plant
+    worst = None
+    for output in outputs:
+        f, H = estimate_frf(arr, output, 1.0 / design.dt, nperseg=FRF_NPERSEG)
+        k = (f >= FRF_BAND[0]) & (f <= FRF_BAND[1])
+        cl = discrete_closed_loop(plant, design.Kd, design.measurements, [output], design.dt)
+        Hm = road_frequency_response(cl, f[k], len(plant.model.roads), road_gains(plant, f[k], 20.0))[0]
+        keep = np.abs(Hm) >= FRF_NOTCH * np.median(np.abs(Hm))
+        err = np.abs(20 * np.log10(np.abs(H[k][keep]) / np.abs(Hm[keep])))
+        i = int(np.argmax(err))
+        res = {"output": output, "band_hz": list(FRF_BAND), "max_abs_db": float(err[i]),
+               "at_hz": float(f[k][keep][i]), "bins": int(k.sum()), "notch_bins_excluded": int((~keep).sum()),
+               "tolerance_db": FRF_TOL_DB}
+        if worst is None or res["max_abs_db"] > worst["max_abs_db"]:
+            worst = res
+    worst["pass"] = bool(worst["max_abs_db"] <= FRF_TOL_DB)
+    return worst
+
+
+def comfort_table(designs):
+    """Rows: model, class, speed, case, metrics (sampled-loop linear model)."""
+    rows = []
+    for d in designs:
+        for cls in CLASSES:
+            for v in SPEEDS_KMH:
+                p = linear_metrics(d.plant, None, [], cls, v / 3.6, nf=800)
+                a = linear_metrics(d.plant, d.Kd, d.measurements, cls, v / 3.6, nf=800, dt=d.dt)
+                rows.append({"design": d.name, "class": cls, "speed_kmh": v, "passive": p, "hinf": a,
+                             "ratio": ratios(a, p)})
+    return rows
+
+
+def _fmt(v):
+    if isinstance(v, list):
+        return " / ".join(f"{x:.3g}" for x in v)
+    return f"{v:.3g}"
+
+
+def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_metrics):
+    md = ["# damperctl: the thesis's vehicle family, passive vs H-infinity", "",
+          "Frequency responses are the host model's; time histories, SIL metrics and the frequency-response "
+          "check come from the logs of runs through the firmware. The comfort table is the linear model of the "
+          "sampled loop (firmware rate, ZOH plant), ISO 8608 roads.", "", "## Designs", ""]
+    for d in designs:
+        md.append(f"- {d.summary()}; measurements: {', '.join(d.measurements)}")
+    md += ["", "## SIL through the firmware, ISO class C at 72 km/h (ratio H-infinity / passive)", "",
+           "| scenario | passenger W_k RMS | body W_k RMS | travel RMS | tyre load RMS | FRF check (0.5-15 Hz) |",
+           "|---|---|---|---|---|---|"]
+    for sc, m in sil_metrics.items():
+        c = checks.get(sc)
+        chk = f"{c['max_abs_db']:.2f} dB at {c['at_hz']:.2f} Hz ({'PASS' if c['pass'] else 'FAIL'})" if c else "-"
+        r = m["ratio"]
+        md.append(f"| {sc} | {_fmt(r['passenger_acc_wk_rms']) if 'passenger_acc_wk_rms' in r else '-'} | "
+                  f"{_fmt(r['body_acc_wk_rms'])} | {_fmt(r['susp_travel_rms'])} | {_fmt(r['tyre_load_rms_ratio'])} | {chk} |")
+    md += ["", "## Frequency responses (figs. 4.2-4.5, 4.7-4.12)", ""]
+    md += [f"![{p.stem}]({p.name})" for p in frf_pngs]
+    md += ["", "## Over the hump (figs. 4.6, 4.13)", ""]
+    md += [f"![{p.stem}]({p.name})" for p in hump_pngs if p]
+    md += ["", "## Comfort table (ISO 2631-1 W_k RMS [m/s^2]; ratios active / passive)", "",
+           "| design | class | km/h | passenger W_k passive | passenger W_k active | body W_k passive | body W_k active | travel ratio | tyre load ratio |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in table:
+        p, a, q = r["passive"], r["hinf"], r["ratio"]
+        md.append(f"| {r['design']} | {r['class']} | {r['speed_kmh']:g} | {_fmt(p.get('passenger_acc_wk_rms', float('nan')))} | "
+                  f"{_fmt(a.get('passenger_acc_wk_rms', float('nan')))} | {_fmt(p['body_acc_wk_rms'])} | "
+                  f"{_fmt(a['body_acc_wk_rms'])} | {_fmt(q['susp_travel_rms'])} | {_fmt(q['tyre_load_rms_ratio'])} |")
+    text = "\n".join(md) + "\n"
+    (outdir / "report.md").write_text(text)
+    (outdir / "report.html").write_text(markdown_to_html(text, "damperctl vehicle family"))
+
+
+def markdown_to_html(text, title):
+    """The small Markdown subset the reports use: headings, lists, tables, images, paragraphs."""
+    out, in_table = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+                     "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
+                     "table{border-collapse:collapse;font-size:0.85em}td,th{border:1px solid #bbb;padding:2px 6px}"
+                     "img{max-width:100%}</style></head><body>"], False
+    for line in text.splitlines():
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if set("".join(cells)) <= set("-"):
+                continue
+            if not in_table:
+                out.append("<table>")
+                in_table = True
+                out.append("<tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cells) + "</tr>")
+            else:
+                out.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+            continue
+        if in_table:
+            out.append("</table>")
+            in_table = False
+        if line.startswith("#"):
+            n = len(line) - len(line.lstrip("#"))
+            out.append(f"<h{n}>{html.escape(line[n:].strip())}</h{n}>")
+        elif line.startswith("!["):
+            alt, src = line[2:].split("](")
+            out.append(f"<p><img src='{html.escape(src.rstrip(')'))}' alt='{html.escape(alt)}'></p>")
+        elif line.startswith("- "):
+            out.append(f"<li>{html.escape(line[2:])}</li>")
+        elif line.strip():
+            out.append(f"<p>{html.escape(line)}</p>")
+    if in_table:
+        out.append("</table>")
+    return "\n".join(out + ["</body></html>"]) + "\n"
+
+
+def family_report(outdir: Path = ROOT / "out" / "family"):
+    outdir.mkdir(parents=True, exist_ok=True)
+    designs, frf_pngs, hump_pngs, checks, sil = [], [], [], {}, {}
+    for sc, dname in FAMILY.items():
+        d = run_design(ROOT / "designs" / f"{dname}.yaml")
+        designs.append(d)
+        frf_pngs.append(frf_figure(outdir, d))
+        plant_path = ROOT / "sim" / "plants" / f"{d.plant.model.name}.json"
+        plant_file = json.loads(plant_path.read_text())
+        hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
+        comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
+            or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
+        checks[sc] = sil_frf_check(sc, d, plant_file, comfort)
+        mpath = ROOT / "out" / sc / "metrics.json"
+        if mpath.exists():
+            runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
+            p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))
+            if p and a:
+                sil[sc] = {"ratio": ratios(a, p)}
+    table = comfort_table(designs)
+    (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
+    (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
+    write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil)
+    return checks
