@@ -33,6 +33,7 @@ hydraulic:                   # thesis eq. 5.3: f_dot = a1 (u - x_a) - a2 x_a_dot
   a1: 608000.0               # [N/(m s)] thesis "6.08e5 kN/m*s": taken as N/(m s), see corrections
   a2: 656700.0               # [N/m]     thesis "6.567e5 kN/m*s": taken as N/m
   a3: 29.6                   # [1/s]
+  u_max: 0.05                # [m] displacement command limit (servo stroke)
 actuator:
   f_max: 3000.0              # [N] ideal actuator limit (ideal_active case)
 corrections:

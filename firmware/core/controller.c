@@ -106,6 +106,31 @@ static bool clipped_update(controller_t *self, const float *y, controller_output
     return ok;
 }
 
+/* ---- constant voltage (MR damper passive-on) ------------------------------------ */
+
+static const char *constant_check(const fw_gains_t *gains)
+{
+    if (gains->nu < 1u || gains->nu > FW_MAX_NU || gains->ny > FW_MAX_NY) {
+        return "nu must be 1..FW_MAX_NU and ny <= FW_MAX_NY";
+    }
+    if (!isfinite(gains->v_max) || !(gains->v_max > 0.0f)) {
+        return "v_max not finite and > 0";
+    }
+    return NULL;
+}
+
+static bool constant_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    unsigned i;
+    (void)y;
+    out->n_u = self->ss.gains->nu;
+    for (i = 0; i < FW_MAX_NU; i++) {
+        out->force[i] = 0.0f;
+        out->voltage[i] = (i < out->n_u) ? self->ss.gains->v_max : 0.0f;
+    }
+    return true;
+}
+
 /* ---- table -------------------------------------------------------------------- */
 
 static const controller_fcns_t controller_functions[CONTROLLER_COUNT] = {
@@ -113,6 +138,8 @@ static const controller_fcns_t controller_functions[CONTROLLER_COUNT] = {
     [CONTROLLER_STATE_SPACE] = {"state_space", ss_init, ss_check, ss_update, ss_reset},
     [CONTROLLER_CLIPPED_OPTIMAL] = {"clipped_optimal", ss_init, clipped_check, clipped_update,
                                     ss_reset},
+    [CONTROLLER_CONSTANT_VOLTAGE] = {"constant_voltage", passive_init, constant_check, constant_update,
+                                     passive_reset},
 };
 
 controller_type_t controller_type_for(const fw_gains_t *gains)
@@ -125,6 +152,8 @@ controller_type_t controller_type_for(const fw_gains_t *gains)
         return CONTROLLER_STATE_SPACE;
     case FW_OUTPUT_CLIPPED_VOLTAGE:
         return CONTROLLER_CLIPPED_OPTIMAL;
+    case FW_OUTPUT_CONSTANT_VOLTAGE:
+        return CONTROLLER_CONSTANT_VOLTAGE;
     default:
         return CONTROLLER_COUNT;
     }

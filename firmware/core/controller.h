@@ -17,7 +17,8 @@ extern "C" {
 typedef enum {
     CONTROLLER_PASSIVE = 0,        /* zero force, 0 V (no gains) */
     CONTROLLER_STATE_SPACE,        /* u = actuator force [N] */
-    CONTROLLER_CLIPPED_OPTIMAL,    /* u = desired force f_c [N]; clipped-optimal law -> MR voltage [V] */
+    CONTROLLER_CLIPPED_OPTIMAL,
+    CONTROLLER_CONSTANT_VOLTAGE,    /* u = desired force f_c [N]; clipped-optimal law -> MR voltage [V] */
     CONTROLLER_COUNT
 } controller_type_t;
 

@@ -14,7 +14,8 @@ extern "C" {
 
 typedef enum {
     FW_OUTPUT_FORCE = 0,           /* u is an actuator force [N] */
-    FW_OUTPUT_CLIPPED_VOLTAGE = 1  /* u is the desired force f_c of an MR damper; clipped law gives V */
+    FW_OUTPUT_CLIPPED_VOLTAGE = 1, /* u is the desired force f_c of an MR damper; clipped law gives V */
+    FW_OUTPUT_CONSTANT_VOLTAGE = 2 /* MR damper held at v_max (passive-on); A, B, C, D unused */
 } fw_output_kind_t;
 
 typedef struct {

@@ -22,11 +22,12 @@ def cmd_gains(args):
     for p in designs:
         d = run_design(p)
         digest = codegen.input_hash(d.inputs)
-        path = fw_dir / f"{d.name}_gains.h"
-        if codegen.write_if_changed(path, codegen.gains_header(d, digest)):
-            written.append(path)
-        names.append(d.name)
-        digests.append(digest)
+        for name, kind in codegen.firmware_variants(d):
+            path = fw_dir / f"{name}_gains.h"
+            if codegen.write_if_changed(path, codegen.gains_header(d, digest, name, kind)):
+                written.append(path)
+            names.append(name)
+            digests.append(digest)
         print(f"gains: {d.summary()}", file=sys.stderr)
     path = fw_dir / "fw_designs.c"
     if codegen.write_if_changed(path, codegen.designs_table(names, digests)):

@@ -15,7 +15,7 @@ import numpy as np
 from . import __version__
 
 GENERATOR_SOURCES = ("codegen.py", "design.py", "models/assembly.py", "models/vehicles.py", "models/building.py",
-                     "synthesis/hinf.py", "synthesis/weights.py", "synthesis/discrete.py")
+                     "synthesis/hinf.py", "synthesis/weights.py", "synthesis/discrete.py", "synthesis/lqg.py")
 HERE = Path(__file__).resolve().parent
 
 
@@ -57,12 +57,28 @@ def write_if_changed(path: Path, text: str) -> bool:
     return True
 
 
-def gains_header(design, digest: str) -> str:
+OUTPUT_KINDS = {"force": "FW_OUTPUT_FORCE", "clipped": "FW_OUTPUT_CLIPPED_VOLTAGE",
+                "constant_voltage": "FW_OUTPUT_CONSTANT_VOLTAGE"}
+
+
+def firmware_variants(design):
+    """(name, output kind) of every firmware controller a design yields: the design itself (force
+    output) and, for a semi-active design, <name>_clipped and <name>_passive_on."""
+    out = [(design.name, "force")]
+    if design.clipped:
+        out += [(design.name + "_clipped", "clipped"), (design.name + "_passive_on", "constant_voltage")]
+    return out
+
+
+def gains_header(design, digest: str, name: str | None = None, kind: str = "force") -> str:
     """C header text for a ``Design`` (see firmware/core/fw_gains.h for the struct)."""
     Kd = design.Kd
     nx, ny, nu = Kd.nstates, Kd.ninputs, Kd.noutputs
-    n = design.name
-    f_max = [a.f_max for a in design.plant.model.actuators]
+    n = name or design.name
+    v_max = float(design.clipped["v_max"]) if design.clipped else 0.0
+    force_idx = [design.measurements.index(design.known_input)] * nu if kind == "clipped" else None
+    f_max = [design.plant.params.devices["hydraulic"]["u_max"] if a.kind == "hydraulic" else a.f_max
+             for a in design.plant.model.actuators]  # [N], or [m] for a displacement-commanded actuator
     lo = [design.sensor_ranges[m][0] for m in design.measurements]
     hi = [design.sensor_ranges[m][1] for m in design.measurements]
     guard = f"DAMPERCTL_GEN_{n.upper()}_GAINS_H"
@@ -73,16 +89,19 @@ def gains_header(design, digest: str) -> str:
         f"#ifndef {guard}\n#define {guard}\n\n#include \"fw_gains.h\"\n\n",
         f"/* {design.summary()}\n",
         f" * measurements y: {', '.join(f'{m} [{design.plant.signal(m).unit}]' for m in design.measurements)}\n",
-        f" * outputs u: {', '.join(a.name + ' force [N]' for a in design.plant.model.actuators)}\n */\n",
+        f" * outputs u: {', '.join(a.name + ' force [N]' for a in design.plant.model.actuators)}"
+        f"{'; MR damper voltage by the clipped-optimal law on y[' + str(force_idx[0]) + ']' if force_idx else ''}"
+        f"{'; MR damper held at v_max (passive-on)' if kind == 'constant_voltage' else ''}\n */\n",
         _c_array(f"{n}_A", Kd.A), _c_array(f"{n}_B", Kd.B), _c_array(f"{n}_C", Kd.C), _c_array(f"{n}_D", Kd.D),
         _c_array(f"{n}_u_min", [-f for f in f_max]), _c_array(f"{n}_u_max", f_max),
         _c_array(f"{n}_y_min", lo), _c_array(f"{n}_y_max", hi),
+        (_c_array(f"{n}_force_y_index", force_idx, ctype="int8_t") if force_idx else ""),
         f"\nstatic const fw_gains_t {n}_gains = {{\n",
         f"    \"{n}\", \"{digest}\",\n",
         f"    {nx}, {ny}, {nu}, {_f32(design.dt)},\n",
         f"    {n}_A, {n}_B, {n}_C, {n}_D,\n",
         f"    {n}_u_min, {n}_u_max, {n}_y_min, {n}_y_max,\n",
-        "    FW_OUTPUT_FORCE, 0.0f, 0\n};\n\n",
+        f"    {OUTPUT_KINDS[kind]}, {_f32(v_max)}, {n + '_force_y_index' if force_idx else '0'}\n}};\n\n",
         f"#endif /* {guard} */\n",
     ]
     return "".join(out)
@@ -108,7 +127,7 @@ def _actuator(a, plant):
     if a.kind == "mr_damper":
         d["mr"] = {k: float(v) for k, v in plant.params.devices["mr_damper"].items()}
     elif a.kind == "hydraulic":
-        d["hydraulic"] = {k: float(v) for k, v in plant.params.devices["hydraulic"].items()}
+        d["hydraulic"] = {k: float(plant.params.devices["hydraulic"][k]) for k in ("a1", "a2", "a3")}
     return d
 
 

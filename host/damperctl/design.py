@@ -22,21 +22,26 @@ from .synthesis.discrete import discrete_closed_loop, discretize_controller, spe
 
 ROOT = Path(__file__).resolve().parents[2]
 
-DESIGN_SPEC = {
+COMMON_SPEC = {
     "design": Field(str),
     "description": Field(str, required=False, default=""),
     "plant": Field(str),
     "variants": Field(dict, required=False, default={}),
-    "method": Field(str, choices=("hinf",)),
+    "method": Field(str, choices=("hinf", "lqg")),
     "measurements": Field(list),
     "sensor_ranges": Field(dict),
-    "scaling": Field(dict),
-    "road_filter": Field(dict),
-    "performance": Field(list),
-    "weights": Field(dict),
-    "gamma_factor": Field(float, lo=1.0, hi=10.0),
     "discretization": Field(dict),
+    # semi-active: also emit <design>_clipped (clipped-optimal law on the measured device force)
+    "clipped": Field(dict, required=False, default=None),
 }
+METHOD_SPECS = {
+    "hinf": {"scaling": Field(dict), "road_filter": Field(dict), "performance": Field(list),
+             "weights": Field(dict), "gamma_factor": Field(float, lo=1.0, hi=10.0)},
+    "lqg": {"known_input": Field((str, type(None)), required=False, default=None), "regulated": Field(dict),
+            "control_weight": Field(float, positive=True), "ground_noise": Field(float, positive=True),
+            "sensor_noise": Field(dict)},
+}
+DESIGN_SPEC = {**COMMON_SPEC, **METHOD_SPECS["hinf"]}  # kept for tuning overrides
 WEIGHT_NAMES = ("W_zs", "W_zu", "W_zs2", "W_u", "W_n")
 
 
@@ -56,19 +61,30 @@ class Design:
     discrete_radius: float
     continuous_cl_max_real: float
     inputs: list = field(default_factory=list)      # files the design was made from
+    method: str = "hinf"
+    clipped: dict | None = None                     # {v_max} for a semi-active (clipped) variant
+    known_input: str | None = None
 
     @property
     def order(self):
         return self.K.nstates
 
     def summary(self):
-        return (f"{self.name}: gamma {self.gamma:.4g} (opt {self.gamma_opt:.4g}), order {self.order}, "
-                f"discrete at {1 / self.dt:.0f} Hz, closed-loop spectral radius {self.discrete_radius:.6f}")
+        head = (f"{self.name}: gamma {self.gamma:.4g} (opt {self.gamma_opt:.4g})" if self.method == "hinf"
+                else f"{self.name}: LQG")
+        return (f"{head}, order {self.order}, discrete at {1 / self.dt:.0f} Hz, "
+                f"closed-loop spectral radius {self.discrete_radius:.6f}")
+
+
+def _spec(raw):
+    method = raw.get("method") if isinstance(raw, dict) else None
+    return {**COMMON_SPEC, **METHOD_SPECS.get(method, {})}
 
 
 def load_design_file(path):
     path = Path(path)
-    d = check(path, "", load_yaml(path), DESIGN_SPEC)
+    raw = load_yaml(path)
+    d = check(path, "", raw, _spec(raw))
     if path.stem != d["design"]:
         raise ConfigError(path, "design", d["design"], f"must equal the file name {path.stem!r}")
     return d
@@ -79,7 +95,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
     path = Path(path)
     d = load_design_file(path)
     if overrides:
-        d = check(path, "", {**d, **overrides}, DESIGN_SPEC)
+        d = check(path, "", {**d, **overrides}, _spec(d))
     plant_path = (ROOT / d["plant"]).resolve()
     if not plant_path.exists():
         raise ConfigError(path, "plant", d["plant"], "no such parameter file")
@@ -98,6 +114,81 @@ def run_design(path, overrides: dict | None = None) -> Design:
         if not (isinstance(r, list) and len(r) == 2 and all(isinstance(v, (int, float)) for v in r) and r[0] < r[1]):
             raise ConfigError(path, f"sensor_ranges.{m}", r, "expected [min, max] with min < max")
         ranges[m] = (float(r[0]), float(r[1]))
+    disc = check(path, "discretization", d["discretization"],
+                 {"rate_hz": Field(float, lo=50.0, hi=100000.0), "method": Field(str, choices=("tustin", "zoh"))})
+    if d["method"] == "lqg":
+        K, gamma, gopt = _lqg(path, d, plant, meas), float("nan"), float("nan")
+    else:
+        K, gamma, gopt = _hinf(path, d, plant, meas)
+    dt = 1.0 / disc["rate_hz"]
+    Kd = discretize_controller(K, dt, disc["method"])
+    if plant.model.Bg is not None:
+        from .synthesis.lqg import building_closed_loop
+        known = d.get("known_input")
+        cl = building_closed_loop(plant, K, meas, [], known)
+        cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
+        rho = _building_discrete_radius(plant, Kd, meas, dt)
+    else:
+        from .analysis import closed_loop
+        cl = closed_loop(plant, K, meas, [])
+        cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
+        rho = spectral_radius(discrete_closed_loop(plant, Kd, meas, [], dt))
+    if cmax >= 0:
+        raise DamperctlError(f"{path}: continuous closed loop unstable (max real part {cmax:g})")
+    if rho >= 1.0:
+        raise DamperctlError(f"{path}: discrete controller at {disc['rate_hz']:g} Hz does not stabilise the "
+                             f"ZOH-sampled plant (spectral radius {rho:.6f})")
+    return Design(d["design"], path, plant_path, plant, meas, ranges, K, Kd, dt, gamma, gopt, rho, cmax,
+                  inputs=[plant_path, path], method=d["method"], clipped=d.get("clipped"),
+                  known_input=d.get("known_input"))
+
+
+def _building_discrete_radius(plant, Kd, meas, dt):
+    """Spectral radius of the sampled building loop: ZOH plant, measurements at t_k with the
+    command held from the previous period (as the simulator measures)."""
+    from .models.building import building_ss
+    A, Bu, _, Cy, Dyu, _ = building_ss(plant, meas)
+    Gd = control.c2d(control.ss(A, Bu, Cy, Dyu), dt, method="zoh")
+    n, nk = A.shape[0], Kd.nstates
+    # state [x; u_prev; xk]; u_k = Ck xk + Dk y_k, y_k = Cy x + Dyu u_prev
+    Ck, Dk = Kd.C, Kd.D
+    Acl = np.zeros((n + 1 + nk, n + 1 + nk))
+    Acl[:n, :n] = Gd.A + Gd.B @ Dk @ Cy
+    Acl[:n, n:n + 1] = Gd.B @ Dk @ Dyu
+    Acl[:n, n + 1:] = Gd.B @ Ck
+    Acl[n:n + 1, :n] = Dk @ Cy
+    Acl[n:n + 1, n:n + 1] = Dk @ Dyu
+    Acl[n:n + 1, n + 1:] = Ck
+    Acl[n + 1:, :n] = Kd.B @ Cy
+    Acl[n + 1:, n:n + 1] = Kd.B @ Dyu
+    Acl[n + 1:, n + 1:] = Kd.A
+    return float(np.max(np.abs(np.linalg.eigvals(Acl))))
+
+
+def _lqg(path, d, plant, meas):
+    from .synthesis.lqg import lqg
+    known = d["known_input"]
+    if known is not None and known not in meas:
+        raise ConfigError(path, "known_input", known, "must be one of the measurements")
+    for k in d["regulated"]:
+        if k not in plant.signals:
+            raise ConfigError(path, f"regulated.{k}", d["regulated"][k], "plant has no such signal")
+    noise = {}
+    for m in meas:
+        if m == known:
+            continue
+        v = d["sensor_noise"].get(m)
+        if not isinstance(v, (int, float)) or not v > 0:
+            raise ConfigError(path, f"sensor_noise.{m}", v, "expected a positive sigma [SI]")
+        noise[m] = float(v)
+    try:
+        return lqg(plant, meas, known, {k: float(v) for k, v in d["regulated"].items()}, d["control_weight"],
+                   d["ground_noise"], noise).K
+    except DamperctlError as e:
+        raise DamperctlError(f"{path}: {e}") from None
+
+
+def _hinf(path, d, plant, meas):
     scales = {k: float(v) for k, v in d["scaling"].items()}
     if "force" not in scales:
         raise ConfigError(path, "scaling.force", None, "missing: newtons per design unit of force")
@@ -117,8 +208,6 @@ def run_design(path, overrides: dict | None = None) -> Design:
             raise ConfigError(path, f"performance[{i}].signal", p["signal"], "plant has no such signal")
         perf.append((p["signal"], wts[p["weight"]]))
     rf = check(path, "road_filter", d["road_filter"], {"corner_hz": Field(float, positive=True), "gain": Field(float, positive=True)})
-    disc = check(path, "discretization", d["discretization"],
-                 {"rate_hz": Field(float, lo=50.0, hi=100000.0), "method": Field(str, choices=("tustin", "zoh"))})
     n_gain = float(np.abs(wts["W_n"](0)))
     P, _ = hinf.generalized_plant(plant, meas, perf, {"W_u": wts["W_u"]}, n_gain, scales,
                                   2 * np.pi * rf["corner_hz"], rf["gain"])
@@ -127,17 +216,4 @@ def run_design(path, overrides: dict | None = None) -> Design:
     except hinf.SynthesisError as e:
         raise DamperctlError(f"{path}: {e}") from None
     K = hinf.scale_controller(Ks, [scales.get(m, 1.0) for m in meas], scales["force"])
-    dt = 1.0 / disc["rate_hz"]
-    Kd = discretize_controller(K, dt, disc["method"])
-    from .analysis import closed_loop
-    cl = closed_loop(plant, K, meas, [])
-    cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
-    dcl = discrete_closed_loop(plant, Kd, meas, [], dt)
-    rho = spectral_radius(dcl)
-    if cmax >= 0:
-        raise DamperctlError(f"{path}: continuous closed loop unstable (max real part {cmax:g})")
-    if rho >= 1.0:
-        raise DamperctlError(f"{path}: discrete controller at {disc['rate_hz']:g} Hz does not stabilise the "
-                             f"ZOH-sampled plant (spectral radius {rho:.6f})")
-    return Design(d["design"], path, plant_path, plant, meas, ranges, K, Kd, dt, gamma, gopt, rho, cmax,
-                  inputs=[plant_path, path])
+    return K, gamma, gopt

@@ -70,3 +70,27 @@ def vehicle_metrics(arr, rate_hz):
         m["passenger_acc_rms"] = [rms(z[n]) for n in seats]
         m["passenger_acc_wk_rms"] = [wk_rms(z[n], rate_hz, settle_s=0.0) for n in seats]
     return m
+
+
+def building_metrics(arr, log, rate_hz):
+    """Floor metrics (lists over floors 1-3, SI), peak device force, the energy the device put
+    into the structure over the run (a damper must not: <= 0), and the commanded voltages."""
+    z = arr["z"]
+    seqs = arr["sensor_seqs"]
+    floors = (1, 2, 3)
+    dt = 1.0 / rate_hz
+    force = arr["force"]
+    volts = sorted({round(float(c.voltage[0]), 6) for c in log["COMMANDS"] if c.n_u > 0}) if log else []
+    m = {
+        "peak_disp_m": [peak(z[f"disp{i}"]) for i in floors],
+        "peak_drift_m": [peak(z[f"drift{i}"]) for i in floors],
+        "peak_abs_acc_mps2": [peak(z[f"abs_acc{i}"]) for i in floors],
+        "rms_disp_m": [rms(z[f"disp{i}"]) for i in floors],
+        "rms_abs_acc_mps2": [rms(z[f"abs_acc{i}"]) for i in floors],
+        "peak_force_n": peak(force[:, 0]) if force.size else 0.0,
+        "device_energy_j": float(np.sum(arr["power"][:, 0]) * dt) if arr["power"].size else 0.0,
+        "command_voltages_v": volts,
+        "steps": len(set(seqs)),
+        "commands_missing": sum(1 for s in set(seqs) if s not in arr["answered"]),
+    }
+    return m

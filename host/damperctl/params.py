@@ -33,7 +33,7 @@ PLANT_PARAMETERS["half_car_passenger"] = {
 VARIANT_KEYS = {"tyre": ("stiff", "soft"), "device": ("mr_damper", "ideal_force", "hydraulic", "none")}
 MR_SPEC = {k: POS for k in ("c0a", "c0b", "k0", "c1a", "c1b", "k1", "x0", "alpha_a", "alpha_b", "gamma",
                              "beta", "A", "n", "eta", "v_max")}
-HYDRAULIC_SPEC = {k: POS for k in ("a1", "a2", "a3")}
+HYDRAULIC_SPEC = {k: POS for k in ("a1", "a2", "a3", "u_max")}
 ACTUATOR_SPEC = {"f_max": Field(float, positive=True, hi=1e6)}
 
 

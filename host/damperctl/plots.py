@@ -72,10 +72,10 @@ def frequency_response(outdir, title, model_curves, sil_curves, output, f_lo=0.3
     return p
 
 
-def scenario_plots(scn, outdir, plant_file, runs):
+def scenario_plots(scn, outdir, plant_files, runs):
     arrays = {}
     for r in runs:
-        arrays.setdefault(r["road"], {})[r["case"]] = log_arrays(lcmio.read_log(outdir / r["log"]), plant_file)
+        arrays.setdefault(r["road"], {})[r["case"]] = log_arrays(lcmio.read_log(outdir / r["log"]), plant_files[r["case"]])
     for road_id, by_case in arrays.items():
         time_histories(outdir, road_id, by_case, f"{scn.name}: {road_id}")
     fr = scn.frequency_response

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from . import lcmio
 from .errors import DamperctlError
-from .metrics import log_arrays, vehicle_metrics
+from .metrics import building_metrics, log_arrays, vehicle_metrics
 from .scenario import ROOT, load_scenario, sim_road_args
 
 DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger_hinf.yaml",
@@ -79,11 +79,12 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
         fw = subprocess.Popen([*_pin(LOOP_CPU), lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller",
                                case["controller"], "--mode", scn.mode], env=env, start_new_session=True,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        sim_cmd = [*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.plant_file), *sim_road_args(road),
+        sim_cmd = [*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.case_plant_file(case)),
+                   *sim_road_args(road),
                    "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps), "--lcm-url", url,
                    "--mode", scn.mode, "--summary-json", str(summary), *extra_sim_args]
         sim = subprocess.run(sim_cmd, env=env, capture_output=True, text=True,
-                             timeout=60 + 20 * road["duration_s"])
+                             timeout=60 + 20 * road.get("duration_s", 60.0))
         if sim.returncode != 0:
             fw_err = ""
             if fw.poll() is not None:
@@ -118,6 +119,12 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
     lcmio.check_multicast_route()
     if not scn.plant_file.exists():
         raise DamperctlError(f"{scn.plant_file} missing: run `make gains`")
+    plant_files = {}
+    for case in scn.cases:
+        p = scn.case_plant_file(case)
+        if not p.exists():
+            raise DamperctlError(f"{p} missing (case {case['id']}): run `make gains`")
+        plant_files[case["id"]] = json.loads(p.read_text())
     plant_file = json.loads(scn.plant_file.read_text())
     outdir = out_root / scn.name
     outdir.mkdir(parents=True, exist_ok=True)
@@ -128,8 +135,12 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
             k += 1
             t0 = time.monotonic()
             log, summ = run_one(scn, road, case, outdir, _port(k))
-            arr = log_arrays(lcmio.read_log(log), plant_file)
-            m = vehicle_metrics(arr, scn.rate_hz)
+            decoded = lcmio.read_log(log)
+            arr = log_arrays(decoded, plant_files[case["id"]])
+            if road["type"] == "earthquake":
+                m = building_metrics(arr, decoded, scn.rate_hz)
+            else:
+                m = vehicle_metrics(arr, scn.rate_hz)
             runs.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
                          "log": log.name, "metrics": m})
             if progress:
@@ -141,7 +152,7 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
     write_json_atomic(outdir / "metrics.json", result)
     if plots:
         from . import plots as P
-        P.scenario_plots(scn, outdir, plant_file, runs)
+        P.scenario_plots(scn, outdir, plant_files, runs)
     return result
 
 

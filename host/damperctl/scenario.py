@@ -25,10 +25,14 @@ ROAD_SPECS = {
              "start_s": Field(float, lo=0.0, hi=100.0)},
     "sine": {"amplitude_m": Field(float, positive=True, hi=0.5), "frequency_hz": Field(float, positive=True, hi=100.0)},
     "iso": {"class": Field(str, choices=tuple("ABCDEFGH")), "seed": Field(int, lo=0)},
+    # ground acceleration record; `record` relative to the project root (../shared/data/...)
+    "earthquake": {"record": Field(str), "record_dt": Field(float, positive=True),
+                   "time_scale": Field(float, positive=True, hi=10.0), "units": Field(str, choices=("m/s2", "g"))},
 }
 COMMON_ROAD = {"id": Field(str), "type": Field(str, choices=tuple(ROAD_SPECS)),
                "speed_kmh": Field(float, positive=True, hi=300.0), "duration_s": Field(float, positive=True, hi=3600.0)}
-CASE_SPEC = {"id": Field(str), "controller": Field(str)}
+CASE_SPEC = {"id": Field(str), "controller": Field(str),
+             "plant": Field(str, required=False, default=None)}   # per-case plant file stem (device variants)
 
 
 @dataclass
@@ -47,6 +51,9 @@ class Scenario:
     def plant_file(self) -> Path:
         return ROOT / "sim" / "plants" / f"{self.plant}.json"
 
+    def case_plant_file(self, case) -> Path:
+        return ROOT / "sim" / "plants" / f"{case.get('plant') or self.plant}.json"
+
 
 def load_scenario(path) -> Scenario:
     path = Path(path)
@@ -58,7 +65,17 @@ def load_scenario(path) -> Scenario:
         if not isinstance(r, dict) or r.get("type") not in ROAD_SPECS:
             raise ConfigError(path, f"roads[{i}].type", r.get("type") if isinstance(r, dict) else r,
                               f"must be one of {', '.join(ROAD_SPECS)}")
-        roads.append(check(path, f"roads[{i}]", r, {**COMMON_ROAD, **ROAD_SPECS[r["type"]]}))
+        common = dict(COMMON_ROAD)
+        if r["type"] == "earthquake":
+            common.pop("speed_kmh")
+            common["duration_s"] = Field(float, positive=True, hi=3600.0)
+        road = check(path, f"roads[{i}]", r, {**common, **ROAD_SPECS[r["type"]]})
+        if road["type"] == "earthquake":
+            rec = (ROOT / road["record"]).resolve()
+            if not rec.exists():
+                raise ConfigError(path, f"roads[{i}].record", road["record"], f"no such file ({rec})")
+            road["record_path"] = str(rec)
+        roads.append(road)
     cases = [check(path, f"cases[{i}]", c, CASE_SPEC) for i, c in enumerate(d["cases"])]
     for key, items in (("roads", roads), ("cases", cases)):
         ids = [x["id"] for x in items]
@@ -76,6 +93,10 @@ def load_scenario(path) -> Scenario:
 
 def sim_road_args(road) -> list:
     """damperctl-sim options for one road entry."""
+    if road["type"] == "earthquake":
+        return ["--road", "earthquake", "--record", road["record_path"], "--record-dt", repr(road["record_dt"]),
+                "--time-scale", repr(road["time_scale"]), "--record-units", road["units"],
+                "--duration", repr(road["duration_s"])]
     a = ["--road", road["type"], "--speed-kmh", repr(road["speed_kmh"]), "--duration", repr(road["duration_s"])]
     if road["type"] == "hump":
         a += ["--hump-height", repr(road["height_m"]), "--hump-length", repr(road["length_m"]),

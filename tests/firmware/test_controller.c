@@ -155,6 +155,26 @@ static void test_clipped_through_table(void **state)
     assert_true(out.voltage[0] == 0.0f);
 }
 
+/* Passive-on: v_max on every output whatever the measurements, no force demand. */
+static void test_constant_voltage(void **state)
+{
+    controller_t c;
+    controller_output_t out;
+    fw_gains_t g = fixture_clipped_gains;
+    const float y[2] = {7.0f, -300.0f};
+    (void)state;
+    g.output_kind = FW_OUTPUT_CONSTANT_VOLTAGE;
+    assert_int_equal(controller_type_for(&g), CONTROLLER_CONSTANT_VOLTAGE);
+    assert_null(controller_check(CONTROLLER_CONSTANT_VOLTAGE, &g));
+    controller_init(&c, CONTROLLER_CONSTANT_VOLTAGE, &g);
+    assert_true(controller_update(&c, y, &out));
+    assert_int_equal(out.n_u, g.nu);
+    assert_true(out.voltage[0] == V_MAX && out.force[0] == 0.0f);
+    assert_true(out.voltage[1] == 0.0f);
+    g.v_max = 0.0f;
+    assert_non_null(controller_check(CONTROLLER_CONSTANT_VOLTAGE, &g));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -164,6 +184,7 @@ int main(void)
         cmocka_unit_test(test_passive_outputs_zero),
         cmocka_unit_test(test_state_space_has_zero_voltage),
         cmocka_unit_test(test_clipped_through_table),
+        cmocka_unit_test(test_constant_voltage),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -49,3 +49,37 @@ def building(p) -> Plant:
     plant.default_sensors = ["abs_acc1", "abs_acc2", "abs_acc3", "disp1"] + (["damper_force"] if acts else [])
     plant.default_outputs = outputs
     return plant
+
+
+def building_ss(plant, signals):
+    """State space of the building with its device, for design and analysis.
+
+    Returns (A, Bu, Bg, C, Du, Dg) with x_dot = A x + Bu u + Bg a_g, s = C x + Du u + Dg a_g for the
+    named ``signals``. x = [q; q_dot] for an ideal force device (u = force [N]); for the hydraulic
+    actuator x = [q; q_dot; f] with f_dot = a1 (u - x1) - a2 x1_dot - a3 f (u = displacement
+    command [m], thesis eq. 5.3), so the control-structure interaction is in the model.
+    """
+    m = plant.model
+    n = m.n
+    Minv = np.linalg.inv(m.M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ m.K, -Minv @ m.C]])
+    Bf = np.vstack([np.zeros((n, 1)), Minv @ m.Bf])
+    Bg = np.concatenate([np.zeros(n), Minv @ m.Bg]).reshape(-1, 1)
+    rows = [plant.signal(s) for s in signals]
+    Cs = np.array([np.concatenate([s.q - s.a @ Minv @ m.K, s.v - s.a @ Minv @ m.C]) for s in rows])
+    Df = np.array([[s.f[0] + s.a @ Minv @ m.Bf[:, 0]] for s in rows])
+    Dg = np.array([[s.ag + s.a @ Minv @ m.Bg] for s in rows])
+    if plant.device != "hydraulic":
+        return A, Bf, Bg, Cs, Df, Dg
+    h = plant.params.devices["hydraulic"]
+    ext = m.Bf[:, 0]                       # device extension x_a = ext . q
+    A_h = np.zeros((2 * n + 1, 2 * n + 1))
+    A_h[:2 * n, :2 * n] = A
+    A_h[:2 * n, 2 * n:] = Bf               # the device force acts like f did
+    A_h[2 * n, :n] = -h["a1"] * ext
+    A_h[2 * n, n:2 * n] = -h["a2"] * ext
+    A_h[2 * n, 2 * n] = -h["a3"]
+    Bu = np.zeros((2 * n + 1, 1))
+    Bu[2 * n, 0] = h["a1"]
+    C_h = np.hstack([Cs, Df])              # signals that depended on f now read the state f
+    return A_h, Bu, np.vstack([Bg, [[0.0]]]), C_h, np.zeros((len(rows), 1)), Dg
