@@ -134,13 +134,23 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
         for case in scn.cases:
             k += 1
             t0 = time.monotonic()
-            log, summ = run_one(scn, road, case, outdir, _port(k))
-            decoded = lcmio.read_log(log)
-            arr = log_arrays(decoded, plant_files[case["id"]])
-            if road["type"] == "earthquake":
-                m = building_metrics(arr, decoded, scn.rate_hz)
-            else:
-                m = vehicle_metrics(arr, scn.rate_hz)
+            for attempt in (1, 2):
+                log, summ = run_one(scn, road, case, outdir, _port(k + 100 * attempt))
+                decoded = lcmio.read_log(log)
+                arr = log_arrays(decoded, plant_files[case["id"]])
+                if road["type"] == "earthquake":
+                    m = building_metrics(arr, decoded, scn.rate_hz)
+                else:
+                    m = vehicle_metrics(arr, scn.rate_hz)
+                if m["steps"] == summ["steps"]:
+                    break
+                # the log must hold every sample the simulator published: never compute metrics
+                # from a partial log; one retry, then fail loudly
+                msg = (f"{log.name}: the log holds {m['steps']} of the {summ['steps']} samples the "
+                       "simulator published (logger lost messages)")
+                if attempt == 2:
+                    raise DamperctlError(msg)
+                print(f"warning: {msg}; running it again", file=sys.stderr)
             runs.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
                          "log": log.name, "metrics": m})
             if progress:
