@@ -32,3 +32,7 @@ weights:
   W_n: {type: constant, gain: 0.0131}
 gamma_factor: 2.35
 discretization: {rate_hz: 1000.0, method: tustin}
+# Semi-active variant quarter_hinf_clipped (issue 4.6, "clipped H-infinity"): the same controller
+# on the MR-damper quarter car; it ignores the measured damper force (zero column), the
+# clipped-optimal law uses it: v = v_max H[(f_c - f) f].
+clipped: {v_max: 2.25, plant: params/quarter_car_mr.yaml, force_range: [-5000.0, 5000.0]}

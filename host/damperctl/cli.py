@@ -21,7 +21,8 @@ def cmd_gains(args):
     names, digests, written = [], [], []
     for p in designs:
         d = run_design(p)
-        digest = codegen.input_hash(d.inputs)
+        extra = [ROOT / d.clipped["plant"]] if d.clipped and "plant" in d.clipped else []
+        digest = codegen.input_hash(d.inputs + extra)
         for name, kind in codegen.firmware_variants(d):
             path = fw_dir / f"{name}_gains.h"
             if codegen.write_if_changed(path, codegen.gains_header(d, digest, name, kind)):
@@ -35,8 +36,8 @@ def cmd_gains(args):
     for p in sorted((ROOT / "params").glob("*.yaml")):
         base = load_params(p)
         # one plant file per device variant (building: mr_damper, ideal_force, hydraulic, none)
-        variants = [None] if "device" not in base.variants else \
-            [{"device": d} for d in ("mr_damper", "ideal_force", "hydraulic", "none")]
+        variants = [{"device": d} for d in ("mr_damper", "ideal_force", "hydraulic", "none")] \
+            if base.plant == "building" else [None]
         for over in variants:
             plant = build_model(load_params(p, overrides=over))
             path = plant_dir / f"{plant.model.name}.json"

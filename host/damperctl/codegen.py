@@ -66,21 +66,50 @@ def firmware_variants(design):
     output) and, for a semi-active design, <name>_clipped and <name>_passive_on."""
     out = [(design.name, "force")]
     if design.clipped:
-        out += [(design.name + "_clipped", "clipped"), (design.name + "_passive_on", "constant_voltage")]
+        out.append((design.name + "_clipped", "clipped"))
+        if "plant" not in design.clipped:  # the design's own plant has the MR damper
+            out.append((design.name + "_passive_on", "constant_voltage"))
     return out
+
+
+def clipped_io(design):
+    """(Kd, measurements, ranges, force index) of the clipped variant. When ``clipped.plant`` names
+    another plant (an active design reused on an MR-damper plant: "clipped H-infinity"), its sensor
+    list must be the design's plus the damper force; the controller ignores that extra input (zero
+    column) and the clipped law uses it."""
+    import control
+    from .models import build_model
+    from .params import load_params
+    from .design import ROOT
+    c = design.clipped
+    if "plant" not in c:
+        return design.Kd, design.measurements, design.sensor_ranges, design.measurements.index(design.known_input)
+    plant = build_model(load_params(ROOT / c["plant"]))
+    meas = plant.default_sensors
+    extra = [m for m in meas if m not in design.measurements]
+    if meas[:len(design.measurements)] != design.measurements or extra != ["damper_force"]:
+        raise ValueError(f"{c['plant']}: sensors {meas} must be {design.measurements} + ['damper_force']")
+    Kd = design.Kd
+    Kc = control.ss(Kd.A, np.hstack([Kd.B, np.zeros((Kd.nstates, 1))]), Kd.C,
+                    np.hstack([Kd.D, np.zeros((Kd.noutputs, 1))]), Kd.dt)
+    ranges = dict(design.sensor_ranges, damper_force=tuple(c["force_range"]))
+    return Kc, meas, ranges, meas.index("damper_force")
 
 
 def gains_header(design, digest: str, name: str | None = None, kind: str = "force") -> str:
     """C header text for a ``Design`` (see firmware/core/fw_gains.h for the struct)."""
-    Kd = design.Kd
+    Kd, meas, ranges = design.Kd, design.measurements, design.sensor_ranges
+    force_idx = None
+    if kind == "clipped":
+        Kd, meas, ranges, i = clipped_io(design)
+        force_idx = [i] * Kd.noutputs
     nx, ny, nu = Kd.nstates, Kd.ninputs, Kd.noutputs
     n = name or design.name
     v_max = float(design.clipped["v_max"]) if design.clipped else 0.0
-    force_idx = [design.measurements.index(design.known_input)] * nu if kind == "clipped" else None
     f_max = [design.plant.params.devices["hydraulic"]["u_max"] if a.kind == "hydraulic" else a.f_max
              for a in design.plant.model.actuators]  # [N], or [m] for a displacement-commanded actuator
-    lo = [design.sensor_ranges[m][0] for m in design.measurements]
-    hi = [design.sensor_ranges[m][1] for m in design.measurements]
+    lo = [ranges[m][0] for m in meas]
+    hi = [ranges[m][1] for m in meas]
     guard = f"DAMPERCTL_GEN_{n.upper()}_GAINS_H"
     rel = lambda p: Path(p).resolve().relative_to(Path(design.path).resolve().parents[1]).as_posix()  # noqa: E731
     out = [
@@ -88,7 +117,7 @@ def gains_header(design, digest: str, name: str | None = None, kind: str = "forc
         f"/* input sha256: {digest} */\n",
         f"#ifndef {guard}\n#define {guard}\n\n#include \"fw_gains.h\"\n\n",
         f"/* {design.summary()}\n",
-        f" * measurements y: {', '.join(f'{m} [{design.plant.signal(m).unit}]' for m in design.measurements)}\n",
+        f" * measurements y: {', '.join(m + ' [' + ('N' if m == 'damper_force' else design.plant.signal(m).unit) + ']' for m in meas)}\n",
         f" * outputs u: {', '.join(a.name + ' force [N]' for a in design.plant.model.actuators)}"
         f"{'; MR damper voltage by the clipped-optimal law on y[' + str(force_idx[0]) + ']' if force_idx else ''}"
         f"{'; MR damper held at v_max (passive-on)' if kind == 'constant_voltage' else ''}\n */\n",

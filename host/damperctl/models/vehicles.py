@@ -97,8 +97,9 @@ def quarter_car(p) -> Plant:
     if passenger:
         bodies.append(Body("passenger", v["m_p"]))
         cons.append(Connection("seat", Point("passenger"), Point("body"), v["k_p"], v["c_p"]))
-    act = Actuator("suspension", Point("body"), Point("wheel"), p.actuator["f_max"])
-    model = assemble(p.plant, bodies, cons, [act], [road])
+    device = p.variants.get("device", "ideal_force")
+    act = Actuator("suspension", Point("body"), Point("wheel"), p.actuator["f_max"], kind=device)
+    model = assemble(p.path.stem, bodies, cons, [act], [road])
     plant = Plant(model, p)
     total = sum(b.mass for b in bodies)
     _add(plant, acceleration_signal(model, "body_acc", "body"),
@@ -115,7 +116,14 @@ def quarter_car(p) -> Plant:
         outputs += ["passenger_acc", "passenger_pos"]
     else:
         plant.default_sensors = ["body_acc", "susp_travel"]
+    if device == "mr_damper":
+        s = _zeros(model)
+        s["f"][0] = 1.0
+        _add(plant, Signal("damper_force", "N", **s))
+        plant.default_sensors = plant.default_sensors + ["damper_force"]
+        outputs.append("damper_force")
     plant.default_outputs = outputs
+    plant.device = device
     return plant
 
 
@@ -141,7 +149,7 @@ def half_car(p) -> Plant:
                  Connection("seat_2", Point("passenger_2"), Point("body", -v["d2"]), v["k_p2"], v["c_p2"])]
     acts = [Actuator("front", Point("body", +b1), Point("wheel_front"), p.actuator["f_max"]),
             Actuator("rear", Point("body", -b2), Point("wheel_rear"), p.actuator["f_max"])]
-    model = assemble(p.plant, bodies, cons, acts, roads)
+    model = assemble(p.path.stem, bodies, cons, acts, roads)
     plant = Plant(model, p)
     # static axle loads: the chassis (and passengers) weight shared by the lever rule
     sprung = v["m"] + (v["m_p1"] + v["m_p2"] if passenger else 0.0)

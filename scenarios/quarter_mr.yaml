@@ -1,0 +1,16 @@
+# Semi-active quarter car (issue 4.6): passive car, the MR damper under the clipped-optimal law
+# driven by the H-infinity design ("clipped H-infinity"), and the same linear controller with an
+# ideal actuator. Through firmware and simulator over LCM, quarter-car metrics and roads.
+scenario: quarter_mr
+description: quarter car, passive vs clipped H-infinity MR damper vs ideal active
+plant: quarter_car
+rate_hz: 1000.0
+substeps: 10
+mode: lockstep
+roads:
+  - {id: hump_70kmh, type: hump, speed_kmh: 70.0, duration_s: 5.0, height_m: 0.01, length_m: 0.10, start_s: 1.0}
+  - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 60.0, seed: 8608}
+cases:
+  - {id: passive, controller: passive}
+  - {id: clipped, controller: quarter_hinf_clipped, plant: quarter_car_mr}
+  - {id: active, controller: quarter_hinf}
