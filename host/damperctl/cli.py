@@ -76,6 +76,10 @@ def cmd_run(args):
         print(table(res))
         print(f"-> {out / res['scenario'] / 'metrics.json'}")
     if args.default:
+        from .semiactive import building_case_plots, mr_characterization
+        mr = mr_characterization(out / "mr_characterization")
+        print("MR damper, 2.5 Hz 1.5 cm: peak force " + ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()))
+        building_case_plots(out / "building_el_centro")
         from .family import family_report
         checks = family_report(out / "family")
         for sc, c in checks.items():

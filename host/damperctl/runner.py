@@ -20,7 +20,8 @@ from .metrics import building_metrics, log_arrays, vehicle_metrics
 from .scenario import ROOT, load_scenario, sim_road_args
 
 DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger_hinf.yaml",
-                     "scenarios/half_hinf.yaml", "scenarios/half_passenger_hinf.yaml"]
+                     "scenarios/half_hinf.yaml", "scenarios/half_passenger_hinf.yaml",
+                     "scenarios/quarter_mr.yaml", "scenarios/building_el_centro.yaml"]
 
 
 # Lockstep: simulator and firmware wake each other once per message; on this kind of VM a
@@ -152,7 +153,7 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
                     raise DamperctlError(msg)
                 print(f"warning: {msg}; running it again", file=sys.stderr)
             runs.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
-                         "log": log.name, "metrics": m})
+                         "plant": scn.case_plant_file(case).stem, "log": log.name, "metrics": m})
             if progress:
                 print(f"[{scn.name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
                       f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.0f}x), "

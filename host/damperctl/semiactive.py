@@ -1,0 +1,89 @@
+"""Semi-active results (issue 4): the MR damper characterisation (thesis figs. 5.7-5.8) and the
+building's floor responses per case (figs. 6.3-6.5), as PNG + CSV under out/."""
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import lcmio  # noqa: E402
+from .design import ROOT  # noqa: E402
+from .errors import DamperctlError  # noqa: E402
+from .metrics import log_arrays  # noqa: E402
+
+VOLTAGES = (0.0, 0.75, 1.5, 2.25)
+
+
+def mr_characterization(outdir: Path = ROOT / "out" / "mr_characterization",
+                        plant=ROOT / "sim" / "plants" / "building_mr_damper.json",
+                        amplitude=0.015, frequency=2.5):
+    """Drive the Spencer damper alone with a 2.5 Hz, 1.5 cm sinusoid at 0, 0.75, 1.5, 2.25 V
+    (damperctl-mr-char) and plot force against time, displacement and velocity."""
+    outdir.mkdir(parents=True, exist_ok=True)
+    out_csv = outdir / "mr_characterization.csv"
+    r = subprocess.run([lcmio.binary("sim/damperctl-mr-char"), "--plant", str(plant), "--amplitude", repr(amplitude),
+                        "--frequency", repr(frequency), "--voltages", ",".join(map(str, VOLTAGES)), "--cycles", "3",
+                        "--csv", str(out_csv)], capture_output=True, text=True, env=lcmio.env_with_lcm_lib())
+    if r.returncode != 0:
+        raise DamperctlError(f"damperctl-mr-char failed: {r.stderr.strip()[-400:]}")
+    rows = np.genfromtxt(out_csv, delimiter=",", names=True)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    summary = {}
+    for v in VOLTAGES:
+        k = np.isclose(rows["voltage"], v)
+        t, x, xd, f = rows["t"][k], rows["x"][k], rows["x_dot"][k], rows["force"][k]
+        axes[0].plot(t - t[0], f, label=f"{v:g} V")
+        axes[1].plot(100 * x, f, label=f"{v:g} V")
+        axes[2].plot(100 * xd, f, label=f"{v:g} V")
+        summary[f"{v:g}"] = {"force_peak_n": float(np.max(np.abs(f))),
+                             "dissipated_j_per_cycle": float(np.trapezoid(f, x))}
+    for ax, xl in zip(axes, ("time [s]", "displacement [cm]", "velocity [cm/s]")):
+        ax.set_xlabel(xl)
+        ax.set_ylabel("damper force [N]")
+        ax.grid(alpha=0.3)
+    axes[0].legend()
+    fig.suptitle(f"Spencer MR damper, {frequency:g} Hz, {100 * amplitude:g} cm sinusoid (thesis figs. 5.7-5.8)")
+    fig.tight_layout()
+    fig.savefig(outdir / "mr_characterization.png", dpi=100)
+    plt.close(fig)
+    (outdir / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    return summary
+
+
+def building_case_plots(outdir: Path = ROOT / "out" / "building_el_centro"):
+    """Floor displacements and absolute accelerations per case (figs. 6.3-6.5), PNG + CSV."""
+    m = json.loads((outdir / "metrics.json").read_text())
+    pngs = []
+    for r in m["runs"]:
+        plant = ROOT / "sim" / "plants" / f"{r['plant']}.json"
+        arr = log_arrays(lcmio.read_log(outdir / r["log"]), json.loads(plant.read_text()))
+        t = arr["t"]
+        fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)
+        for i in range(3):
+            axes[i, 0].plot(t, 100 * arr["z"][f"disp{i + 1}"], lw=0.7)
+            axes[i, 0].set_ylabel(f"x{i + 1} [cm]")
+            axes[i, 1].plot(t, arr["z"][f"abs_acc{i + 1}"], lw=0.7)
+            axes[i, 1].set_ylabel(f"abs. acc {i + 1} [m/s^2]")
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]")
+        fig.suptitle(f"building_el_centro: {r['case']} ({r['controller']})")
+        fig.tight_layout()
+        png = outdir / f"floors_{r['case']}.png"
+        fig.savefig(png, dpi=90)
+        plt.close(fig)
+        pngs.append(png)
+        with open(outdir / f"floors_{r['case']}.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["t_s"] + [f"disp{i}_m" for i in (1, 2, 3)] + [f"abs_acc{i}_mps2" for i in (1, 2, 3)] + ["force_n"])
+            force = arr["force"][:, 0] if arr["force"].size else np.zeros_like(t)
+            for k in range(0, len(t), 5):
+                w.writerow([t[k]] + [arr["z"][f"disp{i}"][k] for i in (1, 2, 3)] +
+                           [arr["z"][f"abs_acc{i}"][k] for i in (1, 2, 3)] + [force[k]])
+    return pngs
