@@ -10,9 +10,10 @@ MrCharacterization characterize_mr(const MrDamper& damper, const MrDrive& d) {
       d.cycles < 1)
     throw std::invalid_argument("MR drive: amplitude, frequency, dt, sample interval and cycles must be > 0");
   const double period = 1.0 / d.frequency_hz;
-  const long long n_samples = std::llround(d.cycles * period / d.sample_s);
-  if (std::fabs(static_cast<double>(n_samples) * d.sample_s - d.cycles * period) > 1e-9 * d.cycles * period)
-    throw std::invalid_argument("MR drive: the cycles must be a whole number of sample intervals");
+  const long long per_cycle = std::llround(period / d.sample_s);
+  if (per_cycle < 1 || std::fabs(static_cast<double>(per_cycle) * d.sample_s - period) > 1e-9 * period)
+    throw std::invalid_argument("MR drive: a cycle (1 / frequency) must be a whole number of sample intervals");
+  const long long n_samples = per_cycle * d.cycles;
   if (n_samples > 10000000) throw std::invalid_argument("MR drive: more than 1e7 samples");
   const int per_sample = static_cast<int>(std::ceil(d.sample_s / d.dt_s * (1.0 - 1e-9)));
   const double h = d.sample_s / per_sample;
@@ -27,11 +28,10 @@ MrCharacterization characterize_mr(const MrDamper& damper, const MrDrive& d) {
 
   MrCharacterization out;
   out.steps_per_sample = per_sample;
-  const long long last_cycle_start = std::llround((d.cycles - 1) * period / d.sample_s);
+  const long long last_cycle_start = per_cycle * (d.cycles - 1);
   double scratch[3];
   double f_prev = force_at(0.0, s, scratch);
   out.samples.push_back({0.0, 0.0, a * w, f_prev, 0});
-  const long long per_cycle = std::llround(period / d.sample_s);
   out.last_cycle_first = static_cast<std::size_t>(last_cycle_start);
   bool tracking = false;
   for (long long k = 0; k < n_samples; ++k) {

@@ -339,8 +339,8 @@ std::unique_ptr<PlantCore> make_core(const PlantModel& p, const Road& road,
   if (n == 3 && nu == 3) return std::make_unique<PlantCoreT<3, 3>>(p, road, std::move(acts), red);
   if (n == 4 && nu == 6) return std::make_unique<PlantCoreT<4, 6>>(p, road, std::move(acts), red);
   if (n == 6 && nu == 6) return std::make_unique<PlantCoreT<6, 6>>(p, road, std::move(acts), red);
-  // Three-story building, one device, ground acceleration, no road inputs.
-  if (n == 3 && nu == 2) return std::make_unique<PlantCoreT<3, 2>>(p, road, std::move(acts), red);
+  // Three-story building (damperctl gains): one device, the "ground" road input, a_g.
+  if (n == 3 && nu == 4) return std::make_unique<PlantCoreT<3, 4>>(p, road, std::move(acts), red);
   return std::make_unique<PlantCoreT<kDyn, kDyn>>(p, road, std::move(acts), red);
 }
 

@@ -26,6 +26,10 @@ add_test(NAME sim_cli_dump_road
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh dump_road $<TARGET_FILE:damperctl-sim> ${SIM_TEST_FIXTURES})
 add_test(NAME sim_cli_usage
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh usage $<TARGET_FILE:damperctl-sim> ${SIM_TEST_FIXTURES})
+add_test(NAME sim_cli_earthquake
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh earthquake $<TARGET_FILE:damperctl-sim> ${SIM_TEST_FIXTURES})
+add_test(NAME sim_cli_mr_char
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh mr_char $<TARGET_FILE:damperctl-mr-char> ${SIM_TEST_FIXTURES})
 
 # Lockstep protocol over LCM, in a private network namespace (skipped where none can be made).
 add_test(NAME sim_lockstep_lcm

@@ -1,7 +1,7 @@
 // A stand-in firmware for testing and measuring damperctl-sim's lockstep protocol:
 // publishes CONTROLLER_STATUS every 50 ms until the first sample, then answers every SENSORS
 // with one COMMANDS (constant force), and checks that each sample's TRUTH came first.
-//   --lcm-url URL  --force N  --drop-seq K (never answer sample K)  --stop-after N (answer only
+//   --lcm-url URL  --force N  --voltage V  --drop-seq K (never answer sample K)  --stop-after N (answer only
 //   the first N samples)  --idle-exit-ms MS (exit after this long without a sample, default 3000)
 //   --check-truth 0|1 (subscribe TRUTH to check the order, default 1; 0 = like a real firmware)
 // Exit 0, or 1 if a sample arrived without its TRUTH before it.
@@ -31,7 +31,7 @@ void on_signal(int) { g_stop = 1; }
 
 struct Fake {
   lcm_t* lcm = nullptr;
-  float force = 0.0f;
+  float force = 0.0f, voltage = 0.0f;
   long long drop_seq = -1, stop_after = -1;
   long long samples = 0, answered = 0, order_errors = 0, last_truth_seq = -1;
   double last_sample_s = 0.0;
@@ -61,6 +61,7 @@ void on_sensors(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   c.mode = 0;
   c.n_u = 1;
   c.force[0] = f->force;
+  c.voltage[0] = f->voltage;
   const int n = damperctl_msgs_actuator_command_t_encode(f->buf, 0, sizeof f->buf, &c);
   if (n > 0) lcm_publish(f->lcm, "COMMANDS", f->buf, static_cast<unsigned>(n));
   ++f->answered;
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
     const char* v = argv[i + 1];
     if (a == "--lcm-url") url = v;
     else if (a == "--force") f.force = static_cast<float>(std::atof(v));
+    else if (a == "--voltage") f.voltage = static_cast<float>(std::atof(v));
     else if (a == "--drop-seq") f.drop_seq = std::atoll(v);
     else if (a == "--stop-after") f.stop_after = std::atoll(v);
     else if (a == "--idle-exit-ms") idle_exit_s = 1e-3 * std::atof(v);

@@ -49,4 +49,16 @@ url='udpm://239.255.76.67:7704?ttl=0'
 rc=$?
 [ $rc -eq 3 ] || fail "run 4: exit $rc, expected 3"
 grep -q 'firmware not ready' "$tmp/err4" || fail "run 4: $(cat "$tmp/err4")"
+# 5. Building with the MR damper under an earthquake record: the default duration (scaled
+#    record 0.016 s + 2 s), 20 sub-steps (the device's 10 us steps inside).
+url='udpm://239.255.76.67:7705?ttl=0'
+"$fw" --lcm-url "$url" --voltage 2.25 --idle-exit-ms 1000 & fw_pid=$!
+"$sim" --plant "$fixtures/building_mr.json" --road earthquake --record "$fixtures/record_small.txt" \
+  --record-dt 0.02 --time-scale 0.2 --substeps 20 --lcm-url "$url" --summary-json "$tmp/s5.json" \
+  || fail "run 5: exit $?"
+wait "$fw_pid" || fail "run 5: fake firmware saw TRUTH/SENSORS out of order"
+fw_pid=
+cat "$tmp/s5.json"
+grep -q '"steps": 2016,' "$tmp/s5.json" || fail "run 5: steps"
+grep -q '"commands_missing": 0,' "$tmp/s5.json" || fail "run 5: commands missing"
 echo "PASS: lockstep"

@@ -274,7 +274,7 @@ TEST(MrDamper, BuildingEnergyBalanceAndDissipation) {
   const double scale = std::fabs(w_ground) + std::fabs(w_diss) + std::fabs(w_dev);
   EXPECT_LT(w_dev, 0.0);
   EXPECT_GT(-w_dev, 0.3 * w_ground) << "the damper takes a good part of the input";
-  EXPECT_NEAR(de, w_ground - w_diss + w_dev, 1e-5 * scale)
+  EXPECT_NEAR(de, w_ground - w_diss + w_dev, 1e-6 * scale)
       << "dE " << de << " ground " << w_ground << " structure " << w_diss << " device " << w_dev;
 }
 
@@ -323,4 +323,35 @@ TEST(Hydraulic, StaticEquilibriumWithTheStructure) {
   EXPECT_NEAR(s.x[0], f_ss * flex, 1e-4 * f_ss * flex);
   EXPECT_NEAR(s.x[2], f_ss * flex, 1e-4 * f_ss * flex);  // the upper stories ride along
   EXPECT_NEAR(sim.mean_power()[0], 0.0, 1e-6);
+}
+
+TEST(MrDamper, FixedSizeBuildingPathMatchesTheGenericOne) {
+  // The fixture has no road input (generic path); damperctl gains writes a "ground" road input
+  // as well (3 dof, 4 inputs: the fixed-size path). Under a ground acceleration r = 0, so both
+  // must agree.
+  const PlantModel generic = load("building_mr.json");
+  PlantModel fixed = generic;
+  fixed.road_inputs.push_back({"ground", 0.0});
+  fixed.Kr = Matrix(3, 1);
+  fixed.Cr = Matrix(3, 1);
+  fixed.Kr(0, 0) = 516000.0;  // as damperctl gains writes it; r = 0 under an earthquake
+  for (auto* rows : {&fixed.sensors, &fixed.outputs})
+    for (auto& r : *rows) r.r = r.rd = {0.0};
+  SineGround ground(3.0, 5.0);
+  PlantSimulator a(generic, ground), b(fixed, ground);
+  PlantSample sa, sb;
+  for (int k = 0; k < 300; ++k) {
+    ActuatorCommand c;
+    c.voltage = (k / 50) % 2 ? 2.25 : 0.0;
+    a.set_command(&c, 1);
+    b.set_command(&c, 1);
+    a.advance(k * 1e-3, 1e-3, 20);
+    b.advance(k * 1e-3, 1e-3, 20);
+    ASSERT_NEAR(a.mean_force()[0], b.mean_force()[0], 1e-9 * (1.0 + std::fabs(a.mean_force()[0])));
+  }
+  a.evaluate(0.3, sa);
+  b.evaluate(0.3, sb);
+  for (std::size_t i = 0; i < a.n_x(); ++i) EXPECT_NEAR(sa.x[i], sb.x[i], 1e-12);
+  for (std::size_t i = 0; i < sa.n_y; ++i) EXPECT_NEAR(sa.y[i], sb.y[i], 1e-9);
+  EXPECT_GT(std::fabs(sa.x[0]), 1e-5);
 }

@@ -248,3 +248,42 @@ TEST(EarthquakeSession, OptionErrors) {
                 .find("--record"),
             std::string::npos);
 }
+
+TEST(EarthquakeSession, ElCentroThreeStoryBenchmark) {
+  // The scaled three-story building under El Centro at five times the recorded rate:
+  // uncontrolled peak floor displacements 0.538, 0.820, 0.962 cm (Dyke, Spencer, Sain & Carlson
+  // 1996); the MR damper at 0 V and at 2.25 V brings them down and takes energy out.
+  if (!exists(kElCentro)) GTEST_SKIP() << "no /work/shared/data";
+  EarthquakeRoad quake(read_ground_record(kElCentro), 0.02, 0.2);
+  const PlantModel mr = read_plant_file(kFixtures + "/building_mr.json");
+  PlantModel bare = mr;
+  bare.actuators[0] = ActuatorSpec{"none", "ideal_force", 1.0, 0.0, {}};  // commanded 0 N
+  auto run = [&](const PlantModel& p, double volts, double* peaks, double& work) {
+    PlantSimulator sim(p, quake);
+    PlantSample s;
+    work = 0.0;
+    const int n = static_cast<int>(std::lround((quake.scaled_length_s() + 2.0) * 1000.0));
+    for (int k = 0; k < n; ++k) {
+      sim.evaluate(k * 1e-3, s);
+      for (int i = 0; i < 3; ++i) peaks[i] = std::fmax(peaks[i], std::fabs(s.x[i]));
+      ActuatorCommand c;
+      c.voltage = volts;
+      sim.set_command(&c, 1);
+      sim.advance(k * 1e-3, 1e-3, 10);
+      work += sim.mean_power()[0] * 1e-3;
+    }
+  };
+  double bare_peak[3] = {}, off_peak[3] = {}, on_peak[3] = {}, w;
+  run(bare, 0.0, bare_peak, w);
+  const double dyke[3] = {0.538e-2, 0.820e-2, 0.962e-2};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(bare_peak[i], dyke[i], 0.03 * dyke[i]) << "floor " << i + 1;
+  double w_off, w_on;
+  run(mr, 0.0, off_peak, w_off);
+  run(mr, 2.25, on_peak, w_on);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(off_peak[i], 0.6 * bare_peak[i]) << "floor " << i + 1;
+    EXPECT_LT(on_peak[i], off_peak[i]) << "floor " << i + 1;
+  }
+  EXPECT_LT(w_off, 0.0);
+  EXPECT_LT(w_on, 0.0);
+}

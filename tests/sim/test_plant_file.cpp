@@ -2,6 +2,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -178,4 +179,109 @@ TEST(PlantFile, MessageLimits) {
   const std::string msg = error_of(doc);
   EXPECT_NE(msg.find("\"sensors\""), std::string::npos) << msg;
   EXPECT_NE(msg.find("at most 8"), std::string::npos) << msg;
+}
+
+namespace {
+const std::string kBuilding = std::string(SIM_TEST_FIXTURES) + "/building_mr.json";
+json building() {
+  std::ifstream in(kBuilding);
+  return json::parse(in);
+}
+}  // namespace
+
+TEST(PlantFile, BuildingWithGroundInputAndMrDamper) {
+  const PlantModel p = read_plant_file(kBuilding);
+  ASSERT_EQ(p.n_q(), 3u);
+  EXPECT_EQ(p.n_r(), 0u);
+  ASSERT_EQ(p.Bg.size(), 3u);
+  EXPECT_DOUBLE_EQ(p.Bg[2], -98.3);
+  EXPECT_TRUE(p.has_ground_input());
+  EXPECT_DOUBLE_EQ(p.sensors[0].ag, 1.0);  // absolute acceleration
+  EXPECT_DOUBLE_EQ(p.sensors[3].ag, 0.0);  // damper displacement
+  const auto& a = p.actuators[0];
+  EXPECT_EQ(a.type, "mr_damper");
+  EXPECT_DOUBLE_EQ(a.params.at("alpha_b"), 69500.0);
+  EXPECT_DOUBLE_EQ(a.params.at("eta"), 190.0);
+  EXPECT_DOUBLE_EQ(a.substep_s, 1e-5);  // default
+  // No "Bg": zeros, and no ground input.
+  const PlantModel v = read_plant_file(kFixture);
+  EXPECT_EQ(v.Bg, std::vector<double>(2, 0.0));
+  EXPECT_FALSE(v.has_ground_input());
+}
+
+TEST(PlantFile, MrDamperParameterErrors) {
+  json doc = building();
+  doc["actuators"][0]["mr"].erase("eta");
+  std::string msg = error_of(doc);
+  EXPECT_NE(msg.find("\"actuators[0].mr.eta\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("missing"), std::string::npos) << msg;
+
+  doc = building();
+  doc["actuators"][0]["mr"]["eta"] = -190.0;
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"actuators[0].mr.eta\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("-190"), std::string::npos) << msg;
+
+  doc = building();
+  doc["actuators"][0]["mr"]["c0_a"] = 2100.0;  // misspelt
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"actuators[0].mr.c0_a\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown parameter"), std::string::npos) << msg;
+
+  doc = building();
+  doc["actuators"][0]["mr"]["note"] = "published: N, cm, s";  // strings are comments
+  EXPECT_EQ(error_of(doc), "");
+
+  doc = building();
+  doc["actuators"][0].erase("mr");
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"actuators[0].mr\""), std::string::npos) << msg;
+
+  doc = building();
+  doc["actuators"][0]["mr"]["n"] = 0.5;
+  EXPECT_NE(error_of(doc).find("actuators[0].mr.n"), std::string::npos);
+
+  doc = building();
+  doc["actuators"][0]["type"] = "magic";
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("known: ideal_force, mr_damper, hydraulic"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, DeviceSubstep) {
+  json doc = building();
+  doc["actuators"][0]["mr"]["substep_s"] = 5e-6;
+  EXPECT_DOUBLE_EQ(parse_plant_json(doc.dump(), "x").actuators[0].substep_s, 5e-6);
+  doc = building();
+  doc["actuators"][0]["substep_s"] = 2e-5;
+  EXPECT_DOUBLE_EQ(parse_plant_json(doc.dump(), "x").actuators[0].substep_s, 2e-5);
+  doc["actuators"][0]["mr"]["substep_s"] = 5e-6;
+  std::string msg = error_of(doc);
+  EXPECT_NE(msg.find("given twice"), std::string::npos) << msg;
+  doc = building();
+  doc["actuators"][0]["mr"]["substep_s"] = 0.0;
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"actuators[0].mr.substep_s\""), std::string::npos) << msg;
+}
+
+TEST(PlantFile, HydraulicAndGroundErrors) {
+  const PlantModel h = read_plant_file(std::string(SIM_TEST_FIXTURES) + "/building_hydraulic.json");
+  EXPECT_EQ(h.actuators[0].type, "hydraulic");
+  EXPECT_DOUBLE_EQ(h.actuators[0].params.at("a3"), 29.6);
+  EXPECT_DOUBLE_EQ(h.actuators[0].substep_s, 0.0);  // no limit of its own
+
+  json doc = building();
+  doc["actuators"][0] = json::parse(R"({"name": "act", "type": "hydraulic", "hydraulic": {"a1": 1.0, "a2": 2.0}})");
+  std::string msg = error_of(doc);
+  EXPECT_NE(msg.find("\"actuators[0].hydraulic.a3\""), std::string::npos) << msg;
+
+  doc = building();
+  doc["Bg"] = {-98.3, -98.3};
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("\"Bg\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("got 2"), std::string::npos) << msg;
+
+  doc = building();
+  doc["sensors"][0]["ag"] = "one";
+  msg = error_of(doc);
+  EXPECT_NE(msg.find("sensors[0] (\"floor1_abs_acc\").ag"), std::string::npos) << msg;
 }
