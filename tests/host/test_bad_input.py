@@ -1,4 +1,5 @@
 """Bad parameter, design and scenario files: errors name file, key and value; nothing written."""
+import re
 import subprocess
 import sys
 
@@ -41,7 +42,9 @@ def test_scenario_errors(tmp_path, root):
 
 def test_gains_with_bad_design_writes_nothing(tmp_path, root):
     bad = tmp_path / "quarter_hinf.yaml"
-    bad.write_text((root / "designs" / "quarter_hinf.yaml").read_text().replace("gamma_factor: 2.34", "gamma_factor: 0.5"))
+    text = (root / "designs" / "quarter_hinf.yaml").read_text()
+    bad.write_text(re.sub(r"\ngamma_factor: [0-9.]+", "\ngamma_factor: 0.5", text))
+    assert bad.read_text() != text
     fw, plants = tmp_path / "fw", tmp_path / "plants"
     r = subprocess.run([sys.executable, "-m", "damperctl", "gains", str(bad), "--firmware-out", str(fw),
                         "--plants-out", str(plants)], capture_output=True, text=True, cwd=root)
