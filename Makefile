@@ -19,6 +19,8 @@ help:
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
 	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json"
 	@echo "make build  - firmware and simulator (CMake in build/cmake)"
+	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
+	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
 
 $(VENV)/.stamp: requirements.txt pyproject.toml
 	@command -v python3 >/dev/null || { echo "python3 (>= 3.10) is needed"; exit 1; }
@@ -59,13 +61,56 @@ build: $(CMAKE_BUILD)/.configured
 
 test: build
 	cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
-	$(NETNS) $(PY) -m pytest -q tests/host tests/integration
+	$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
 
 run: build
 	$(NETNS) $(PY) -m damperctl run --default
+	$(PY) -m damperctl run-report
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench
+	$(MAKE) --no-print-directory bench-target
+
+# --- lcm-spy (issue 6): the lcm-gen Java classes of lcmtypes/ in a jar, lcm-spy on LCM_URL -------------
+# make spy [LCM_URL=udpm://239.255.76.67:7667?ttl=0] [SPY_WITH="command run beside it"] [SPY_ARGS=...]
+# LCM runs inside scripts/netns-run (a private namespace): lcm-spy sees what SPY_WITH runs there.
+# Headless: xvfb-run -a -s "-screen 0 1360x850x24" make spy ... (docs/LCM_TOOLS.md).
+LCM_URL ?= udpm://239.255.76.67:7667?ttl=0
+LCM_JAVA := $(SITE)/share/java
+SPY_JAR := $(LCMGEN_DIR)/damperctl_msgs.jar
+SPY_PROBE_JAR := $(LCMGEN_DIR)/damperctl_spy_probe.jar
+$(SPY_JAR): $(LCMGEN_DIR)/.stamp
+	rm -rf $(LCMGEN_DIR)/java && mkdir -p $(LCMGEN_DIR)/java/src $(LCMGEN_DIR)/java/classes
+	$(LCM_GEN) -j --jpath $(LCMGEN_DIR)/java/src $(LCM_TYPES)
+	javac -nowarn -cp $(LCM_JAVA)/lcm.jar -d $(LCMGEN_DIR)/java/classes $$(find $(LCMGEN_DIR)/java/src -name '*.java')
+	jar cf $@ -C $(LCMGEN_DIR)/java/classes .
+$(SPY_PROBE_JAR): tools/spy/SpyProbe.java $(SPY_JAR)
+	rm -rf $(LCMGEN_DIR)/java/probe && mkdir -p $(LCMGEN_DIR)/java/probe
+	javac -nowarn -cp $(LCM_JAVA)/lcm.jar -d $(LCMGEN_DIR)/java/probe tools/spy/SpyProbe.java
+	jar cf $@ -C $(LCMGEN_DIR)/java/probe .
+spy-jar: $(SPY_JAR) $(SPY_PROBE_JAR)
+spy: spy-jar
+	$(NETNS) scripts/spy --lcm-url '$(LCM_URL)' $(SPY_ARGS) $(if $(SPY_WITH),-- $(SPY_WITH))
+
+# --- golden logs (issue 6): tests/golden/*.lcmlog, regenerate when the designs change ------------------
+golden: build
+	$(NETNS) $(PY) -m damperctl golden --update
+.PHONY: spy spy-jar golden
 
 clean:
 	rm -rf $(BUILD) out firmware/gen sim/plants
+
+# --- flash build (issue 5): Cortex-M4F images, CAN, processor-in-the-loop, target cost ----------------
+FW_TARGET := $(CMAKE_BUILD)/fw_target
+fw-target: $(CMAKE_BUILD)/.configured
+	@command -v arm-none-eabi-gcc >/dev/null || { echo "arm-none-eabi-gcc missing: scripts/setup-deps.sh"; exit 1; }
+	cmake --build $(CMAKE_BUILD) --target damperctl_fw_target -j $(JOBS)
+flash: fw-target
+	$(PY) firmware/target/tools/size_report.py --json $(FW_TARGET)/size_report.json \
+	  $(FW_TARGET)/damperctl_stm32f407.elf $(FW_TARGET)/damperctl_mps2_pil.elf
+	@echo "flash image (STM32F407VG): $(FW_TARGET)/damperctl_stm32f407.{elf,bin,map}"
+pil: build
+	$(NETNS) $(PY) -m damperctl.pil
+bench-target: fw-target
+	$(PY) firmware/target/tools/target_cost.py
+.PHONY: fw-target flash pil bench-target

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs (as root) or checks (otherwise) the Debian packages damperctl builds with.
-# usage: scripts/setup-deps.sh [--flash]   (--flash adds the Cortex-M4F toolchain and QEMU)
+# usage: scripts/setup-deps.sh
+# The Cortex-M4F toolchain and QEMU are included: the flash build and its tests are part of
+# `make build` and `make test` (PIL, CAN vectors on the target image).
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libglib2.0-0 libeigen3-dev nlohmann-json3-dev libcmocka-dev googletest libgtest-dev iproute2 util-linux)
-if [[ "${1:-}" == "--flash" ]]; then
-  pkgs+=(gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)
-fi
+pkgs=(build-essential cmake pkg-config libglib2.0-0 libeigen3-dev nlohmann-json3-dev libcmocka-dev googletest
+      libgtest-dev iproute2 util-linux gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+      openjdk-17-jdk-headless openjdk-17-jre xvfb fonts-dejavu-core chromium chromium-driver)
+# openjdk + xvfb: lcm-spy and its jar of the project types (make spy, tests/integration/test_spy.py);
+# chromium + chromium-driver: the headless check of out/report.html
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -141,6 +141,8 @@ def main(argv=None):
     b.add_argument("--out", default=str(ROOT / "out" / "bench"))
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
     b.set_defaults(fn=cmd_bench)
+    from .cli_logs import register as register_log_commands  # report, run-report, check-log, replay, golden, watch
+    register_log_commands(sub)
     args = ap.parse_args(argv)
     try:
         args.fn(args)

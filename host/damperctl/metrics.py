@@ -94,3 +94,12 @@ def building_metrics(arr, log, rate_hz):
         "commands_missing": sum(1 for s in set(seqs) if s not in arr["answered"]),
     }
     return m
+
+
+def run_metrics(road_type, decoded, plant_file, rate_hz):
+    """(arrays, metrics) of one decoded log: building metrics for earthquake runs, vehicle ones
+    otherwise. The one place runner, PIL and report choose the metric set."""
+    arr = log_arrays(decoded, plant_file)
+    if road_type == "earthquake":
+        return arr, building_metrics(arr, decoded, rate_hz)
+    return arr, vehicle_metrics(arr, rate_hz)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from . import lcmio
 from .errors import DamperctlError
-from .metrics import building_metrics, log_arrays, vehicle_metrics
+from .metrics import run_metrics
 from .scenario import ROOT, load_scenario, sim_road_args
 
 DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger_hinf.yaml",
@@ -54,8 +54,9 @@ def _stop(proc, sig=signal.SIGTERM, timeout=5.0):
         proc.wait()
 
 
-def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True):
-    """One lockstep (or real-time) run. Returns (log path or None, sim summary dict)."""
+def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True, firmware_cmd=None):
+    """One lockstep (or real-time) run. Returns (log path or None, sim summary dict).
+    firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: host/damperctl/pil.py)."""
     url = lcmio.lcm_url(port)
     env = lcmio.env_with_lcm_lib()
     stem = f"{road['id']}__{case['id']}"
@@ -77,8 +78,11 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
                 if log_p.poll() is not None or time.monotonic() - t0 > 10:
                     raise DamperctlError(f"logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
                 time.sleep(0.02)
-        fw = subprocess.Popen([*_pin(LOOP_CPU), lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller",
-                               case["controller"], "--mode", scn.mode], env=env, start_new_session=True,
+        from .runinfo import publish_run_info  # RUN_INFO: the log's first event says what the run is
+        publish_run_info(url, scn, road, case, extra_sim_args)
+        fw_argv = firmware_cmd(url, case, scn) if firmware_cmd else [
+            lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode]
+        fw = subprocess.Popen([*_pin(LOOP_CPU), *fw_argv], env=env, start_new_session=True,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         sim_cmd = [*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.case_plant_file(case)),
                    *sim_road_args(road),
@@ -115,7 +119,13 @@ def write_json_atomic(path: Path, data):
     tmp.replace(path)
 
 
-def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True):
+def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True, name=None,
+                 firmware_cmd=None, extra_sim_args=(), run_extra=None, extra=None):
+    """Every road x case of a scenario through firmware and simulator; metrics from the logs to
+    out_root/<name or scenario>/metrics.json (written atomically at the end).
+
+    For other firmware in the loop (PIL, CAN tunnel): ``firmware_cmd(outdir)`` returns run_one's
+    firmware_cmd; ``run_extra(outdir, case)`` adds per-run data; ``extra`` top-level data."""
     scn = load_scenario(path)
     lcmio.check_multicast_route()
     if not scn.plant_file.exists():
@@ -127,8 +137,10 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
             raise DamperctlError(f"{p} missing (case {case['id']}): run `make gains`")
         plant_files[case["id"]] = json.loads(p.read_text())
     plant_file = json.loads(scn.plant_file.read_text())
-    outdir = out_root / scn.name
+    name = name or scn.name
+    outdir = out_root / name
     outdir.mkdir(parents=True, exist_ok=True)
+    fw_cmd = firmware_cmd(outdir) if firmware_cmd else None
     runs, k = [], 0
     total = len(scn.roads) * len(scn.cases)
     for road in scn.roads:
@@ -136,13 +148,9 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
             k += 1
             t0 = time.monotonic()
             for attempt in (1, 2):
-                log, summ = run_one(scn, road, case, outdir, _port(k + 100 * attempt))
-                decoded = lcmio.read_log(log)
-                arr = log_arrays(decoded, plant_files[case["id"]])
-                if road["type"] == "earthquake":
-                    m = building_metrics(arr, decoded, scn.rate_hz)
-                else:
-                    m = vehicle_metrics(arr, scn.rate_hz)
+                log, summ = run_one(scn, road, case, outdir, _port(k + 100 * attempt), extra_sim_args,
+                                    firmware_cmd=fw_cmd)
+                _, m = run_metrics(road["type"], lcmio.read_log(log), plant_files[case["id"]], scn.rate_hz)
                 if m["steps"] == summ["steps"]:
                     break
                 # the log must hold every sample the simulator published: never compute metrics
@@ -152,14 +160,17 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True)
                 if attempt == 2:
                     raise DamperctlError(msg)
                 print(f"warning: {msg}; running it again", file=sys.stderr)
-            runs.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
-                         "plant": scn.case_plant_file(case).stem, "log": log.name, "metrics": m})
+            run = {"road": road["id"], "case": case["id"], "controller": case["controller"],
+                   "plant": scn.case_plant_file(case).stem, "log": log.name, "metrics": m}
+            if run_extra:
+                run.update(run_extra(outdir, case))
+            runs.append(run)
             if progress:
-                print(f"[{scn.name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
-                      f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.0f}x), "
+                print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
+                      f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
                       f"{m['commands_missing']} commands missing", file=sys.stderr, flush=True)
-    result = {"scenario": scn.name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
-              "rate_hz": scn.rate_hz, "runs": runs}
+    result = {"scenario": name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
+              "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
     write_json_atomic(outdir / "metrics.json", result)
     if plots:
         from . import plots as P

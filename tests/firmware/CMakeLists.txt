@@ -41,7 +41,7 @@ fw_cli_test(fw_cli_missing_value 2 "--lcm-url: missing value" --controller passi
 fw_cli_test(fw_cli_missing_controller 2 "--controller" --mode lockstep)
 
 # The core must stay portable: cross-compile and link it for the Cortex-M4F target
-# (skipped when arm-none-eabi-gcc is not installed; `scripts/setup-deps.sh --flash`).
+# (skipped when arm-none-eabi-gcc is not installed; `scripts/setup-deps.sh`).
 find_program(ARM_NONE_EABI_GCC arm-none-eabi-gcc)
 if(ARM_NONE_EABI_GCC)
   add_test(NAME fw_core_cortex_m4
@@ -51,3 +51,15 @@ if(ARM_NONE_EABI_GCC)
 else()
   message(STATUS "arm-none-eabi-gcc not found: skipping fw_core_cortex_m4")
 endif()
+
+# Golden-log regression (issue 6): every tests/golden/*.lcmlog replays bit for bit through the current
+# core and designs (damperctl-fw-replay; exit 3 = stale log: `make golden`), and an altered gain makes
+# the replay fail: A[0][0] of quarter_hinf (0.919) x (1 + 1e-6), a change of 15 float32 ulps.
+set(FW_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../golden)
+add_test(NAME fw_golden_replay
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/golden_replay.sh all $<TARGET_FILE:damperctl-fw-replay> ${FW_GOLDEN_DIR})
+add_test(NAME fw_golden_altered_gain_fails
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/golden_replay.sh perturbed $<TARGET_FILE:damperctl-fw-replay>
+          ${FW_GOLDEN_DIR}/quarter_hinf__hinf.lcmlog "A:0:0:*1.000001")
+add_test(NAME fw_replay_cli_usage
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.sh 2 "missing LOG" $<TARGET_FILE:damperctl-fw-replay>)

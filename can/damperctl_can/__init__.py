@@ -1,0 +1,1 @@
+"""damperctl CAN host side: the DBC codec (cantools), frame transports and the CAN<->LCM bridge."""

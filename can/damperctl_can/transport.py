@@ -1,0 +1,193 @@
+"""Frame transports of the bridge. Each moves (id, 8 data bytes) frames and has a fileno() for select.
+
+- UdpTunnel: 16-byte struct can_frame datagrams on 127.0.0.1 (where the kernel has no CAN).
+- PythonCan: a python-can bus (socketcan on a real interface; virtual for tests), filtered on the
+  firmware's transmit IDs.
+- QemuUart: the PIL image under qemu-system-arm; the an386's CMSDK UART0 is QEMU's stdio, carrying
+  SLIP-framed 16-byte frames (firmware/hal/uart/slip.h).
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+
+from .codec import WIRE_SIZE, from_wire, to_wire
+
+SLIP_END, SLIP_ESC, SLIP_ESC_END, SLIP_ESC_ESC = 0xC0, 0xDB, 0xDC, 0xDD
+
+
+def slip_encode(b: bytes) -> bytes:
+    return bytes([SLIP_END]) + b.replace(b"\xdb", b"\xdb\xdd").replace(b"\xc0", b"\xdb\xdc") + bytes([SLIP_END])
+
+
+class SlipDecoder:
+    def __init__(self):
+        self.buf = bytearray()
+        self.esc = False
+        self.bad = 0
+
+    def feed(self, data: bytes):
+        """Complete frames (bytes) found in data."""
+        out = []
+        for c in data:
+            if c == SLIP_END:
+                if len(self.buf) == WIRE_SIZE and not self.esc:
+                    out.append(bytes(self.buf))
+                elif self.buf or self.esc:
+                    self.bad += 1
+                self.buf.clear()
+                self.esc = False
+            elif self.esc:
+                self.esc = False
+                self.buf.append(SLIP_END if c == SLIP_ESC_END else SLIP_ESC if c == SLIP_ESC_ESC else c)
+                if c not in (SLIP_ESC_END, SLIP_ESC_ESC):
+                    self.bad += 1
+            elif c == SLIP_ESC:
+                self.esc = True
+            else:
+                self.buf.append(c)
+        return out
+
+
+def spawn_child(cmd, **kw):
+    """A firmware process the bridge owns (QEMU, or damperctl-fw-can on the UDP tunnel)."""
+    return subprocess.Popen(cmd, preexec_fn=_child_setup, **kw)
+
+
+def stop_child(proc, timeout=5.0):
+    if proc is not None and proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+class UdpTunnel:
+    def __init__(self, local_port: int, remote_port: int):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.bind(("127.0.0.1", local_port))       # loopback only
+        self.sock.connect(("127.0.0.1", remote_port))
+        self.sock.setblocking(False)
+        self.dropped = 0
+
+    def fileno(self):
+        return self.sock.fileno()
+
+    def send(self, frame_id: int, data: bytes):
+        self.sock.send(to_wire(frame_id, data))
+
+    def recv_all(self):
+        out = []
+        while True:
+            try:
+                b = self.sock.recv(64)
+            except (BlockingIOError, InterruptedError):
+                return out
+            except ConnectionRefusedError:  # the peer is not (yet) listening: ICMP port unreachable
+                continue
+            f = from_wire(b)
+            if f is None:
+                self.dropped += 1
+            else:
+                out.append(f)
+
+    def close(self):
+        self.sock.close()
+
+
+class PythonCan:
+    """A python-can bus; receives only the firmware's transmit IDs (0x100..0x103, 0x300..0x303)."""
+
+    FILTERS = [{"can_id": 0x100, "can_mask": 0x7FC, "extended": False},
+               {"can_id": 0x300, "can_mask": 0x7FC, "extended": False}]
+
+    def __init__(self, interface: str, channel: str, **kw):
+        import can
+        self.can = can
+        self.bus = can.Bus(interface=interface, channel=channel, can_filters=self.FILTERS, **kw)
+
+    def fileno(self):
+        try:
+            return self.bus.fileno()
+        except (NotImplementedError, AttributeError):
+            return None  # polled by the bridge
+
+    def send(self, frame_id: int, data: bytes):
+        self.bus.send(self.can.Message(arbitration_id=frame_id, is_extended_id=False, data=data))
+
+    def recv_all(self):
+        out = []
+        while True:
+            m = self.bus.recv(timeout=0)
+            if m is None:
+                return out
+            if not (m.is_extended_id or m.is_remote_frame or m.is_error_frame):
+                out.append((m.arbitration_id, bytes(m.data)))
+
+    def close(self):
+        self.bus.shutdown()
+
+
+def qemu_command(image, semihost_log=None, extra=()):
+    """qemu-system-arm for the PIL image: mps2-an386 (Cortex-M4F), deterministic virtual clock,
+    UART0 on stdio, semihosting console to a file (or discarded)."""
+    qemu = shutil.which("qemu-system-arm")
+    if qemu is None:
+        raise FileNotFoundError("qemu-system-arm not found (Debian: qemu-system-arm; scripts/setup-deps.sh)")
+    sh = f"file,id=sh0,path={semihost_log}" if semihost_log else "null,id=sh0"
+    return [qemu, "-M", "mps2-an386", "-cpu", "cortex-m4", "-icount", "shift=0", "-nodefaults",
+            "-display", "none", "-monitor", "none", "-nic", "none", "-serial", "stdio", "-chardev", sh,
+            "-semihosting-config", "enable=on,target=native,chardev=sh0", "-kernel", str(image), *extra]
+
+
+def _child_setup():
+    """In the QEMU child: its own process group (a SIGTERM to the bridge's group, as the runner
+    sends, reaches only the bridge, which then asks the firmware for its final status and stops
+    QEMU itself), and SIGTERM when the bridge dies (no orphaned emulator)."""
+    import ctypes
+    os.setpgid(0, 0)
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+class QemuUart:
+    def __init__(self, image, semihost_log=None, extra=()):
+        self.cmd = qemu_command(image, semihost_log, extra)
+        self.proc = spawn_child(self.cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                bufsize=0)
+        os.set_blocking(self.proc.stdout.fileno(), False)
+        self.slip = SlipDecoder()
+        self.dropped = 0
+
+    def fileno(self):
+        return self.proc.stdout.fileno()
+
+    def send(self, frame_id: int, data: bytes):
+        self.proc.stdin.write(slip_encode(to_wire(frame_id, data)))
+
+    def send_many(self, frames):
+        self.proc.stdin.write(b"".join(slip_encode(to_wire(i, d)) for i, d in frames))
+
+    def recv_all(self):
+        out = []
+        while True:
+            try:
+                b = os.read(self.proc.stdout.fileno(), 4096)
+            except BlockingIOError:
+                return out
+            if not b:
+                raise EOFError(f"qemu exited ({self.proc.poll()}): {self.proc.stderr.read().decode()[-400:]}")
+            for w in self.slip.feed(b):
+                f = from_wire(w)
+                if f is None:
+                    self.dropped += 1
+                else:
+                    out.append(f)
+
+    def close(self):
+        stop_child(self.proc)

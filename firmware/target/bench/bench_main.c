@@ -1,0 +1,134 @@
+/* Target cost bench (QEMU mps2-an386, Cortex-M4F): runs one controller step of every design in
+ * fw_designs[] between two marker calls, so that QEMU's instruction trace (-singlestep -d exec)
+ * gives the instructions of each step (firmware/target/tools/target_cost.py counts them).
+ * Regions, in this order: calibration (empty), then per design: "controller" (controller_update:
+ * the state-space update, saturation and checks), "app" (fw_app_on_sample: supervisor + controller
+ * + command), "can_io" (CAN receive of the sample's frames + command frames). Deterministic: no
+ * interrupts, fixed inputs. Names and dimensions go to the semihosting console. */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "controller.h"
+#include "fw_app.h"
+#include "fw_can.h"
+#include "fw_gains.h"
+#include "semihost.h"
+
+static fw_app_t app;
+static controller_t ctl;
+static fw_can_rx_t can_rx;
+static fw_can_tx_t can_tx;
+static volatile float sink;
+
+__attribute__((noinline)) void bench_begin(uint32_t tag)
+{
+    __asm volatile("" : : "r"(tag) : "memory");
+}
+
+__attribute__((noinline)) void bench_end(uint32_t tag)
+{
+    __asm volatile("" : : "r"(tag) : "memory");
+}
+
+/* Inputs inside the design's sensor range (so the supervisor lets the step run). */
+static void make_input(const fw_gains_t *g, uint32_t k, fw_sample_t *s)
+{
+    unsigned i;
+    s->utime = (int64_t)k * FW_PERIOD_US;
+    s->seq = (int64_t)k;
+    s->n_y = (int8_t)g->ny;
+    for (i = 0; i < FW_MAX_NY; i++) {
+        s->y[i] = 0.0f;
+    }
+    for (i = 0; i < g->ny; i++) {
+        const float mid = 0.5f * (g->y_min[i] + g->y_max[i]);
+        const float span = g->y_max[i] - g->y_min[i];
+        s->y[i] = mid + span * 0.01f * (float)((k + i) % 7u) / 7.0f;
+    }
+}
+
+static void put(const char *s) { semihost_write0(s); }
+static void put_u(uint32_t v) { semihost_write_u32(v); }
+
+int main(void)
+{
+    unsigned d;
+    put("bench: designs ");
+    put_u(fw_n_designs);
+    put("\n");
+    bench_begin(0u);
+    bench_end(0u);
+    for (d = 0; d < fw_n_designs; d++) {
+        const fw_gains_t *g = fw_designs[d];
+        controller_output_t out;
+        fw_sample_t s;
+        fw_command_t cmd;
+        fw_can_frame_t frames[FW_CAN_N_SENSOR], act[FW_CAN_N_ACT];
+        fw_can_config_t cfg;
+        unsigned k, n;
+        uint32_t step;
+
+        put("design ");
+        put_u(d);
+        put(" ");
+        put(g->name);
+        put(" nx ");
+        put_u(g->nx);
+        put(" ny ");
+        put_u(g->ny);
+        put(" nu ");
+        put_u(g->nu);
+        put(" kind ");
+        put_u(g->output_kind);
+        put("\n");
+
+        /* the controller step alone, after two warm-up steps */
+        controller_init(&ctl, controller_type_for(g), g);
+        for (step = 0; step < 3u; step++) {
+            make_input(g, step, &s);
+            if (step == 2u) {
+                bench_begin(1u + 3u * d);
+            }
+            (void)controller_update(&ctl, s.y, &out);
+            if (step == 2u) {
+                bench_end(1u + 3u * d);
+            }
+            sink = out.force[0];
+        }
+
+        /* the whole firmware step: sequence, supervisor, controller, command */
+        (void)fw_app_init(&app, g);
+        for (step = 0; step < 3u; step++) {
+            make_input(g, step, &s);
+            if (step == 2u) {
+                bench_begin(2u + 3u * d);
+            }
+            (void)fw_app_on_sample(&app, &s, &cmd);
+            if (step == 2u) {
+                bench_end(2u + 3u * d);
+            }
+            sink = cmd.force[0];
+        }
+
+        /* CAN I/O of one step: decode the sample's frames, encode the command */
+        fw_can_rx_init(&can_rx);
+        fw_can_tx_init(&can_tx);
+        for (step = 0; step < 3u; step++) {
+            make_input(g, step, &s);
+            n = fw_can_encode_sample((uint8_t)step, g->ny, s.y, frames);
+            if (step == 2u) {
+                bench_begin(3u + 3u * d);
+            }
+            for (k = 0; k < n; k++) {
+                (void)fw_can_rx_frame(&can_rx, &frames[k], 0, &s, &cfg);
+            }
+            (void)fw_can_tx_command(&can_tx, &cmd, act);
+            if (step == 2u) {
+                bench_end(3u + 3u * d);
+            }
+            sink = (float)act[0].data[0];
+        }
+    }
+    put("bench: done\n");
+    semihost_exit(0);
+}

@@ -1,0 +1,102 @@
+# damperctl Cortex-M4F images (cross build; started by firmware/target/CMakeLists.txt as an
+# ExternalProject with arm-none-eabi.cmake, output in build/cmake/fw_target/):
+#   damperctl_stm32f407.elf/.bin/.map  the flash image (STM32F407VG, bxCAN)
+#   damperctl_mps2_pil.elf             the same firmware on QEMU's mps2-an386 (CAN frames over UART0)
+#   damperctl_mps2_bench.elf           instruction-count bench of every design (QEMU)
+cmake_minimum_required(VERSION 3.20)
+project(damperctl_target C)
+
+set(FW_GEN_DIR "" CACHE PATH "generated gain headers (firmware/gen)")
+set(DAMPERCTL_PYTHON "" CACHE FILEPATH "Python with cantools")
+set(FW_TARGET_CONTROLLER "half_passenger_hinf" CACHE STRING
+    "design the STM32F407 image runs from power-up (the largest design: the budget case)")
+set(FW_FLASH_BUDGET 65536 CACHE STRING "[bytes] flash budget")
+set(FW_RAM_BUDGET 16384 CACHE STRING "[bytes] RAM budget (static + stack)")
+foreach(v FW_GEN_DIR DAMPERCTL_PYTHON)
+  if(NOT ${v})
+    message(FATAL_ERROR "${v} is not set (build through the top-level project: make flash)")
+  endif()
+endforeach()
+
+get_filename_component(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../../.. ABSOLUTE)
+# the power-up design must exist (a typo would silently give a passive ECU)
+file(READ ${FW_GEN_DIR}/fw_designs.c FW_DESIGNS_C)
+if(NOT FW_TARGET_CONTROLLER STREQUAL "passive" AND NOT FW_DESIGNS_C MATCHES "&${FW_TARGET_CONTROLLER}_gains,")
+  message(FATAL_ERROR "FW_TARGET_CONTROLLER=${FW_TARGET_CONTROLLER} is not in ${FW_GEN_DIR}/fw_designs.c")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${FW_GEN_DIR}/fw_designs.c)
+set(FW ${ROOT}/firmware)
+set(T ${FW}/target)
+
+# cantools: C pack/unpack from the DBC, into this build tree
+set(CAN_GEN ${CMAKE_BINARY_DIR}/can/gen)
+add_custom_command(
+  OUTPUT ${CAN_GEN}/damperctl.c ${CAN_GEN}/damperctl.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CAN_GEN}
+  COMMAND ${DAMPERCTL_PYTHON} -m cantools generate_c_source --use-float ${ROOT}/can/damperctl.dbc -o ${CAN_GEN}
+  DEPENDS ${ROOT}/can/damperctl.dbc
+  COMMENT "cantools: C pack/unpack from can/damperctl.dbc (target)"
+  VERBATIM)
+
+set(CPU -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_C_FLAGS_RELEASE "")
+set(CMAKE_BUILD_TYPE "")
+add_compile_options(${CPU} -O2 -g -ffunction-sections -fdata-sections -fno-common -Wall -Wextra -Werror)
+set(STRICT -pedantic -Wdouble-promotion -Wshadow -Wconversion)
+
+include_directories(${FW}/core ${FW}/hal ${FW}/hal/can ${FW}/hal/uart ${T}/common ${CAN_GEN})
+
+# portable code, strict flags (as the host build)
+add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/ss_controller.c
+  ${FW}/core/supervisor.c ${FW}/hal/can/fw_can.c ${FW}/hal/can/hal_can.c ${FW}/hal/can/fw_can_loop.c
+  ${CAN_GEN}/damperctl.h)
+target_compile_options(t_core PRIVATE ${STRICT})
+add_library(t_uart OBJECT ${FW}/hal/uart/slip.c ${FW}/hal/uart/uart_can_port.c ${CAN_GEN}/damperctl.h)
+target_compile_options(t_uart PRIVATE ${STRICT})
+# generated code: the generators' style, -Wall -Wextra -Werror
+add_library(t_gen OBJECT ${FW_GEN_DIR}/fw_designs.c ${CAN_GEN}/damperctl.c)
+target_include_directories(t_gen PRIVATE ${FW_GEN_DIR})
+# startup and libc subset: no loop idioms turned into calls to the functions being defined
+add_library(t_rt OBJECT ${T}/common/startup_cm4.c ${T}/common/mini_libc.c ${T}/common/systick.c)
+target_compile_options(t_rt PRIVATE -fno-tree-loop-distribute-patterns -ffreestanding)
+
+function(fw_image name ld)
+  cmake_parse_arguments(I "" "" "SOURCES;OBJECTS;DEFINES" ${ARGN})
+  add_executable(${name} ${I_SOURCES})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf")
+  target_compile_definitions(${name} PRIVATE ${I_DEFINES})
+  foreach(o ${I_OBJECTS})
+    target_sources(${name} PRIVATE $<TARGET_OBJECTS:${o}>)
+  endforeach()
+  target_link_options(${name} PRIVATE ${CPU} -nostdlib -nostartfiles -Wl,--gc-sections
+    -Wl,-T,${ld} -L${T}/common -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
+  target_link_libraries(${name} PRIVATE gcc)
+  set_target_properties(${name} PROPERTIES LINK_DEPENDS "${ld};${T}/common/sections.ld")
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}> ${CMAKE_CURRENT_BINARY_DIR}/${name}.bin
+    COMMAND ${DAMPERCTL_PYTHON} ${T}/tools/size_report.py --quiet-if-ok
+            --flash-budget ${FW_FLASH_BUDGET} --ram-budget ${FW_RAM_BUDGET} $<TARGET_FILE:${name}>
+    VERBATIM)
+endfunction()
+
+fw_image(damperctl_stm32f407 ${T}/stm32f407/stm32f407vg.ld
+  SOURCES ${T}/common/target_main.c ${T}/stm32f407/board_stm32f407.c ${T}/stm32f407/bxcan.c
+          ${T}/stm32f407/vectors_stm32f407.c
+  OBJECTS t_core t_gen t_rt
+  DEFINES FW_TARGET_CONTROLLER="${FW_TARGET_CONTROLLER}" FW_TARGET_MODE=FW_CAN_MODE_REALTIME)
+target_include_directories(damperctl_stm32f407 PRIVATE ${T}/stm32f407)
+
+fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
+  SOURCES ${T}/common/target_main.c ${T}/mps2_an386/board_mps2.c ${T}/mps2_an386/semihost.c
+          ${T}/mps2_an386/vectors_mps2.c
+  OBJECTS t_core t_uart t_gen t_rt
+  DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP)
+target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
+
+fw_image(damperctl_mps2_bench ${T}/mps2_an386/mps2_an386.ld
+  SOURCES ${T}/bench/bench_main.c ${T}/mps2_an386/semihost.c ${T}/mps2_an386/vectors_mps2.c
+  OBJECTS t_core t_gen t_rt)
+target_include_directories(damperctl_mps2_bench PRIVATE ${T}/mps2_an386)

@@ -1,0 +1,76 @@
+"""End to end over CAN frames (LCM on loopback: run inside scripts/netns-run, as `make test` does).
+
+- UDP tunnel: simulator (LCM) <-> bridge <-> damperctl-fw-can, the firmware with the CAN HAL,
+  16-byte struct can_frame datagrams on 127.0.0.1 (this kernel has no CAN).
+- PIL: the same with the Cortex-M4F image under QEMU (mps2-an386), frames over its UART.
+Both run a short quarter-car scenario (both roads, both cases) and must reproduce the SIL metrics:
+the measurements travel as float32, so the loop is the SIL loop bit for bit."""
+import json
+import os
+import shutil
+
+import pytest
+
+
+def unique_port(k=0):
+    return 30000 + (os.getpid() * 8 + k) % 30000
+
+SCENARIO = """
+scenario: quarter_can_e2e
+plant: quarter_car
+rate_hz: 1000.0
+substeps: 10
+mode: lockstep
+roads:
+  - {id: hump_70kmh, type: hump, speed_kmh: 70.0, duration_s: 1.5, height_m: 0.01, length_m: 0.10, start_s: 0.3}
+  - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 2.0, seed: 21}
+cases:
+  - {id: passive, controller: passive}
+  - {id: hinf, controller: quarter_hinf}
+"""
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory):
+    from damperctl import lcmio
+    lcmio.check_multicast_route()
+    d = tmp_path_factory.mktemp("can_e2e")
+    p = d / "quarter_can_e2e.yaml"
+    p.write_text(SCENARIO)
+    from damperctl.runner import run_scenario
+    sil = run_scenario(p, out_root=d / "out", progress=False, plots=False)
+    return p, d / "out", sil
+
+
+def check_same_as_sil(sil, res):
+    from damperctl.pil import compare
+    rows = compare(sil, res)
+    assert len(rows) == 12
+    worst = max(r[5] for r in rows)
+    assert worst <= 1e-9, rows  # float32 on the bus: the same loop as SIL
+    for r in res["runs"]:
+        assert r["metrics"]["commands_missing"] == 0
+        assert r["metrics"]["steps"] == (1500 if r["road"].startswith("hump") else 2000)
+        b = r["can"]["bridge"]
+        assert b["commands"] == b["samples"] and b["rejected"] == 0 and b["unmatched"] == 0
+        st = r["can"]["firmware_status"]
+        assert st["RxMalformed"] == 0 and st["RxChecksumErrors"] == 0 and st["RxCounterErrors"] == 0
+
+
+def test_udp_tunnel_quarter_car_end_to_end(scenario):
+    from damperctl.pil import run_in_loop, udp_tunnel_cmd
+    path, out, sil = scenario
+    res = run_in_loop(path, "quarter_can_e2e_udp", lambda o: udp_tunnel_cmd(o, unique_port(1)), out, progress=False)
+    check_same_as_sil(sil, res)
+    assert json.loads((out / "quarter_can_e2e_udp" / "metrics.json").read_text())["runs"]
+
+
+@pytest.mark.skipif(shutil.which("qemu-system-arm") is None, reason="qemu-system-arm not installed")
+def test_pil_quarter_car_matches_sil(scenario):
+    from damperctl.pil import DEFAULT_IMAGE, run_pil
+    if not DEFAULT_IMAGE.exists():
+        pytest.skip(f"{DEFAULT_IMAGE} not built (arm-none-eabi-gcc missing?)")
+    path, out, sil = scenario
+    res = run_pil(path, DEFAULT_IMAGE, out, progress=False)
+    check_same_as_sil(sil, res)
+    assert res["scenario"] == "quarter_can_e2e_pil"
