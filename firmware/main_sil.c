@@ -14,6 +14,7 @@
 #include "fw_app.h"
 #include "fw_gains.h"
 #include "hal.h"
+#include "fw_posix.h"
 #include "hal_lcm.h"
 
 #define DEFAULT_LCM_URL "udpm://239.255.76.67:7667?ttl=0"
@@ -170,20 +171,9 @@ static void list_designs(void)
         const fw_gains_t *g = fw_designs[i];
         printf("%-24s nx=%u ny=%u nu=%u output=%s hash=%s\n", g->name, (unsigned)g->nx,
                (unsigned)g->ny, (unsigned)g->nu,
-               g->output_kind == FW_OUTPUT_CLIPPED_VOLTAGE ? "clipped_voltage" : "force",
+               fw_posix_output_kind_name(g->output_kind),
                g->input_hash != NULL ? g->input_hash : "-");
     }
-}
-
-static const fw_gains_t *find_design(const char *name)
-{
-    unsigned i;
-    for (i = 0; i < fw_n_designs; i++) {
-        if (strcmp(fw_designs[i]->name, name) == 0) {
-            return fw_designs[i];
-        }
-    }
-    return NULL;
 }
 
 static void publish_status(loop_t *loop)
@@ -323,8 +313,7 @@ int main(int argc, char **argv)
     options_t opt;
     const fw_gains_t *gains = NULL;
     const char *why;
-    sigset_t stop_signals, wait_mask;
-    struct sigaction sa;
+    sigset_t wait_mask;
     loop_t loop;
     int rc;
 
@@ -340,7 +329,7 @@ int main(int argc, char **argv)
         return usage_error("--controller", NULL, "missing (a design name or passive)");
     }
     if (strcmp(opt.controller, "passive") != 0) {
-        gains = find_design(opt.controller);
+        gains = fw_posix_find_design(opt.controller);
         if (gains == NULL) {
             return usage_error("--controller", opt.controller, "unknown design (see --list)");
         }
@@ -355,18 +344,7 @@ int main(int argc, char **argv)
     /* SIGINT/SIGTERM stay blocked except while waiting in ppoll (wait_mask), so a
      * signal can never slip in between "check stop flag" and "block". LCM's own
      * receive thread masks every signal, so they are delivered to this thread. */
-    sigemptyset(&stop_signals);
-    sigaddset(&stop_signals, SIGINT);
-    sigaddset(&stop_signals, SIGTERM);
-    sigprocmask(SIG_BLOCK, &stop_signals, &wait_mask);
-    sigdelset(&wait_mask, SIGINT);
-    sigdelset(&wait_mask, SIGTERM);
-    memset(&sa, 0, sizeof(sa));
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0; /* no SA_RESTART: interrupt the wait */
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    fw_posix_block_stop_signals(on_stop_signal, &wait_mask);
 
     hal_lcm_init(&hal_lcm, &app);
     rc = hal_lcm_open(&hal_lcm, opt.lcm_url, &wait_mask);

@@ -9,7 +9,7 @@ target_link_libraries(damperctl-logger PRIVATE Threads::Threads)
 # Golden-log regression of the firmware core (issue 6): replays a log's SENSORS through the
 # LCM HAL decoder into the core + generated designs, compares with the logged COMMANDS.
 add_executable(damperctl-fw-replay damperctl_fw_replay.c)
-target_link_libraries(damperctl-fw-replay PRIVATE damperctl_fw_hal_lcm damperctl_fw_gen damperctl_fw_core
+target_link_libraries(damperctl-fw-replay PRIVATE damperctl_fw_hal_lcm damperctl_fw_posix damperctl_fw_gen damperctl_fw_core
   damperctl_msgs_c lcm_shared)
 target_compile_options(damperctl-fw-replay PRIVATE -Wall -Wextra -Werror)
 set_target_properties(damperctl-fw-replay PROPERTIES C_STANDARD 99)

@@ -39,6 +39,8 @@
 
 #include <lcm/eventlog.h>
 
+#include "fw_posix.h"
+
 #include "damperctl_msgs_actuator_command_t.h"
 #include "damperctl_msgs_controller_status_t.h"
 #include "damperctl_msgs_run_info_t.h"
@@ -157,17 +159,6 @@ static uint64_t gains_digest(const fw_gains_t *g)
 static void digest_hex(const fw_gains_t *g, char out[17])
 {
     snprintf(out, 17, "%016" PRIx64, gains_digest(g));
-}
-
-static const fw_gains_t *find_design(const char *name)
-{
-    unsigned i;
-    for (i = 0; i < fw_n_designs; i++) {
-        if (strcmp(fw_designs[i]->name, name) == 0) {
-            return fw_designs[i];
-        }
-    }
-    return NULL;
 }
 
 /* ---- perturbed copy of a design ---- */
@@ -474,7 +465,7 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
     if (strcmp(controller, "passive") != 0) {
-        gains = find_design(controller);
+        gains = fw_posix_find_design(controller);
         if (gains == NULL) {
             fprintf(stderr, "damperctl-fw-replay: controller '%s' is not in this firmware build (fw_designs[]; "
                     "--list)%s\n", controller, ri.present ? ": the golden log is stale, regenerate it (make golden)" : "");

@@ -15,6 +15,7 @@
 #include "fw_app.h"
 #include "fw_can_loop.h"
 #include "fw_gains.h"
+#include "fw_posix.h"
 
 #define EXIT_USAGE 2
 #define EXIT_LINK 3
@@ -72,8 +73,7 @@ int main(int argc, char **argv)
     uint8_t mode = FW_CAN_MODE_LOCKSTEP;
     long status_every = 1000, lport = 0, rport = 0;
     const fw_gains_t *gains = NULL;
-    sigset_t stop_signals, wait_mask;
-    struct sigaction sa;
+    sigset_t wait_mask;
     int i, rc;
 
     for (i = 1; i < argc; i++) {
@@ -131,8 +131,8 @@ int main(int argc, char **argv)
         return bad("--can-if/--udp", NULL, "give exactly one of them");
     }
     if (strcmp(controller, "passive") != 0) {
-        gains = fw_can_find_design(fw_designs, fw_n_designs, fw_can_name_id(controller));
-        if (gains == NULL || strcmp(gains->name, controller) != 0) {
+        gains = fw_posix_find_design(controller);
+        if (gains == NULL) {
             return bad("--controller", controller, "unknown design (see --list)");
         }
     }
@@ -141,17 +141,7 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    sigemptyset(&stop_signals);
-    sigaddset(&stop_signals, SIGINT);
-    sigaddset(&stop_signals, SIGTERM);
-    sigprocmask(SIG_BLOCK, &stop_signals, &wait_mask);
-    sigdelset(&wait_mask, SIGINT);
-    sigdelset(&wait_mask, SIGTERM);
-    memset(&sa, 0, sizeof(sa));
-    sa.sa_handler = on_stop;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    fw_posix_block_stop_signals(on_stop, &wait_mask);
 
     rc = ifname != NULL ? can_socket_open(&link_, ifname, &wait_mask)
                         : can_udp_open(&link_, (uint16_t)lport, (uint16_t)rport, &wait_mask);
