@@ -10,7 +10,7 @@ LCMGEN_DIR := $(BUILD)/lcmgen
 JOBS ?= 2
 NETNS := scripts/netns-run
 
-.PHONY: all venv deps lcmgen gains build test test-host test-c run bench clean help
+.PHONY: all venv deps lcmgen gains build test run bench clean help
 all: build
 
 help:
@@ -21,6 +21,7 @@ help:
 	@echo "make build  - firmware and simulator (CMake in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
+	@echo "make flash  - Cortex-M4F (STM32F407) image with size report; make pil - that code under QEMU in the loop"
 
 $(VENV)/.stamp: requirements.txt pyproject.toml
 	@command -v python3 >/dev/null || { echo "python3 (>= 3.10) is needed"; exit 1; }

@@ -1,4 +1,4 @@
-"""damperctl command line: gains | design | run | bench."""
+"""damperctl command line: design, synthesis and code generation, SIL runs, logs and reports."""
 from __future__ import annotations
 
 import argparse
