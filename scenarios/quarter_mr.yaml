@@ -9,7 +9,7 @@ substeps: 10
 mode: lockstep
 roads:
   - {id: hump_70kmh, type: hump, speed_kmh: 70.0, duration_s: 5.0, height_m: 0.01, length_m: 0.10, start_s: 1.0}
-  - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 60.0, seed: 8608}
+  - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 60.0, seed: 8608, fade_in_m: 20.0}
 cases:
   - {id: passive, controller: passive}
   - {id: clipped, controller: quarter_hinf_clipped, plant: quarter_car_mr}

@@ -24,7 +24,9 @@ ROAD_SPECS = {
     "hump": {"height_m": Field(float, positive=True, hi=0.5), "length_m": Field(float, positive=True, hi=50.0),
              "start_s": Field(float, lo=0.0, hi=100.0)},
     "sine": {"amplitude_m": Field(float, positive=True, hi=0.5), "frequency_hz": Field(float, positive=True, hi=100.0)},
-    "iso": {"class": Field(str, choices=tuple("ABCDEFGH")), "seed": Field(int, lo=0)},
+    # fade_in_m: raised-cosine fade over the first metres, so the road's slope does not jump at s = 0
+    "iso": {"class": Field(str, choices=tuple("ABCDEFGH")), "seed": Field(int, lo=0),
+            "fade_in_m": Field(float, required=False, default=0.0, lo=0.0, hi=1000.0)},
     # ground acceleration record; `record` relative to the project root (../shared/data/...)
     "earthquake": {"record": Field(str), "record_dt": Field(float, positive=True),
                    "time_scale": Field(float, positive=True, hi=10.0), "units": Field(str, choices=("m/s2", "g"))},
@@ -104,5 +106,5 @@ def sim_road_args(road) -> list:
     elif road["type"] == "sine":
         a += ["--sine-amplitude", repr(road["amplitude_m"]), "--sine-frequency", repr(road["frequency_hz"])]
     else:
-        a += ["--iso-class", road["class"], "--seed", str(road["seed"])]
+        a += ["--iso-class", road["class"], "--seed", str(road["seed"]), "--iso-fade-in", repr(road["fade_in_m"])]
     return a
