@@ -62,7 +62,7 @@ class IdealForceActuator final : public Actuator {
 };
 
 // Spencer, Dyke, Sain & Carlson 1997 phenomenological MR damper (docs/INTERFACES.md, issue 4;
-// /work/shared/spec/MODELS.md section 4), SI. States [y, z, u]: the internal displacement y [m],
+// ../shared/spec/MODELS.md section 4), SI. States [y, z, u]: the internal displacement y [m],
 // the Bouc-Wen variable z [m] and the filtered voltage u [V]:
 //   y_dot = (alpha z + c0 x_dot + k0 (x - y)) / (c0 + c1)
 //   z_dot = -gamma |x_dot - y_dot| z |z|^(n-1) - beta (x_dot - y_dot) |z|^n + A (x_dot - y_dot)

@@ -65,11 +65,10 @@ def test_udp_tunnel_quarter_car_end_to_end(scenario):
     assert json.loads((out / "quarter_can_e2e_udp" / "metrics.json").read_text())["runs"]
 
 
-@pytest.mark.skipif(shutil.which("qemu-system-arm") is None, reason="qemu-system-arm not installed")
 def test_pil_quarter_car_matches_sil(scenario):
     from damperctl.pil import DEFAULT_IMAGE, run_pil
-    if not DEFAULT_IMAGE.exists():
-        pytest.skip(f"{DEFAULT_IMAGE} not built (arm-none-eabi-gcc missing?)")
+    assert shutil.which("qemu-system-arm"), "qemu-system-arm missing: run scripts/setup-deps.sh"
+    assert DEFAULT_IMAGE.exists(), f"{DEFAULT_IMAGE} not built (arm-none-eabi-gcc missing? scripts/setup-deps.sh)"
     path, out, sil = scenario
     res = run_pil(path, DEFAULT_IMAGE, out, progress=False)
     check_same_as_sil(sil, res)

@@ -276,8 +276,8 @@ def _wd(port, method, path, body=None):
         return json.loads(r.read())["value"]
 
 
-@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs Debian chromium and chromium-driver")
 def test_run_report_renders_in_headless_chromium(runs, tmp_path):
+    assert CHROMIUM and DRIVER, "needs Debian chromium and chromium-driver: run scripts/setup-deps.sh"
     out, _ = runs
     (out / "family").mkdir(exist_ok=True)
     (out / "family" / "report.html").write_text("<!DOCTYPE html><title>family</title><p>family report</p>")

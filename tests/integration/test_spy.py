@@ -40,8 +40,11 @@ cases:
 CHANNEL_TYPES = {"RUN_INFO": "run_info_t", "SENSORS": "sensor_sample_t", "COMMANDS": "actuator_command_t",
                  "TRUTH": "plant_truth_t", "CONTROLLER_STATUS": "controller_status_t"}
 
-pytestmark = pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("java") and shutil.which("javac")),
-                                reason="needs Xvfb and a JDK (Debian: xvfb, openjdk-17-jdk-headless)")
+@pytest.fixture(autouse=True)
+def _tools():
+    """Installed by scripts/setup-deps.sh: a missing tool is a failure, not a skip."""
+    assert shutil.which("Xvfb") and shutil.which("java") and shutil.which("javac"), \
+        "needs Xvfb and a JDK (Debian: xvfb, openjdk-17-jdk-headless): run scripts/setup-deps.sh"
 
 
 @pytest.fixture
