@@ -33,7 +33,7 @@ rate_hz: 1000.0
 substeps: 10
 mode: lockstep
 roads:
-  - {id: hump_4s, type: hump, speed_kmh: 70.0, duration_s: 4.0, height_m: 0.01, length_m: 0.10, start_s: 0.5}
+  - {id: hump_8s, type: hump, speed_kmh: 70.0, duration_s: 8.0, height_m: 0.01, length_m: 0.10, start_s: 0.5}
 cases:
   - {id: hinf, controller: quarter_hinf}
 """
@@ -96,12 +96,12 @@ def test_lcm_spy_lists_every_type_and_decodes_the_live_channels(xvfb, tmp_path):
         scn = load_scenario(tmp_path / "spy_quarter.yaml")
         done = {}
 
-        def run():   # lockstep capped at real time, so lcm-spy watches a live 4 s run
+        def run():   # lockstep capped at real time, so lcm-spy watches a live 8 s run
             done["log"], done["summary"] = run_one(scn, scn.roads[0], scn.cases[0], tmp_path, port,
                                                    extra_sim_args=("--max-speed", "1"))
         t = threading.Thread(target=run)
         t.start()
-        time.sleep(3.0)                     # mid-run: snapshot while messages flow
+        time.sleep(4.0)                     # mid-run (with margin for a slow start): snapshot while messages flow
         probe.stdin.write("go\n")
         probe.stdin.flush()
         t.join(60)
@@ -110,7 +110,7 @@ def test_lcm_spy_lists_every_type_and_decodes_the_live_channels(xvfb, tmp_path):
         if probe.poll() is None:
             probe.kill()
             probe.wait()
-    assert done.get("summary", {}).get("steps") == 4000
+    assert done.get("summary", {}).get("steps") == 8000
 
     spy = json.loads(report.read_text())
     project_types = {f"damperctl_msgs.{p.stem}" for p in (ROOT / "lcmtypes").glob("*.lcm")}
@@ -129,7 +129,7 @@ def test_lcm_spy_lists_every_type_and_decodes_the_live_channels(xvfb, tmp_path):
     assert last["SENSORS"]["n_y"] == len(plant["sensors"])
     assert last["TRUTH"]["n_x"] == 2 * len(plant["dof"])
     assert last["CONTROLLER_STATUS"]["controller"] == "quarter_hinf"
-    assert 0 < last["SENSORS"]["seq"] < 4000                 # snapshot taken during the run
+    assert 0 < last["SENSORS"]["seq"] < 8000                 # snapshot taken during the run
     assert last["COMMANDS"]["n_u"] == 1 and last["COMMANDS"]["sample_seq"] <= last["SENSORS"]["seq"]
     png = shot.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and int.from_bytes(png[16:20], "big") == 1360
