@@ -17,28 +17,39 @@ from damperctl_can.codec import ID_ACT0, ID_STATUS, CommandAssembler, Codec, Sta
 from damperctl_can.transport import QemuUart  # noqa: E402
 
 
-def lockstep(image):
-    q = QemuUart(image)
-    c = Codec()
-    cmds, stats = CommandAssembler(), StatusAssembler()
-    got_cmds, got_status = [], []
+class Link:
+    """The image's UART link with the frames it sent so far, decoded into commands and statuses."""
 
-    def pump(until, timeout=10.0):
+    def __init__(self, image):
+        self.q = QemuUart(image)
+        self.c = Codec()
+        self.cmds, self.stats = CommandAssembler(), StatusAssembler()
+        self.got_cmds, self.got_status = [], []
+
+    def poll(self, wait=0.0005):
+        select.select([self.q.fileno()], [], [], wait)  # no busy loop: QEMU needs the CPU
+        for fid, data in self.q.recv_all():
+            name, sig = self.c.decode(fid, data)
+            if ID_ACT0 <= fid < ID_ACT0 + 4:
+                cmd = self.cmds.add(fid - ID_ACT0, sig)
+                if cmd:
+                    self.got_cmds.append(cmd)
+            elif fid in ID_STATUS:
+                st = self.stats.add(name, sig)
+                if st:
+                    self.got_status.append(st)
+
+    def pump(self, until, timeout=10.0):
         t0 = time.monotonic()
         while not until():
             if time.monotonic() - t0 > timeout:
-                raise SystemExit(f"FAIL: timeout; last status {got_status[-1:] or None}")
-            for fid, data in q.recv_all():
-                name, sig = c.decode(fid, data)
-                if ID_ACT0 <= fid < ID_ACT0 + 4:
-                    cmd = cmds.add(fid - ID_ACT0, sig)
-                    if cmd:
-                        got_cmds.append(cmd)
-                elif fid in ID_STATUS:
-                    st = stats.add(name, sig)
-                    if st:
-                        got_status.append(st)
-            time.sleep(0.0005)
+                raise SystemExit(f"FAIL: timeout; last status {self.got_status[-1:] or None}")
+            self.poll()
+
+
+def lockstep(image):
+    link = Link(image)
+    q, c, pump, got_cmds, got_status = link.q, link.c, link.pump, link.got_cmds, link.got_status
 
     try:
         pump(lambda: got_status)
@@ -73,23 +84,8 @@ def lockstep(image):
 def realtime(image):
     """Samples every ~3 ms of wall time (QEMU's virtual clock follows it while the CPU sleeps):
     each is answered at a SysTick tick; 5 periods without one trip FAULT_STALE (a FAILSAFE command)."""
-    q = QemuUart(image)
-    c = Codec()
-    cmds, stats = CommandAssembler(), StatusAssembler()
-    got_cmds, got_status = [], []
-
-    def poll(wait=0.0005):
-        select.select([q.fileno()], [], [], wait)  # no busy loop: QEMU needs the CPU
-        for fid, data in q.recv_all():
-            name, sig = c.decode(fid, data)
-            if ID_ACT0 <= fid < ID_ACT0 + 4:
-                cmd = cmds.add(fid - ID_ACT0, sig)
-                if cmd:
-                    got_cmds.append(cmd)
-            elif fid in ID_STATUS:
-                st = stats.add(name, sig)
-                if st:
-                    got_status.append(st)
+    link = Link(image)
+    q, c, poll, got_cmds, got_status = link.q, link.c, link.poll, link.got_cmds, link.got_status
 
     try:
         t0 = time.monotonic()
