@@ -111,7 +111,7 @@ flash: fw-target
 	  $(FW_TARGET)/damperctl_stm32f407.elf $(FW_TARGET)/damperctl_mps2_pil.elf
 	@echo "flash image (STM32F407VG): $(FW_TARGET)/damperctl_stm32f407.{elf,bin,map}"
 pil: build
-	$(NETNS) $(PY) -m damperctl.pil
+	$(NETNS) $(PY) -m damperctl.sil.pil
 bench-target: fw-target
 	$(PY) firmware/target/tools/target_cost.py
 .PHONY: fw-target flash pil bench-target

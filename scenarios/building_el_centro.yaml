@@ -7,7 +7,7 @@ rate_hz: 1000.0
 substeps: 10
 mode: lockstep
 roads:
-  - {id: el_centro, type: earthquake, record: ../shared/data/elcentro_ns_1940.txt, record_dt: 0.02,
+  - {id: el_centro, type: earthquake, record: data/ground_motion/elcentro_ns_1940.txt, record_dt: 0.02,
      time_scale: 0.2, units: m/s2, duration_s: 12.0}
 cases:
   - {id: uncontrolled, controller: passive, plant: building_none}

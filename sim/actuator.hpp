@@ -61,8 +61,8 @@ class IdealForceActuator final : public Actuator {
   double f_max_;
 };
 
-// Spencer, Dyke, Sain & Carlson 1997 phenomenological MR damper (docs/INTERFACES.md, issue 4;
-// ../shared/spec/MODELS.md section 4), SI. States [y, z, u]: the internal displacement y [m],
+// Spencer, Dyke, Sain & Carlson 1997 phenomenological MR damper (docs/INTERFACES.md, issue 4),
+// SI. States [y, z, u]: the internal displacement y [m],
 // the Bouc-Wen variable z [m] and the filtered voltage u [V]:
 //   y_dot = (alpha z + c0 x_dot + k0 (x - y)) / (c0 + c1)
 //   z_dot = -gamma |x_dot - y_dot| z |z|^(n-1) - beta (x_dot - y_dot) |z|^n + A (x_dot - y_dot)

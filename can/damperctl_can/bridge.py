@@ -28,7 +28,7 @@ from .codec import ID_ACT0, ID_SENSOR0, ID_STATUS, N_ACT, MODES, CommandAssemble
 
 
 def _msgs():
-    from damperctl import lcmio  # lcm-gen Python bindings (build/lcmgen/py)
+    from damperctl.sil import lcmio  # lcm-gen Python bindings (build/lcmgen/py)
     return lcmio.msgs()
 
 

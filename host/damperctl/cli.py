@@ -1,27 +1,48 @@
-"""damperctl command line: design, synthesis and code generation, SIL runs, logs and reports."""
+"""damperctl command line: design, synthesis and code generation, SIL runs, logs and reports.
+
+Argument parsing only: each command calls functions of the subpackages (config, models, synthesis,
+codegen, sil, logs, reports). Paths not given default to folders of the project root
+(config.root: --root, else $DAMPERCTL_ROOT, else the working directory or its nearest parent
+holding scenarios/ and params/)."""
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 from pathlib import Path
 
-from .errors import DamperctlError
+from . import __version__
+from .config.errors import DamperctlError
+from .config.root import root, set_root
 
-ROOT = Path(__file__).resolve().parents[2]
+
+def _path(given, *default):
+    """An option's path: as given, else root() / default."""
+    return Path(given) if given else root().joinpath(*default)
+
+
+def version() -> str:
+    try:
+        from importlib.metadata import PackageNotFoundError, version as dist_version
+        return dist_version("damperctl")
+    except PackageNotFoundError:
+        return __version__
+
 
 
 def cmd_gains(args):
     """Synthesize every design; write firmware/gen/*.h, fw_designs.c and sim/plants/*.json."""
-    from . import codegen
-    from .design import run_design
+    from .codegen import gains as codegen
+    from .synthesis.design import run_design
     from .models import build_model
-    from .params import load_params
-    designs = sorted(Path(p) for p in (args.designs or (ROOT / "designs").glob("*.yaml")))
-    fw_dir, plant_dir = Path(args.firmware_out), Path(args.plants_out)
+    from .config.params import load_params
+    designs = sorted(Path(p) for p in (args.designs or (root() / "designs").glob("*.yaml")))
+    fw_dir, plant_dir = _path(args.firmware_out, "firmware", "gen"), _path(args.plants_out, "sim", "plants")
     names, digests, written = [], [], []
     for p in designs:
         d = run_design(p)
-        extra = [ROOT / d.clipped["plant"]] if d.clipped and "plant" in d.clipped else []
+        extra = [root() / d.clipped["plant"]] if d.clipped and "plant" in d.clipped else []
         digest = codegen.input_hash(d.inputs + extra)
         for name, kind in codegen.firmware_variants(d):
             path = fw_dir / f"{name}_gains.h"
@@ -33,7 +54,7 @@ def cmd_gains(args):
     path = fw_dir / "fw_designs.c"
     if codegen.write_if_changed(path, codegen.designs_table(names, digests)):
         written.append(path)
-    for p in sorted((ROOT / "params").glob("*.yaml")):
+    for p in sorted((root() / "params").glob("*.yaml")):
         base = load_params(p)
         # one plant file per device variant (building: mr_damper, ideal_force, hydraulic, none)
         variants = [{"device": d} for d in ("mr_damper", "ideal_force", "hydraulic", "none")] \
@@ -44,14 +65,14 @@ def cmd_gains(args):
             if codegen.write_if_changed(path, codegen.plant_file(plant, codegen.input_hash([p]))):
                 written.append(path)
     for w in written:
-        print(f"gains: wrote {w.relative_to(ROOT) if w.is_relative_to(ROOT) else w}", file=sys.stderr)
+        print(f"gains: wrote {w.relative_to(root()) if w.is_relative_to(root()) else w}", file=sys.stderr)
     if not written:
         print("gains: all generated files up to date", file=sys.stderr)
 
 
 def cmd_design(args):
-    from .analysis import linear_metrics, ratios
-    from .design import run_design
+    from .synthesis.analysis import linear_metrics, ratios
+    from .synthesis.design import run_design
     d = run_design(args.file)
     print(d.summary())
     V = args.speed_kmh / 3.6
@@ -66,21 +87,25 @@ def cmd_design(args):
 
 
 def cmd_run(args):
-    from .runner import DEFAULT_SCENARIOS, run_scenario, table
+    from .sil.runner import DEFAULT_SCENARIOS, run_scenario, table
     files = list(args.scenarios) + (DEFAULT_SCENARIOS if args.default else [])
     if not files:
         raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
-    out = Path(args.out)
+    out = _path(args.out, "out")
     for f in files:
-        res = run_scenario(ROOT / f if not Path(f).is_absolute() else f, out_root=out, plots=not args.no_plots)
+        path = root() / f if not Path(f).is_absolute() else f
+        res = run_scenario(path, out_root=out)
+        if not args.no_plots:
+            from .reports.plots import result_plots
+            result_plots(path, out, res)
         print(table(res))
         print(f"-> {out / res['scenario'] / 'metrics.json'}")
     if args.default:
-        from .semiactive import building_case_plots, mr_characterization
+        from .reports.semiactive import building_case_plots, mr_characterization
         mr = mr_characterization(out / "mr_characterization")
         print("MR damper, 2.5 Hz 1.5 cm: peak force " + ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()))
         building_case_plots(out / "building_el_centro")
-        from .family import family_report
+        from .reports.family import family_report
         checks = family_report(out / "family")
         for sc, c in checks.items():
             if c:
@@ -102,17 +127,161 @@ def cmd_tune(args):
 
 
 def cmd_bench(args):
-    from .bench import run_bench
-    run_bench(Path(args.out), seconds=args.seconds)
+    from .sil.bench import run_bench
+    run_bench(_path(args.out, "out", "bench"), seconds=args.seconds)
+
+
+def _kv(items, what):
+    out = {}
+    for s in items or []:
+        k, sep, v = s.partition("=")
+        try:
+            out[k] = float(v)
+        except ValueError:
+            sep = ""
+        if not sep or not k:
+            raise DamperctlError(f"{what} '{s}': expected CHANNEL=NUMBER")
+    return out
+
+
+def cmd_report(args):
+    from .reports.report import comparison, metrics_rows, report, text_table
+    out = _path(args.out, "out", "report")
+    results, runs, pngs = report(args.logs, out, json_path=args.json, scenario_file=args.scenario,
+                                 plots=not args.no_plots)
+    for res in results:
+        print(f"== {res['scenario']} ==")
+        print(text_table(*metrics_rows(res)))
+    if len(runs) > 1:
+        print("== side by side ==")
+        print(text_table(*comparison(runs)))
+    print(f"-> {out / 'metrics.json'}" + (f", {args.json}" if args.json else ""))
+    print(f"-> {out / 'report.html'} ({len(pngs)} plots)")
+
+
+def cmd_run_report(args):
+    from .reports.report import run_report
+    page, failed = run_report(_path(args.out, "out"), check_logs=not args.no_check_logs)
+    print(f"-> {page}")
+    if failed:
+        print(f"log integrity FAILED for {len(failed)} logs: " + ", ".join(failed), file=sys.stderr)
+        sys.exit(1)
+
+
+def cmd_check_log(args):
+    from .logs.logcheck import check_log, format_report
+    reports = [check_log(p, require_run_info=not args.allow_no_run_info,
+                         expect_rate=_kv(args.expect_rate, "--expect-rate"),
+                         max_jitter_ms=_kv(args.max_jitter_ms, "--max-jitter-ms"),
+                         max_clock_step_ms=args.max_clock_step_ms) for p in args.logs]
+    for r in reports:
+        print(format_report(r))
+    if args.json:
+        Path(args.json).write_text(json.dumps(reports if len(reports) > 1 else reports[0], indent=1) + "\n")
+    bad = [r["log"] for r in reports if not r["ok"]]
+    print(f"check-log: {len(reports) - len(bad)} of {len(reports)} logs OK")
+    if bad:
+        sys.exit(1)
+
+
+def cmd_replay(args):
+    from .logs.golden import replay
+    extra = []
+    if args.controller:
+        extra += ["--controller", args.controller]
+    for p in args.perturb_gain or []:
+        extra += ["--perturb-gain", p]
+    if args.tol_ulp is not None:
+        extra += ["--tol-ulp", args.tol_ulp]
+    if args.tol_abs is not None:
+        extra += ["--tol-abs", args.tol_abs]
+    if args.no_stale_check:
+        extra.append("--no-stale-check")
+    worst = 0
+    for log in args.logs:
+        r = replay(log, *extra)
+        sys.stdout.write(r.stdout)
+        sys.stderr.write(r.stderr)
+        worst = max(worst, r.returncode)
+    if worst:
+        sys.exit(worst)
+
+
+def cmd_golden(args):
+    from .logs import golden
+    d = _path(args.dir, "tests", "golden")
+    if args.update:
+        from .sil import lcmio
+        lcmio.check_multicast_route()
+        m = golden.update(d)
+        print(f"golden: {len(m)} logs in {d} ({sum(x['bytes'] for x in m) / 1e6:.2f} MB); commit them")
+    ok, lines = golden.check(d, progress=False)
+    print("\n".join(lines))
+    if not ok:
+        sys.exit(1)
+
+
+def cmd_watch(args):
+    """One run of a scenario on a given LCM URL (for lcm-spy), lockstep capped at --speed x real time."""
+    from .sil.runner import watch
+    log, summ = watch(args.scenario, args.road, args.case, args.lcm_url, args.speed, _path(args.out, "out", "watch"))
+    print(f"-> {log} ({summ['steps']} steps)")
+
+
+def register_log_commands(sub):
+    """report, run-report, check-log, replay, golden, watch (issue 6)."""
+    r = sub.add_parser("report", help="metrics (metrics.json layout) and plots from logs alone; 2+ logs side by side")
+    r.add_argument("logs", nargs="+", help="LCM logs of runs (with RUN_INFO)")
+    r.add_argument("--json", help="also write the metrics JSON here")
+    r.add_argument("--out", help="directory for metrics.json, plots, report.html (default: out/report)")
+    r.add_argument("--scenario", help="for logs recorded before RUN_INFO: their scenario file (names <road>__<case>)")
+    r.add_argument("--no-plots", action="store_true")
+    r.set_defaults(fn=cmd_report)
+    h = sub.add_parser("run-report", help="out/report.html: tables, plots, hysteresis, log integrity of a make run")
+    h.add_argument("--out", help="the make run output folder (default: out)")
+    h.add_argument("--no-check-logs", action="store_true")
+    h.set_defaults(fn=cmd_run_report)
+    c = sub.add_parser("check-log", help="log integrity: seq gaps, duplicates, order, per-channel rate and jitter")
+    c.add_argument("logs", nargs="+")
+    c.add_argument("--json", help="write the reports as JSON")
+    c.add_argument("--allow-no-run-info", action="store_true", help="logs recorded before RUN_INFO existed")
+    c.add_argument("--expect-rate", nargs="*", metavar="CH=HZ", help="receive rate within 5 %% (real-time runs)")
+    c.add_argument("--max-jitter-ms", nargs="*", metavar="CH=MS", help="std of the receive intervals at most MS")
+    c.add_argument("--max-clock-step-ms", type=float, default=1000.0,
+                   help="receive timestamps stepping back by at most this are a warning (wall-clock adjustments)")
+    c.set_defaults(fn=cmd_check_log)
+    p = sub.add_parser("replay", help="feed a log's SENSORS to the firmware core, check every COMMANDS (exit 0/1/3)")
+    p.add_argument("logs", nargs="+")
+    p.add_argument("--controller", help="design name or passive (default: the log's RUN_INFO)")
+    p.add_argument("--perturb-gain", action="append", metavar="M:i:j:delta", help="alter a copy of the gains")
+    p.add_argument("--tol-ulp")
+    p.add_argument("--tol-abs")
+    p.add_argument("--no-stale-check", action="store_true")
+    p.set_defaults(fn=cmd_replay)
+    g = sub.add_parser("golden", help="replay the golden logs (tests/golden); --update records them again")
+    g.add_argument("--update", action="store_true", help="record every golden log with the current build")
+    g.add_argument("--dir", help="golden logs folder (default: tests/golden)")
+    g.set_defaults(fn=cmd_golden)
+    w = sub.add_parser("watch", help="one run of a scenario on an LCM URL at real time (to look at with lcm-spy)")
+    w.add_argument("scenario")
+    w.add_argument("--road", help="road id (default: the last)")
+    w.add_argument("--case", help="case id (default: the last)")
+    w.add_argument("--lcm-url", default=os.environ.get("DAMPERCTL_LCM_URL", "udpm://239.255.76.67:7667?ttl=0"))
+    w.add_argument("--speed", type=float, default=1.0, help="x real time (0: as fast as possible)")
+    w.add_argument("--out", help="log folder (default: out/watch)")
+    w.set_defaults(fn=cmd_watch)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="damperctl", description=__doc__.splitlines()[0] + " See README.md.")
+    ap.add_argument("--version", action="version", version=f"damperctl {version()}")
+    ap.add_argument("--root", help="project folder (default: $DAMPERCTL_ROOT, else the working directory or its "
+                                   "nearest parent holding scenarios/ and params/)")
     sub = ap.add_subparsers(dest="cmd", required=True)
     g = sub.add_parser("gains", help="synthesize designs and write gain headers and plant files")
     g.add_argument("designs", nargs="*", help="design files (default: designs/*.yaml)")
-    g.add_argument("--firmware-out", default=str(ROOT / "firmware" / "gen"))
-    g.add_argument("--plants-out", default=str(ROOT / "sim" / "plants"))
+    g.add_argument("--firmware-out", help="gain headers folder (default: firmware/gen)")
+    g.add_argument("--plants-out", help="plant files folder (default: sim/plants)")
     g.set_defaults(fn=cmd_gains)
     d = sub.add_parser("design", help="synthesize one design and report gamma, order and linear ISO metrics")
     d.add_argument("file")
@@ -122,7 +291,7 @@ def main(argv=None):
     r = sub.add_parser("run", help="run scenarios through firmware + simulator over LCM, write out/<scenario>/")
     r.add_argument("scenarios", nargs="*", help="scenario files (scenarios/*.yaml)")
     r.add_argument("--default", action="store_true", help="run the default scenarios (make run)")
-    r.add_argument("--out", default=str(ROOT / "out"))
+    r.add_argument("--out", help="output folder (default: out)")
     r.add_argument("--no-plots", action="store_true")
     r.set_defaults(fn=cmd_run)
     t = sub.add_parser("tune", help="search the weights of a design on the linear model (prints YAML)")
@@ -138,13 +307,14 @@ def main(argv=None):
     t.add_argument("--seed", type=int, default=0)
     t.set_defaults(fn=cmd_tune)
     b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
-    b.add_argument("--out", default=str(ROOT / "out" / "bench"))
+    b.add_argument("--out", help="output folder (default: out/bench)")
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
     b.set_defaults(fn=cmd_bench)
-    from .cli_logs import register as register_log_commands  # report, run-report, check-log, replay, golden, watch
     register_log_commands(sub)
     args = ap.parse_args(argv)
     try:
+        if args.root:
+            set_root(args.root)
         args.fn(args)
     except DamperctlError as e:
         print(f"damperctl: error: {e}", file=sys.stderr)

@@ -13,6 +13,6 @@ def root():
 @pytest.fixture
 def lcm_route():
     """For the tests that put LCM traffic on loopback (they run inside scripts/netns-run)."""
-    from damperctl import lcmio
+    from damperctl.sil import lcmio
     lcmio.check_multicast_route()
 

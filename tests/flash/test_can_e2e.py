@@ -32,18 +32,18 @@ cases:
 
 @pytest.fixture(scope="module")
 def scenario(tmp_path_factory):
-    from damperctl import lcmio
+    from damperctl.sil import lcmio
     lcmio.check_multicast_route()
     d = tmp_path_factory.mktemp("can_e2e")
     p = d / "quarter_can_e2e.yaml"
     p.write_text(SCENARIO)
-    from damperctl.runner import run_scenario
-    sil = run_scenario(p, out_root=d / "out", progress=False, plots=False)
+    from damperctl.sil.runner import run_scenario
+    sil = run_scenario(p, out_root=d / "out", progress=False)
     return p, d / "out", sil
 
 
 def check_same_as_sil(sil, res):
-    from damperctl.pil import compare
+    from damperctl.sil.pil import compare
     rows = compare(sil, res)
     assert len(rows) == 12
     worst = max(r[5] for r in rows)
@@ -58,7 +58,7 @@ def check_same_as_sil(sil, res):
 
 
 def test_udp_tunnel_quarter_car_end_to_end(scenario):
-    from damperctl.pil import run_in_loop, udp_tunnel_cmd
+    from damperctl.sil.pil import run_in_loop, udp_tunnel_cmd
     path, out, sil = scenario
     res = run_in_loop(path, "quarter_can_e2e_udp", lambda o: udp_tunnel_cmd(o, unique_port(1)), out, progress=False)
     check_same_as_sil(sil, res)
@@ -66,10 +66,11 @@ def test_udp_tunnel_quarter_car_end_to_end(scenario):
 
 
 def test_pil_quarter_car_matches_sil(scenario):
-    from damperctl.pil import DEFAULT_IMAGE, run_pil
+    from damperctl.sil.pil import default_image, run_pil
+    image = default_image()
     assert shutil.which("qemu-system-arm"), "qemu-system-arm missing: run scripts/setup-deps.sh"
-    assert DEFAULT_IMAGE.exists(), f"{DEFAULT_IMAGE} not built (arm-none-eabi-gcc missing? scripts/setup-deps.sh)"
+    assert image.exists(), f"{image} not built (arm-none-eabi-gcc missing? scripts/setup-deps.sh)"
     path, out, sil = scenario
-    res = run_pil(path, DEFAULT_IMAGE, out, progress=False)
+    res = run_pil(path, image, out, progress=False)
     check_same_as_sil(sil, res)
     assert res["scenario"] == "quarter_can_e2e_pil"

@@ -5,9 +5,9 @@ import sys
 
 import pytest
 
-from damperctl.errors import ConfigError
-from damperctl.params import load_params
-from damperctl.scenario import load_scenario
+from damperctl.config.errors import ConfigError
+from damperctl.config.params import load_params
+from damperctl.sil.scenario import load_scenario
 
 
 @pytest.mark.parametrize("old, new, key, value", [

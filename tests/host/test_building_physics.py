@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from damperctl.design import run_design
+from damperctl.synthesis.design import run_design
 from damperctl.models import build_model
 from damperctl.models.building import building_ss
-from damperctl.params import load_params
+from damperctl.config.params import load_params
 
 BENCH_K = 1e5 * np.array([[12.0, -6.84, 0], [-6.84, 13.7, -6.84], [0, -6.84, 6.84]])
 BENCH_C = np.array([[175.0, -50, 0], [-50, 100, -50], [0, -50, 50]])

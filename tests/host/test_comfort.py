@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from damperctl.comfort import wk_magnitude, wk_rms
+from damperctl.models.comfort import wk_magnitude, wk_rms
 
 
 @pytest.mark.parametrize("f, expected", [(1.0, 0.4825), (6.31, 1.054), (100.0, 0.0887)])

@@ -4,8 +4,8 @@ import sys
 
 import pytest
 
-from damperctl.design import run_design
-from damperctl.errors import DamperctlError
+from damperctl.synthesis.design import run_design
+from damperctl.config.errors import DamperctlError
 
 
 def _gains(root, out):
@@ -26,7 +26,7 @@ def test_gains_byte_identical_and_stamped(tmp_path, root):
 
 
 def test_hash_follows_inputs(tmp_path, root):
-    from damperctl.codegen import input_hash
+    from damperctl.codegen.gains import input_hash
     p = tmp_path / "x.yaml"
     p.write_text("a: 1\n")
     h1 = input_hash([p])

@@ -3,17 +3,17 @@ passive plant and for ANY force between body and wheel, so also for the H-infini
 import numpy as np
 import pytest
 
-from damperctl.analysis import closed_loop
-from damperctl.design import run_design
+from damperctl.synthesis.analysis import closed_loop
+from damperctl.synthesis.design import run_design
 from damperctl.models import build_model
 from damperctl.models.statespace import road_frequency_response
-from damperctl.params import load_params
+from damperctl.config.params import load_params
 
 
 @pytest.fixture(scope="module")
 def design(root=None):
-    from damperctl.design import ROOT
-    return run_design(ROOT / "designs" / "quarter_hinf.yaml")
+    from damperctl.config.root import root
+    return run_design(root() / "designs" / "quarter_hinf.yaml")
 
 
 def _plant_without_tyre_damping(path):

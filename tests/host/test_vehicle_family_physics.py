@@ -5,7 +5,7 @@ import pytest
 from damperctl.models import build_model
 from damperctl.models.assembly import GRAVITY
 from damperctl.models.statespace import plant_ss, road_frequency_response
-from damperctl.params import load_params
+from damperctl.config.params import load_params
 
 FAMILY = ["quarter_car", "quarter_car_passenger", "half_car", "half_car_passenger"]
 

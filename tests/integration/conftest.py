@@ -14,7 +14,7 @@ def root():
 @pytest.fixture(autouse=True)
 def _multicast_route():
     """These tests put LCM traffic on loopback: they run inside scripts/netns-run (make test)."""
-    from damperctl import lcmio
+    from damperctl.sil import lcmio
     lcmio.check_multicast_route()
     yield
 

@@ -1,14 +1,14 @@
 """The building under El Centro through firmware and simulator over LCM (issue 4 acceptance)."""
 import pytest
 
-from damperctl.runner import run_scenario
-from damperctl.design import ROOT
+from damperctl.sil.runner import run_scenario
+from damperctl.config.root import root
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     out = tmp_path_factory.mktemp("building")
-    res = run_scenario(ROOT / "scenarios" / "building_el_centro.yaml", out_root=out, progress=False, plots=False)
+    res = run_scenario(root() / "scenarios" / "building_el_centro.yaml", out_root=out, progress=False)
     return {r["case"]: r["metrics"] for r in res["runs"]}
 
 

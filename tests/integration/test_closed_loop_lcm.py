@@ -5,10 +5,11 @@ import control
 import numpy as np
 import pytest
 
-from damperctl import lcmio
-from damperctl.design import ROOT, run_design
-from damperctl.metrics import log_arrays
-from damperctl.runner import run_scenario
+from damperctl.sil import lcmio
+from damperctl.config.root import root
+from damperctl.synthesis.design import run_design
+from damperctl.sil.metrics import log_arrays
+from damperctl.sil.runner import run_scenario
 
 SCENARIO = """
 scenario: quarter_short
@@ -30,7 +31,7 @@ def result(tmp_path_factory):
     d = tmp_path_factory.mktemp("closed_loop")
     p = d / "quarter_short.yaml"
     p.write_text(SCENARIO)
-    res = run_scenario(p, out_root=d / "out", progress=False, plots=False)
+    res = run_scenario(p, out_root=d / "out", progress=False)
     return res, d / "out" / "quarter_short"
 
 
@@ -67,7 +68,7 @@ def test_firmware_runs_the_design(result):
     (float32 firmware) must match it. This fails if the header, the firmware or the I/O order is wrong."""
     _, out = result
     log = lcmio.read_log(out / "iso_C_72kmh__hinf.lcmlog")
-    d = run_design(ROOT / "designs" / "quarter_hinf.yaml")
+    d = run_design(root() / "designs" / "quarter_hinf.yaml")
     Y = np.array([s.y[:s.n_y] for s in sorted(log["SENSORS"], key=lambda s: s.seq)])
     U = np.array([c.force[0] for c in sorted(log["COMMANDS"], key=lambda c: c.sample_seq)])
     t = np.arange(len(Y)) * d.dt
@@ -80,7 +81,7 @@ def test_firmware_runs_the_design(result):
 
 def test_logged_sensors_are_the_truth(result):
     _, out = result
-    plant_file = json.loads((ROOT / "sim/plants/quarter_car.json").read_text())
+    plant_file = json.loads((root() / "sim/plants/quarter_car.json").read_text())
     log = lcmio.read_log(out / "hump_70kmh__hinf.lcmlog")
     arr = log_arrays(log, plant_file)
     ys = np.array([s.y[0] for s in sorted(log["SENSORS"], key=lambda s: s.seq)])

@@ -9,7 +9,7 @@ import time
 import lcm
 import pytest
 
-from damperctl import lcmio
+from damperctl.sil import lcmio
 
 from .conftest import unique_port
 

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pytest
 
-from damperctl import lcmio, runinfo
-from damperctl.golden import GOLDEN_DIR, check as golden_check, replay
-from damperctl.logcheck import check_log
-from damperctl.runner import run_scenario
+from damperctl.sil import lcmio, runinfo
+from damperctl.logs.golden import check as golden_check, default_dir, replay
+from damperctl.logs.logcheck import check_log
+from damperctl.sil.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 PY = [sys.executable, "-m", "damperctl"]
@@ -43,7 +43,7 @@ rate_hz: 1000.0
 substeps: 10
 mode: lockstep
 roads:
-  - {id: el_centro_3s, type: earthquake, record: ../shared/data/elcentro_ns_1940.txt, record_dt: 0.02,
+  - {id: el_centro_3s, type: earthquake, record: data/ground_motion/elcentro_ns_1940.txt, record_dt: 0.02,
      time_scale: 0.2, units: m/s2, duration_s: 3.0}
 cases:
   - {id: passive_off, controller: passive}
@@ -60,7 +60,7 @@ def runs(tmp_path_factory):
     res = {}
     for name, text in SCENARIOS.items():
         (d / f"{name}.yaml").write_text(text)
-        res[name] = run_scenario(d / f"{name}.yaml", out_root=out, progress=False, plots=False)
+        res[name] = run_scenario(d / f"{name}.yaml", out_root=out, progress=False)
     return out, res
 
 
@@ -234,13 +234,13 @@ def test_an_altered_gain_fails_the_replay(runs):
 
 
 def test_golden_logs_replay_against_the_current_build():
-    ok, lines = golden_check(GOLDEN_DIR, progress=False)
+    ok, lines = golden_check(default_dir(), progress=False)
     assert ok, "\n".join(lines)
 
 
 def test_a_stale_golden_log_says_make_golden(tmp_path):
     """A golden log whose recorded gains digest is not the build's: exit 3, "make golden"."""
-    src = GOLDEN_DIR / "quarter_hinf__hinf.lcmlog"
+    src = default_dir() / "quarter_hinf__hinf.lcmlog"
     t = lcmio.msgs().run_info_t
     ev = []
     for ts, ch, d in _events(src):

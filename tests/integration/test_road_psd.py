@@ -5,13 +5,14 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from damperctl import lcmio
-from damperctl.analysis import iso_temporal_psd
+from damperctl.config.root import root
+from damperctl.sil import lcmio
+from damperctl.synthesis.analysis import iso_temporal_psd
 
 
 def dump_road(tmp_path, cls, speed_kmh, seed, duration=200.0, rate=1000.0, substeps=1):
     out = tmp_path / f"road_{cls}_{seed}.csv"
-    subprocess.run([lcmio.binary("sim/damperctl-sim"), "--plant", str(lcmio.ROOT / "sim/plants/quarter_car.json"),
+    subprocess.run([lcmio.binary("sim/damperctl-sim"), "--plant", str(root() / "sim/plants/quarter_car.json"),
                     "--road", "iso", "--iso-class", cls, "--seed", str(seed), "--speed-kmh", str(speed_kmh),
                     "--duration", str(duration), "--rate", str(rate), "--substeps", str(substeps),
                     "--dump-road", str(out)], check=True, capture_output=True, env=lcmio.env_with_lcm_lib())

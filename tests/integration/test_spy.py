@@ -20,9 +20,9 @@ from pathlib import Path
 import pytest
 
 from .conftest import unique_port
-from damperctl import lcmio
-from damperctl.runner import run_one
-from damperctl.scenario import load_scenario
+from damperctl.sil import lcmio
+from damperctl.sil.runner import run_one
+from damperctl.sil.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 JAVA = ROOT / ".venv" / "lib" / "python3.11" / "site-packages" / "share" / "java"

@@ -4,14 +4,14 @@ find_package(nlohmann_json 3.2 REQUIRED)
 include(GoogleTest)
 
 set(SIM_TEST_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
-# the ground-motion records: ../shared/data beside the checkout (as CI lays it out)
-get_filename_component(DAMPERCTL_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data ABSOLUTE)
+# the ground-motion records the project ships (data/ground_motion/README.md)
+set(DAMPERCTL_GROUND_MOTION ${CMAKE_SOURCE_DIR}/data/ground_motion)
 
 foreach(name plant_file road integrator session devices ground)
   add_executable(sim_${name}_test test_${name}.cpp)
   target_link_libraries(sim_${name}_test PRIVATE damperctl_sim GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(sim_${name}_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}"
-                             DAMPERCTL_SHARED_DATA="${DAMPERCTL_SHARED_DATA}")
+                             DAMPERCTL_GROUND_MOTION="${DAMPERCTL_GROUND_MOTION}")
   target_compile_options(sim_${name}_test PRIVATE -Wall -Wextra -Werror)
   gtest_discover_tests(sim_${name}_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
 endforeach()

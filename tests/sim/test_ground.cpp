@@ -17,9 +17,9 @@ using namespace damperctl::sim;
 namespace {
 
 const std::string kFixtures = SIM_TEST_FIXTURES;
-// the project's shared data folder (../shared/data beside the checkout), given by CMake
-const std::string kElCentro = std::string(DAMPERCTL_SHARED_DATA) + "/elcentro_ns_1940.txt";
-const std::string kElCentroTextbook = std::string(DAMPERCTL_SHARED_DATA) + "/elcentro_ns_1940_textbook.dat";
+// the ground-motion records the project ships (data/ground_motion/), given by CMake
+const std::string kElCentro = std::string(DAMPERCTL_GROUND_MOTION) + "/elcentro_ns_1940.txt";
+const std::string kElCentroTextbook = std::string(DAMPERCTL_GROUND_MOTION) + "/elcentro_ns_1940_textbook.dat";
 
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
@@ -87,7 +87,7 @@ TEST(GroundRecord, ErrorsNameTheFileAndLine) {
 }
 
 TEST(GroundRecord, TheSharedElCentroRecords) {
-  ASSERT_TRUE(exists(kElCentro) && exists(kElCentroTextbook)) << "no " << DAMPERCTL_SHARED_DATA;
+  ASSERT_TRUE(exists(kElCentro) && exists(kElCentroTextbook)) << "no " << DAMPERCTL_GROUND_MOTION;
   const auto a = read_ground_record(kElCentro);
   ASSERT_EQ(a.size(), 2689u);  // 53.76 s at 0.02 s, the last line without a newline
   EXPECT_EQ(a[0], 0.0);
@@ -254,7 +254,7 @@ TEST(EarthquakeSession, ElCentroThreeStoryBenchmark) {
   // The scaled three-story building under El Centro at five times the recorded rate:
   // uncontrolled peak floor displacements 0.538, 0.820, 0.962 cm (Dyke, Spencer, Sain & Carlson
   // 1996); the MR damper at 0 V and at 2.25 V brings them down and takes energy out.
-  ASSERT_TRUE(exists(kElCentro)) << "no " << DAMPERCTL_SHARED_DATA;
+  ASSERT_TRUE(exists(kElCentro)) << "no " << DAMPERCTL_GROUND_MOTION;
   EarthquakeRoad quake(read_ground_record(kElCentro), 0.02, 0.2);
   const PlantModel mr = read_plant_file(kFixtures + "/building_mr.json");
   PlantModel bare = mr;

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from .assembly import Actuator, Body, Connection, Point, Road, assemble
-from .vehicles import Plant, Signal, _zeros
+from .plant import Plant, Signal, zeros
 
 FLOORS = ("floor1", "floor2", "floor3")
 
@@ -29,20 +29,20 @@ def building(p) -> Plant:
     plant = Plant(model, p)
     plant.device = device
     for i, f in enumerate(FLOORS):
-        s = _zeros(model)
+        s = zeros(model)
         s["q"][i] = 1.0
         plant.signals[f"disp{i + 1}"] = Signal(f"disp{i + 1}", "m", **s)
-        s = _zeros(model)
+        s = zeros(model)
         s["a"][i] = 1.0
         plant.signals[f"abs_acc{i + 1}"] = Signal(f"abs_acc{i + 1}", "m/s^2", ag=1.0, **s)
-        s = _zeros(model)
+        s = zeros(model)
         s["q"][i] = 1.0
         if i:
             s["q"][i - 1] = -1.0
         plant.signals[f"drift{i + 1}"] = Signal(f"drift{i + 1}", "m", **s)
     outputs = [f"disp{i}" for i in (1, 2, 3)] + [f"drift{i}" for i in (1, 2, 3)] + [f"abs_acc{i}" for i in (1, 2, 3)]
     if acts:
-        s = _zeros(model)
+        s = zeros(model)
         s["f"][0] = 1.0
         plant.signals["damper_force"] = Signal("damper_force", "N", **s)
         outputs.append("damper_force")

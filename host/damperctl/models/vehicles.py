@@ -6,64 +6,27 @@ being q.q + v.q_dot + a.q_ddot + r.r + rd.r_dot + f.f (see docs/INTERFACES.md).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
-from .assembly import GRAVITY, Actuator, Body, Connection, MechanicalModel, Point, Road, assemble
-
-
-@dataclass
-class Signal:
-    """A linear signal of the plant: value = q.q + v.q_dot + a.q_ddot + r.r + rd.r_dot + f.f."""
-    name: str
-    unit: str
-    q: np.ndarray
-    v: np.ndarray
-    a: np.ndarray
-    r: np.ndarray
-    rd: np.ndarray
-    f: np.ndarray
-    static: float = 0.0    # value at static equilibrium (e.g. static tyre load) [SI]
-    ag: float = 0.0        # coefficient of the ground acceleration (absolute accelerations) [-]
-
-
-@dataclass
-class Plant:
-    """A mechanical model plus its named signals (for sensors, outputs and design)."""
-    model: MechanicalModel
-    params: object
-    signals: dict = field(default_factory=dict)   # name -> Signal
-    default_sensors: list = field(default_factory=list)
-    default_outputs: list = field(default_factory=list)
-
-    def signal(self, name: str) -> Signal:
-        try:
-            return self.signals[name]
-        except KeyError:
-            raise KeyError(f"plant {self.model.name} has no signal {name!r} (has: {', '.join(self.signals)})") from None
-
-
-def _zeros(model):
-    return dict(q=np.zeros(model.n), v=np.zeros(model.n), a=np.zeros(model.n),
-                r=np.zeros(len(model.roads)), rd=np.zeros(len(model.roads)), f=np.zeros(len(model.actuators)))
+from .assembly import GRAVITY, Actuator, Body, Connection, Point, Road, assemble
+from .plant import Plant, Signal, zeros
 
 
 def acceleration_signal(model, name, dof):
-    s = _zeros(model)
+    s = zeros(model)
     s["a"][model.index(dof)] = 1.0
     return Signal(name, "m/s^2", **s)
 
 
 def position_signal(model, name, dof):
-    s = _zeros(model)
+    s = zeros(model)
     s["q"][model.index(dof)] = 1.0
     return Signal(name, "m", **s)
 
 
 def deflection_signal(model, name, element):
     """Extension of the element [m]: upper minus lower point displacement (> 0 pulls apart)."""
-    s = _zeros(model)
+    s = zeros(model)
     aq, ar = model.relative_rows(element)
     s["q"], s["r"] = aq, -ar
     return Signal(name, "m", **s)
@@ -71,7 +34,7 @@ def deflection_signal(model, name, element):
 
 def contact_force_signal(model, name, con, static):
     """Dynamic compressive force in a connection to the road [N] (tyre load), static load aside."""
-    s = _zeros(model)
+    s = zeros(model)
     aq, ar = model.relative_rows(con)
     # compression force = -(k d + c d_dot), d = aq.q - ar.r
     s["q"], s["v"], s["r"], s["rd"] = -con.k * aq, -con.c * aq, con.k * ar, con.c * ar
@@ -117,7 +80,7 @@ def quarter_car(p) -> Plant:
     else:
         plant.default_sensors = ["body_acc", "susp_travel"]
     if device == "mr_damper":
-        s = _zeros(model)
+        s = zeros(model)
         s["f"][0] = 1.0
         _add(plant, Signal("damper_force", "N", **s))
         plant.default_sensors = plant.default_sensors + ["damper_force"]
@@ -181,10 +144,3 @@ def half_car(p) -> Plant:
         plant.default_sensors = ["body_acc", "pitch_acc", "susp_travel_front", "susp_travel_rear"]
     plant.default_outputs = outputs
     return plant
-
-
-def build_model(params) -> Plant:
-    from .building import building
-    builders = {"quarter_car": quarter_car, "quarter_car_passenger": quarter_car, "half_car": half_car,
-                "half_car_passenger": half_car, "building": building}
-    return builders[params.plant](params)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from ..analysis import closed_loop  # noqa: F401  (re-exported for callers that check both)
 from ..models.statespace import plant_ss
 
 

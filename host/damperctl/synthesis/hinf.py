@@ -22,7 +22,7 @@ import control
 import numpy as np
 import slycot
 
-from ..errors import DamperctlError
+from ..config.errors import DamperctlError
 from ..models.statespace import first_order, signal_rows
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ..errors import DamperctlError
+from ..config.errors import DamperctlError
 from ..models.building import building_ss
 
 

@@ -14,9 +14,9 @@ import sys
 import numpy as np
 import scipy.optimize
 
-from ..analysis import linear_metrics, ratios
-from ..design import load_design_file, run_design
-from ..errors import DamperctlError
+from ..config.errors import DamperctlError
+from .analysis import linear_metrics, ratios
+from .design import load_design_file, run_design
 
 
 def _flat(v):

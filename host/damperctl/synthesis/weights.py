@@ -7,8 +7,8 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from ..config import Field, check
-from ..errors import ConfigError
+from ..config.errors import ConfigError
+from ..config.files import Field, check
 
 TWO_PI = 2 * np.pi
 

@@ -6,9 +6,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from .errors import DamperctlError
+from ..config.errors import DamperctlError
+from ..config.root import root
 
-ROOT = Path(__file__).resolve().parents[2]
 GROUP = "239.255.76.67"
 CHANNELS = {"sensors": "SENSORS", "commands": "COMMANDS", "truth": "TRUTH", "status": "CONTROLLER_STATUS"}
 
@@ -42,7 +42,7 @@ def lcm_bin(name: str) -> str:
 
 def msgs():
     """The lcm-gen Python bindings (build/lcmgen/py/damperctl_msgs), generated at build time."""
-    gen = ROOT / "build" / "lcmgen" / "py"
+    gen = root() / "build" / "lcmgen" / "py"
     if str(gen) not in sys.path:
         sys.path.insert(0, str(gen))
     try:
@@ -53,7 +53,7 @@ def msgs():
 
 
 def binary(rel: str) -> str:
-    p = ROOT / "build" / "cmake" / rel
+    p = root() / "build" / "cmake" / rel
     if not p.exists():
         raise DamperctlError(f"{p} not built: run `make build`")
     return str(p)

@@ -7,7 +7,7 @@ simulator are the SIL ones (runner.run_one with its firmware_cmd hook), so the m
 the same way and written in the same layout to out/<scenario>_pil/metrics.json, then compared
 with the SIL run (out/<scenario>/metrics.json; run first unless --no-sil).
 
-usage: python -m damperctl.pil [--scenario scenarios/quarter_hinf.yaml] [--image ELF] [--no-sil]
+usage: python -m damperctl.sil.pil [--scenario scenarios/quarter_hinf.yaml] [--image ELF] [--no-sil]
        [--tolerance 0.01] [--transport qemu|udp]   (run inside scripts/netns-run, as `make pil` does)
 --transport udp runs the Linux CAN firmware (damperctl-fw-can) over the UDP tunnel instead of the
 PIL image (out/<scenario>_udp/).
@@ -21,12 +21,13 @@ import sys
 import time
 from pathlib import Path
 
+from ..config.errors import DamperctlError
+from ..config.root import root
 from . import lcmio
-from .errors import DamperctlError
 from .runner import run_scenario, write_json_atomic
-from .scenario import ROOT, load_scenario
+from .scenario import load_scenario
 
-DEFAULT_IMAGE = ROOT / "build" / "cmake" / "fw_target" / "damperctl_mps2_pil.elf"
+IMAGE = ("build", "cmake", "fw_target", "damperctl_mps2_pil.elf")  # under the project root
 COMPARED = ("body_acc_wk_rms", "susp_travel_rms", "tyre_load_rms_ratio")
 # The simulator waits this long for each command: the emulated target is slower than the SIL one
 # (and the first sample also waits for QEMU's start-up).
@@ -40,7 +41,7 @@ def _port(k: int) -> int:
 def bridge_cmd(image: Path, outdir: Path):
     """firmware_cmd for runner.run_one: the CAN<->LCM bridge, which starts QEMU with the image."""
     def cmd(url, case, scn):
-        return ["env", f"PYTHONPATH={ROOT / 'can'}", sys.executable, "-m", "damperctl_can.bridge",
+        return ["env", f"PYTHONPATH={root() / 'can'}", sys.executable, "-m", "damperctl_can.bridge",
                 "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode,
                 "--qemu", str(image), "--semihost-log", str(outdir / f".{case['id']}.semihost.log"),
                 "--stats-json", str(outdir / f".{case['id']}.bridge.json")]
@@ -53,7 +54,7 @@ def udp_tunnel_cmd(outdir: Path, base_port: int):
     def cmd(url, case, scn):
         lp, rp = base_port, base_port + 1
         fw = f"{lcmio.binary('firmware/hal/socketcan/damperctl-fw-can')} --udp {rp}:{lp} --controller passive"
-        return ["env", f"PYTHONPATH={ROOT / 'can'}", sys.executable, "-m", "damperctl_can.bridge",
+        return ["env", f"PYTHONPATH={root() / 'can'}", sys.executable, "-m", "damperctl_can.bridge",
                 "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode, "--udp", f"{lp}:{rp}",
                 "--spawn", fw, "--stats-json", str(outdir / f".{case['id']}.bridge.json")]
     return cmd
@@ -67,20 +68,25 @@ def _bridge_stats(outdir, case):
                     "firmware_status": can.get("last_status")}}
 
 
-def run_in_loop(scenario, name: str, firmware_cmd, out_root: Path = ROOT / "out", progress=True, extra=None):
+def default_image() -> Path:
+    return root().joinpath(*IMAGE)
+
+
+def run_in_loop(scenario, name: str, firmware_cmd, out_root: Path | None = None, progress=True, extra=None):
     """Every road x case of a scenario with firmware_cmd(outdir) as the firmware; metrics as SIL
     (runner.run_scenario), written to out_root/name/metrics.json with the bridge's CAN counters."""
-    return run_scenario(scenario, out_root, progress, plots=False, name=name, firmware_cmd=firmware_cmd,
+    return run_scenario(scenario, out_root, progress, name=name, firmware_cmd=firmware_cmd,
                         extra_sim_args=["--command-timeout-ms", str(COMMAND_TIMEOUT_MS)],
                         run_extra=_bridge_stats, extra=extra)
 
 
-def run_pil(scenario, image: Path = DEFAULT_IMAGE, out_root: Path = ROOT / "out", progress=True):
+def run_pil(scenario, image: Path | None = None, out_root: Path | None = None, progress=True):
     """The scenario with the PIL image in the loop -> out_root/<scenario>_pil/metrics.json."""
+    image = image or default_image()
     if not image.exists():
         raise DamperctlError(f"{image} not built: run `make flash` (or `make build`)")
     scn = load_scenario(scenario)
-    info = {"pil": {"image": str(image.relative_to(ROOT) if image.is_relative_to(ROOT) else image),
+    info = {"pil": {"image": str(image.relative_to(root()) if image.is_relative_to(root()) else image),
                     "machine": "qemu-system-arm -M mps2-an386 -cpu cortex-m4 -icount shift=0",
                     "link": "CAN frames (can/damperctl.dbc) SLIP-framed over CMSDK UART0"}}
     return run_in_loop(scenario, f"{scn.name}_pil", lambda outdir: bridge_cmd(image, outdir), out_root, progress, info)
@@ -108,22 +114,23 @@ def compare(sil: dict, pil: dict, keys=COMPARED):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="damperctl.pil", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="damperctl.sil.pil", description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenario", default="scenarios/quarter_hinf.yaml")
-    ap.add_argument("--image", type=Path, default=DEFAULT_IMAGE)
-    ap.add_argument("--out", type=Path, default=ROOT / "out")
+    ap.add_argument("--image", type=Path, help="PIL image (default: build/cmake/fw_target/damperctl_mps2_pil.elf)")
+    ap.add_argument("--out", type=Path, help="output folder (default: out/ of the project)")
     ap.add_argument("--no-sil", action="store_true", help="compare with the existing SIL metrics, do not rerun")
     ap.add_argument("--tolerance", type=float, default=0.01)
     ap.add_argument("--transport", choices=["qemu", "udp"], default="qemu",
                     help="qemu: the PIL image (default); udp: damperctl-fw-can over the UDP tunnel")
     a = ap.parse_args(argv)
-    path = Path(a.scenario) if Path(a.scenario).is_absolute() else ROOT / a.scenario
     try:
+        path = Path(a.scenario) if Path(a.scenario).is_absolute() else root() / a.scenario
+        a.out = a.out or root() / "out"
         scn = load_scenario(path)
         sil_path = a.out / scn.name / "metrics.json"
         if not a.no_sil or not sil_path.exists():
             print(f"pil: SIL reference run of {scn.name}", file=sys.stderr, flush=True)
-            run_scenario(path, out_root=a.out, progress=True, plots=False)
+            run_scenario(path, out_root=a.out, progress=True)
         t0 = time.monotonic()
         if a.transport == "qemu":
             pil = run_pil(path, a.image, a.out)

@@ -13,19 +13,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import lcmio  # noqa: E402
-from .design import ROOT  # noqa: E402
-from .errors import DamperctlError  # noqa: E402
-from .metrics import log_arrays  # noqa: E402
+from ..config.errors import DamperctlError  # noqa: E402
+from ..config.root import root
+from ..sil import lcmio  # noqa: E402
+from ..sil.metrics import log_arrays  # noqa: E402
 
 VOLTAGES = (0.0, 0.75, 1.5, 2.25)
 
 
-def mr_characterization(outdir: Path = ROOT / "out" / "mr_characterization",
-                        plant=ROOT / "sim" / "plants" / "building_mr_damper.json",
-                        amplitude=0.015, frequency=2.5):
+def mr_characterization(outdir: Path | None = None, plant=None, amplitude=0.015, frequency=2.5):
     """Drive the Spencer damper alone with a 2.5 Hz, 1.5 cm sinusoid at 0, 0.75, 1.5, 2.25 V
-    (damperctl-mr-char) and plot force against time, displacement and velocity."""
+    (damperctl-mr-char) and plot force against time, displacement and velocity (defaults:
+    out/mr_characterization, sim/plants/building_mr_damper.json of the project)."""
+    outdir = outdir or root() / "out" / "mr_characterization"
+    plant = plant or root() / "sim" / "plants" / "building_mr_damper.json"
     outdir.mkdir(parents=True, exist_ok=True)
     out_csv = outdir / "mr_characterization.csv"
     r = subprocess.run([lcmio.binary("sim/damperctl-mr-char"), "--plant", str(plant), "--amplitude", repr(amplitude),
@@ -57,12 +58,14 @@ def mr_characterization(outdir: Path = ROOT / "out" / "mr_characterization",
     return summary
 
 
-def building_case_plots(outdir: Path = ROOT / "out" / "building_el_centro"):
-    """Floor displacements and absolute accelerations per case (figs. 6.3-6.5), PNG + CSV."""
+def building_case_plots(outdir: Path | None = None):
+    """Floor displacements and absolute accelerations per case (figs. 6.3-6.5), PNG + CSV
+    (default: out/building_el_centro of the project)."""
+    outdir = outdir or root() / "out" / "building_el_centro"
     m = json.loads((outdir / "metrics.json").read_text())
     pngs = []
     for r in m["runs"]:
-        plant = ROOT / "sim" / "plants" / f"{r['plant']}.json"
+        plant = root() / "sim" / "plants" / f"{r['plant']}.json"
         arr = log_arrays(lcmio.read_log(outdir / r["log"]), json.loads(plant.read_text()))
         t = arr["t"]
         fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)

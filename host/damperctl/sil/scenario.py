@@ -4,10 +4,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .config import Field, check, load_yaml
-from .errors import ConfigError
+from ..config.errors import ConfigError
+from ..config.files import Field, check, load_yaml
+from ..config.root import root
 
-ROOT = Path(__file__).resolve().parents[2]
 
 SCENARIO_SPEC = {
     "scenario": Field(str),
@@ -27,7 +27,7 @@ ROAD_SPECS = {
     # fade_in_m: raised-cosine fade over the first metres, so the road's slope does not jump at s = 0
     "iso": {"class": Field(str, choices=tuple("ABCDEFGH")), "seed": Field(int, lo=0),
             "fade_in_m": Field(float, required=False, default=0.0, lo=0.0, hi=1000.0)},
-    # ground acceleration record; `record` relative to the project root (../shared/data/...)
+    # ground acceleration record; `record` relative to the project root (data/ground_motion/...)
     "earthquake": {"record": Field(str), "record_dt": Field(float, positive=True),
                    "time_scale": Field(float, positive=True, hi=10.0), "units": Field(str, choices=("m/s2", "g"))},
 }
@@ -51,10 +51,10 @@ class Scenario:
 
     @property
     def plant_file(self) -> Path:
-        return ROOT / "sim" / "plants" / f"{self.plant}.json"
+        return root() / "sim" / "plants" / f"{self.plant}.json"
 
     def case_plant_file(self, case) -> Path:
-        return ROOT / "sim" / "plants" / f"{case.get('plant') or self.plant}.json"
+        return root() / "sim" / "plants" / f"{case.get('plant') or self.plant}.json"
 
 
 def load_scenario(path) -> Scenario:
@@ -73,7 +73,7 @@ def load_scenario(path) -> Scenario:
             common["duration_s"] = Field(float, positive=True, hi=3600.0)
         road = check(path, f"roads[{i}]", r, {**common, **ROAD_SPECS[r["type"]]})
         if road["type"] == "earthquake":
-            rec = (ROOT / road["record"]).resolve()
+            rec = (root() / road["record"]).resolve()
             if not rec.exists():
                 raise ConfigError(path, f"roads[{i}].record", road["record"], f"no such file ({rec})")
             road["record_path"] = str(rec)

@@ -11,8 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .config import Field, check, check_value, load_yaml
 from .errors import ConfigError
+from .files import Field, check, check_value, load_yaml
 
 POS = Field(float, positive=True)
 NONNEG = Field(float, lo=0.0)

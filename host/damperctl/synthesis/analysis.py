@@ -5,8 +5,8 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from .comfort import wk_magnitude
-from .models.statespace import plant_ss, road_frequency_response
+from ..models.comfort import wk_magnitude
+from ..models.statespace import plant_ss, road_frequency_response
 
 ISO_CLASSES = "ABCDEFGH"
 N0 = 0.1  # [cycles/m] ISO 8608 reference spatial frequency
@@ -83,7 +83,7 @@ def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000, dt=None):
     simulator run (``synthesis.discrete.discrete_closed_loop``)."""
     outs = plant.default_outputs
     if dt is not None and K is not None:
-        from .synthesis.discrete import discrete_closed_loop
+        from .discrete import discrete_closed_loop
         cl = discrete_closed_loop(plant, K, sensors, outs, dt)
     else:
         cl = closed_loop(plant, K, sensors, outs)

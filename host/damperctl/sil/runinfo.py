@@ -11,11 +11,11 @@ import subprocess
 import time
 from pathlib import Path
 
+from ..config.errors import DamperctlError
+from ..config.root import root
 from . import lcmio
-from .errors import DamperctlError
 from .scenario import sim_road_args
 
-ROOT = Path(__file__).resolve().parents[2]
 CHANNEL = "RUN_INFO"
 
 
@@ -36,14 +36,14 @@ def _designs(replay_bin: str, mtime: float) -> dict:
 
 
 def build_designs() -> dict:
-    p = ROOT / "build" / "cmake" / "tools" / "damperctl-fw-replay"
+    p = root() / "build" / "cmake" / "tools" / "damperctl-fw-replay"
     return _designs(str(p), p.stat().st_mtime) if p.exists() else {}
 
 
 @functools.lru_cache(maxsize=1)
 def source_rev() -> str:
     try:
-        r = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True,
+        r = subprocess.run(["git", "-C", str(root()), "describe", "--always", "--dirty"], capture_output=True,
                            text=True, timeout=5)
         return r.stdout.strip() if r.returncode == 0 else ""
     except (OSError, subprocess.TimeoutExpired):

@@ -12,15 +12,15 @@ from pathlib import Path
 import control
 import numpy as np
 
-from .config import Field, check, load_yaml
-from .errors import ConfigError, DamperctlError
-from .models import build_model
-from .params import load_params
-from .synthesis import hinf
-from .synthesis import weights as W
-from .synthesis.discrete import discrete_closed_loop, discretize_controller, spectral_radius
+from ..config.errors import ConfigError, DamperctlError
+from ..config.files import Field, check, load_yaml
+from ..config.params import load_params
+from ..config.root import root
+from ..models import build_model
+from . import hinf
+from . import weights as W
+from .discrete import discrete_closed_loop, discretize_controller, spectral_radius
 
-ROOT = Path(__file__).resolve().parents[2]
 
 COMMON_SPEC = {
     "design": Field(str),
@@ -96,7 +96,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
     d = load_design_file(path)
     if overrides:
         d = check(path, "", {**d, **overrides}, _spec(d))
-    plant_path = (ROOT / d["plant"]).resolve()
+    plant_path = (root() / d["plant"]).resolve()
     if not plant_path.exists():
         raise ConfigError(path, "plant", d["plant"], "no such parameter file")
     params = load_params(plant_path, overrides=d["variants"])
@@ -123,7 +123,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
     dt = 1.0 / disc["rate_hz"]
     Kd = discretize_controller(K, dt, disc["method"])
     if plant.model.Bg is not None:
-        from .synthesis.lqg import building_closed_loop
+        from .lqg import building_closed_loop
         known = d.get("known_input")
         cl = building_closed_loop(plant, K, meas, [], known)
         cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
@@ -146,7 +146,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
 def _building_discrete_radius(plant, Kd, meas, dt):
     """Spectral radius of the sampled building loop: ZOH plant, measurements at t_k with the
     command held from the previous period (as the simulator measures)."""
-    from .models.building import building_ss
+    from ..models.building import building_ss
     A, Bu, _, Cy, Dyu, _ = building_ss(plant, meas)
     Gd = control.c2d(control.ss(A, Bu, Cy, Dyu), dt, method="zoh")
     n, nk = A.shape[0], Kd.nstates
@@ -166,7 +166,7 @@ def _building_discrete_radius(plant, Kd, meas, dt):
 
 
 def _lqg(path, d, plant, meas):
-    from .synthesis.lqg import lqg
+    from .lqg import lqg
     known = d["known_input"]
     if known is not None and known not in meas:
         raise ConfigError(path, "known_input", known, "must be one of the measurements")

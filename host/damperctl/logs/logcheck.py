@@ -22,8 +22,8 @@ import struct
 
 import numpy as np
 
-from . import lcmio
-from .errors import DamperctlError
+from ..config.errors import DamperctlError
+from ..sil import lcmio
 
 SEQ_CHANNELS = ("SENSORS", "TRUTH", "COMMANDS", "CONTROLLER_STATUS")
 _Q2 = struct.Struct(">qq")

@@ -20,11 +20,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import lcmio, runinfo  # noqa: E402
-from .errors import DamperctlError  # noqa: E402
-from .metrics import run_metrics  # noqa: E402
+from ..config.errors import DamperctlError  # noqa: E402
+from ..config.root import root
+from ..sil import lcmio, runinfo  # noqa: E402
+from ..sil.metrics import run_metrics  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[2]
 
 
 class Run:
@@ -271,7 +271,7 @@ def img(src, alt):
 
 def report(logs, out: Path, json_path=None, scenario_file=None, plots=True):
     """Rebuild metrics (and plots) from logs. Returns (list of metrics.json dicts, runs, pngs)."""
-    from .runner import write_json_atomic
+    from ..sil.runner import write_json_atomic
     runs = [Run(p, scenario_file) for p in logs]
     results = metrics_results(runs)
     data = results[0] if len(results) == 1 else {"scenarios": results}
@@ -304,14 +304,16 @@ def report(logs, out: Path, json_path=None, scenario_file=None, plots=True):
 
 # ---- damperctl run-report: out/report.html ------------------------------------------------------
 
-def run_report(out: Path = ROOT / "out", check_logs=True, progress=True):
-    """One HTML page over a `make run` output directory: per scenario the metrics table, its plots
-    (time histories, frequency responses, floor responses), MR hysteresis loops from the logs, the MR
-    damper characterisation, log integrity per log, and a link to the family report."""
+def run_report(out: Path | None = None, check_logs=True, progress=True):
+    """One HTML page over a `make run` output directory (default: out/ of the project): per scenario
+    the metrics table, its plots (time histories, frequency responses, floor responses), MR
+    hysteresis loops from the logs, the MR damper characterisation, log integrity per log, and a
+    link to the family report."""
+    out = out or root() / "out"
     import sys
 
-    from .logcheck import check_log
-    from .runner import DEFAULT_SCENARIOS
+    from ..logs.logcheck import check_log
+    from ..sil.runner import DEFAULT_SCENARIOS
     out = Path(out)
     order = [Path(s).stem for s in DEFAULT_SCENARIOS]
     dirs = sorted((p.parent for p in out.glob("*/metrics.json")),
@@ -359,7 +361,7 @@ def run_report(out: Path = ROOT / "out", check_logs=True, progress=True):
         # MR hysteresis loops in the loop, from the logs of the runs with an MR damper
         mr_runs = []
         for r in res["runs"]:
-            pf = ROOT / "sim" / "plants" / f"{r.get('plant', res.get('plant'))}.json"
+            pf = root() / "sim" / "plants" / f"{r.get('plant', res.get('plant'))}.json"
             lp = d / r["log"]
             if lp.exists() and pf.exists() and any(a.get("type") == "mr_damper"
                                                    for a in json.loads(pf.read_text()).get("actuators", [])):
@@ -367,7 +369,7 @@ def run_report(out: Path = ROOT / "out", check_logs=True, progress=True):
         if mr_runs:
             if progress:
                 print(f"[run-report] hysteresis loops from {len(mr_runs)} logs of {d.name}", file=sys.stderr, flush=True)
-            scn = ROOT / "scenarios" / f"{d.name}.yaml"
+            scn = root() / "scenarios" / f"{d.name}.yaml"
             runs = [Run(p, scn if scn.exists() else None) for p in mr_runs]
             for g in _groups(runs):
                 p = hysteresis_figure(d, g[0].info["road_id"], g, _labels(g))

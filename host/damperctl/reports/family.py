@@ -16,13 +16,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import lcmio  # noqa: E402
-from .analysis import closed_loop, linear_metrics, ratios  # noqa: E402
-from .design import ROOT, run_design  # noqa: E402
-from .metrics import log_arrays  # noqa: E402
-from .models.statespace import road_frequency_response  # noqa: E402
+from ..models.statespace import road_frequency_response  # noqa: E402
+from ..sil import lcmio  # noqa: E402
+from ..sil.metrics import log_arrays  # noqa: E402
+from ..synthesis.analysis import closed_loop, linear_metrics, ratios  # noqa: E402
+from ..synthesis.design import run_design  # noqa: E402
+from ..synthesis.discrete import discrete_closed_loop  # noqa: E402
 from .plots import estimate_frf  # noqa: E402
-from .synthesis.discrete import discrete_closed_loop  # noqa: E402
 
 # scenario -> (design, comfort signals for the plots)
 FAMILY = {
@@ -80,7 +80,7 @@ def hump_positions_figure(outdir: Path, scenario: str, plant_file: dict):
     """Passenger (or chassis) positions over the hump from the SIL logs (figs. 4.6, 4.13)."""
     runs = {}
     for case in ("passive", "hinf"):
-        log = ROOT / "out" / scenario / f"hump_70kmh__{case}.lcmlog"
+        log = root() / "out" / scenario / f"hump_70kmh__{case}.lcmlog"
         if log.exists():
             runs[case] = log_arrays(lcmio.read_log(log), plant_file)
     if not runs:
@@ -116,7 +116,7 @@ FRF_NOTCH = 0.1             # bins where |H_model| < 0.1 x its band median (whee
 def sil_frf_check(scenario: str, design, plant_file: dict, outputs):
     """Worst |dB| difference over 0.5-15 Hz between the H1 frequency response estimated from the
     ISO-road SIL log of the H-infinity run and the host model's sampled closed loop."""
-    log = ROOT / "out" / scenario / "iso_C_72kmh__hinf.lcmlog"
+    log = root() / "out" / scenario / "iso_C_72kmh__hinf.lcmlog"
     if not log.exists():
         return None
     arr = log_arrays(lcmio.read_log(log), plant_file)
@@ -227,20 +227,21 @@ def markdown_to_html(text, title):
     return "\n".join(out + ["</body></html>"]) + "\n"
 
 
-def family_report(outdir: Path = ROOT / "out" / "family"):
+def family_report(outdir: Path | None = None):
+    outdir = outdir or root() / "out" / "family"
     outdir.mkdir(parents=True, exist_ok=True)
     designs, frf_pngs, hump_pngs, checks, sil = [], [], [], {}, {}
     for sc, dname in FAMILY.items():
-        d = run_design(ROOT / "designs" / f"{dname}.yaml")
+        d = run_design(root() / "designs" / f"{dname}.yaml")
         designs.append(d)
         frf_pngs.append(frf_figure(outdir, d))
-        plant_path = ROOT / "sim" / "plants" / f"{d.plant.model.name}.json"
+        plant_path = root() / "sim" / "plants" / f"{d.plant.model.name}.json"
         plant_file = json.loads(plant_path.read_text())
         hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
         comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
             or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
         checks[sc] = sil_frf_check(sc, d, plant_file, comfort)
-        mpath = ROOT / "out" / sc / "metrics.json"
+        mpath = root() / "out" / sc / "metrics.json"
         if mpath.exists():
             runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
             p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))

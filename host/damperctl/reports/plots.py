@@ -2,6 +2,9 @@
 response passive vs closed loop: the host model's and the one estimated from the SIL logs."""
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -9,8 +12,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.signal  # noqa: E402
 
-from . import lcmio  # noqa: E402
-from .metrics import log_arrays  # noqa: E402
+from ..config.root import root  # noqa: E402
+from ..sil import lcmio  # noqa: E402
+from ..sil.metrics import log_arrays  # noqa: E402
+from ..sil.scenario import load_scenario  # noqa: E402
 
 # signal groups plotted per axis: every truth output whose name starts with the prefix
 GROUPS = [("body_acc", "body acc [m/s^2]"), ("pitch_acc", "pitch acc [rad/s^2]"),
@@ -72,6 +77,13 @@ def frequency_response(outdir, title, model_curves, sil_curves, output, f_lo=0.3
     return p
 
 
+def result_plots(scenario_path, out_root: Path, result):
+    """The plots of a sil.runner.run_scenario result, in out_root/<result scenario>/."""
+    scn = load_scenario(scenario_path)
+    plant_files = {c["id"]: json.loads(scn.case_plant_file(c).read_text()) for c in scn.cases}
+    scenario_plots(scn, out_root / result["scenario"], plant_files, result["runs"])
+
+
 def scenario_plots(scn, outdir, plant_files, runs):
     arrays = {}
     for r in runs:
@@ -81,9 +93,9 @@ def scenario_plots(scn, outdir, plant_files, runs):
     fr = scn.frequency_response
     if not fr:
         return
-    from .analysis import closed_loop
-    from .design import ROOT, run_design
-    from .models.statespace import road_frequency_response
+    from ..synthesis.analysis import closed_loop
+    from ..synthesis.design import run_design
+    from ..models.statespace import road_frequency_response
     f = np.geomspace(fr["f_lo"], fr["f_hi"], 400)
     speed = next(r for r in scn.roads if r["id"] == fr["road"])["speed_kmh"] / 3.6
     model_curves, sil_curves = {}, {}
@@ -91,12 +103,12 @@ def scenario_plots(scn, outdir, plant_files, runs):
         if case["controller"] == "passive":
             plant, K, sensors = None, None, []
         else:
-            d = run_design(ROOT / "designs" / f"{case['controller']}.yaml")
+            d = run_design(root() / "designs" / f"{case['controller']}.yaml")
             plant, K, sensors = d.plant, d.K, d.measurements
         if plant is None:
-            from .models import build_model
-            from .params import load_params
-            plant = build_model(load_params(ROOT / "params" / f"{scn.plant}.yaml"))
+            from ..models import build_model
+            from ..config.params import load_params
+            plant = build_model(load_params(root() / "params" / f"{scn.plant}.yaml"))
         cl = closed_loop(plant, K, sensors, [fr["output"]])
         nr = len(plant.model.roads)
         gains = np.array([np.exp(-2j * np.pi * f * r.offset_m / speed) for r in plant.model.roads])

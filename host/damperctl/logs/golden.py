@@ -18,11 +18,10 @@ from pathlib import Path
 
 import yaml
 
-from . import lcmio
-from .errors import DamperctlError
+from ..config.errors import DamperctlError
+from ..config.root import root
+from ..sil import lcmio
 
-ROOT = Path(__file__).resolve().parents[2]
-GOLDEN_DIR = ROOT / "tests" / "golden"
 KEEP = ("RUN_INFO", "SENSORS", "COMMANDS", "CONTROLLER_STATUS")
 # short roads: the hump (every vehicle scenario), the first 10 s of the record (0.2 time scale)
 VEHICLE_ROAD = {"id": "golden_hump", "type": "hump", "speed_kmh": 70.0, "duration_s": 1.5,
@@ -31,13 +30,19 @@ EARTHQUAKE_DURATION_S = 2.0
 EXIT_STALE = 3
 
 
+def default_dir() -> Path:
+    """The golden logs' folder: tests/golden of the project."""
+    return root() / "tests" / "golden"
+
+
 def replay_bin() -> str:
     return lcmio.binary("tools/damperctl-fw-replay")
 
 
-def golden_scenarios(scenario_dir: Path = ROOT / "scenarios"):
+def golden_scenarios(scenario_dir: Path | None = None):
     """[(scenario dict for a short run, [case ids])]: every scenario's non-passive cases, each
-    (controller, plant) once."""
+    (controller, plant) once (scenario_dir: the project's scenarios/)."""
+    scenario_dir = scenario_dir or root() / "scenarios"
     seen, out = set(), []
     for p in sorted(scenario_dir.glob("*.yaml")):
         d = yaml.safe_load(p.read_text())
@@ -58,7 +63,7 @@ def golden_scenarios(scenario_dir: Path = ROOT / "scenarios"):
     return out
 
 
-def expected_logs(scenario_dir: Path = ROOT / "scenarios"):
+def expected_logs(scenario_dir: Path | None = None):
     return [f"{g['scenario']}__{c}.lcmlog" for g, cases in golden_scenarios(scenario_dir) for c in cases]
 
 
@@ -79,11 +84,12 @@ def filter_log(src: Path, dst: Path, keep=KEEP) -> int:
     return n
 
 
-def update(golden_dir: Path = GOLDEN_DIR, progress=True):
+def update(golden_dir: Path | None = None, progress=True):
     """Record every golden log again with the current build (runner + firmware + simulator)."""
+    golden_dir = golden_dir or default_dir()
     from .logcheck import assert_log_ok
-    from .runinfo import read
-    from .runner import run_scenario
+    from ..sil.runinfo import read
+    from ..sil.runner import run_scenario
     golden_dir.mkdir(parents=True, exist_ok=True)
     manifest, written = [], []
     with tempfile.TemporaryDirectory(prefix="damperctl-golden-") as tmp:
@@ -91,7 +97,7 @@ def update(golden_dir: Path = GOLDEN_DIR, progress=True):
         for g, _ in golden_scenarios():
             p = tmp / f"{g['scenario']}.yaml"
             p.write_text(yaml.safe_dump(g, sort_keys=False))
-            res = run_scenario(p, out_root=tmp / "out", progress=progress, plots=False)
+            res = run_scenario(p, out_root=tmp / "out", progress=progress)
             for r in res["runs"]:
                 src = tmp / "out" / g["scenario"] / r["log"]
                 assert_log_ok(src)                       # a golden log must be a complete run
@@ -106,7 +112,7 @@ def update(golden_dir: Path = GOLDEN_DIR, progress=True):
                                  "design_input_sha256": info["design_input_sha256"], "samples": r["metrics"]["steps"],
                                  "events": n, "bytes": dst.stat().st_size, "source_rev": info["source_rev"]})
                 if progress:
-                    print(f"golden: {dst.relative_to(ROOT) if dst.is_relative_to(ROOT) else dst} "
+                    print(f"golden: {dst.relative_to(root()) if dst.is_relative_to(root()) else dst} "
                           f"({dst.stat().st_size / 1e3:.0f} kB, {r['controller']})", file=sys.stderr, flush=True)
     for old in golden_dir.glob("*.lcmlog"):
         if old.name not in written:
@@ -125,8 +131,9 @@ def replay(log, *args, check=False):
     return r
 
 
-def check(golden_dir: Path = GOLDEN_DIR, progress=True):
+def check(golden_dir: Path | None = None, progress=True):
     """Replay every golden log; returns (ok, lines). Missing or stale logs say `make golden`."""
+    golden_dir = golden_dir or default_dir()
     lines, ok = [], True
     have = sorted(golden_dir.glob("*.lcmlog"))
     missing = sorted(set(expected_logs()) - {p.name for p in have})

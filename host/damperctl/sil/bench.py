@@ -12,9 +12,10 @@ import sys
 import time
 from pathlib import Path
 
+from ..config.root import root
 from . import lcmio
 from .runner import LOOP_CPU, _pin, _port, _stop, run_one, write_json_atomic
-from .scenario import ROOT, load_scenario
+from .scenario import load_scenario
 
 
 def roundtrip(url, count=20000):
@@ -38,7 +39,7 @@ def roundtrip(url, count=20000):
 def run_bench(outdir: Path, seconds=20.0):
     lcmio.check_multicast_route()
     outdir.mkdir(parents=True, exist_ok=True)
-    scn = load_scenario(ROOT / "scenarios" / "quarter_hinf.yaml")
+    scn = load_scenario(root() / "scenarios" / "quarter_hinf.yaml")
     road = dict(next(r for r in scn.roads if r["type"] == "iso"), duration_s=seconds)
     case = next(c for c in scn.cases if c["controller"] != "passive")
     print(f"bench: LCM round trip on loopback ...", file=sys.stderr, flush=True)

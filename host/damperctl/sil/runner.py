@@ -14,10 +14,11 @@ import sys
 import time
 from pathlib import Path
 
+from ..config.errors import DamperctlError
+from ..config.root import root
 from . import lcmio
-from .errors import DamperctlError
 from .metrics import run_metrics
-from .scenario import ROOT, load_scenario, sim_road_args
+from .scenario import load_scenario, sim_road_args
 
 DEFAULT_SCENARIOS = ["scenarios/quarter_hinf.yaml", "scenarios/quarter_passenger_hinf.yaml",
                      "scenarios/half_hinf.yaml", "scenarios/half_passenger_hinf.yaml",
@@ -56,7 +57,7 @@ def _stop(proc, sig=signal.SIGTERM, timeout=5.0):
 
 def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True, firmware_cmd=None):
     """One lockstep (or real-time) run. Returns (log path or None, sim summary dict).
-    firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: host/damperctl/pil.py)."""
+    firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: sil/pil.py)."""
     url = lcmio.lcm_url(port)
     env = lcmio.env_with_lcm_lib()
     stem = f"{road['id']}__{case['id']}"
@@ -119,13 +120,15 @@ def write_json_atomic(path: Path, data):
     tmp.replace(path)
 
 
-def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True, name=None,
+def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
                  firmware_cmd=None, extra_sim_args=(), run_extra=None, extra=None):
     """Every road x case of a scenario through firmware and simulator; metrics from the logs to
-    out_root/<name or scenario>/metrics.json (written atomically at the end).
+    out_root/<name or scenario>/metrics.json (written atomically at the end; out_root defaults to
+    out/ of the project). Plots of the result: reports.plots.result_plots.
 
     For other firmware in the loop (PIL, CAN tunnel): ``firmware_cmd(outdir)`` returns run_one's
     firmware_cmd; ``run_extra(outdir, case)`` adds per-run data; ``extra`` top-level data."""
+    out_root = out_root or root() / "out"
     scn = load_scenario(path)
     lcmio.check_multicast_route()
     if not scn.plant_file.exists():
@@ -172,9 +175,6 @@ def run_scenario(path, out_root: Path = ROOT / "out", progress=True, plots=True,
     result = {"scenario": name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
               "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
     write_json_atomic(outdir / "metrics.json", result)
-    if plots:
-        from . import plots as P
-        P.scenario_plots(scn, outdir, plant_files, runs)
     return result
 
 
@@ -191,3 +191,23 @@ def table(result) -> str:
     widths = [max(len(str(c)) for c in col) for col in zip(head, *cells)]
     line = lambda row: "  ".join(str(c).rjust(w) if i > 1 else str(c).ljust(w) for i, (c, w) in enumerate(zip(row, widths)))  # noqa: E731
     return "\n".join([f"== {result['scenario']} ==", line(head)] + [line(c) for c in cells])
+
+
+def watch(scenario, road_id, case_id, lcm_url: str, speed: float, out: Path):
+    """One lockstep run of a scenario on a given LCM URL (for lcm-spy), capped at speed x real time
+    (0: as fast as possible). road_id / case_id None: the scenario's last. Returns (log, summary)."""
+    import dataclasses
+    import re
+    m = re.fullmatch(r"udpm://([0-9.]+):(\d+)\?ttl=0", lcm_url)
+    if not m or m.group(1) != lcmio.GROUP:
+        raise DamperctlError(f"--lcm-url '{lcm_url}': the runner uses udpm://{lcmio.GROUP}:PORT?ttl=0")
+    lcmio.check_multicast_route()
+    scn = load_scenario(scenario)
+    road = next((r for r in scn.roads if r["id"] == road_id), None) if road_id else scn.roads[-1]
+    case = next((c for c in scn.cases if c["id"] == case_id), None) if case_id else scn.cases[-1]
+    if road is None or case is None:
+        raise DamperctlError(f"{scenario}: no road '{road_id}' or case '{case_id}'")
+    scn = dataclasses.replace(scn, mode="lockstep")
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"watch: {scn.name} {road['id']} {case['id']} on {lcm_url} at {speed:g}x real time", file=sys.stderr)
+    return run_one(scn, road, case, out, int(m.group(2)), extra_sim_args=("--max-speed", repr(speed)))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .comfort import wk_rms
+from ..models.comfort import wk_rms
 
 
 def log_arrays(log, plant_file: dict):

@@ -1,0 +1,1 @@
+"""Code generation: gain headers (structured realization), the design table, plant files."""

@@ -1,0 +1,1 @@
+"""Logs after the run: integrity (check-log), golden logs and the firmware replay."""

@@ -1,0 +1,1 @@
+"""Reports: plots, the MR/building case plots, the vehicle family report, HTML pages."""
