@@ -1,14 +1,22 @@
 # damperctl: `make run` (the thesis scenarios through firmware and simulator) and `make test`.
 SHELL := /bin/bash
+# no "Entering/Leaving directory" from the make that cmake --build runs
+MAKEFLAGS += --no-print-directory
 VENV := .venv
 PY := $(VENV)/bin/python
-SITE := $(VENV)/lib/python3.11/site-packages
+# the lcm wheel's prefix (its site-packages folder: lib/liblcm.so, lib/lcm/cmake/lcmConfig.cmake,
+# share/java), asked from the venv's Python when a recipe needs it: no Python version written here
+LCM_PREFIX = $(shell $(PY) -c 'import lcm, pathlib; print(pathlib.Path(lcm.__file__).resolve().parents[1])')
 LCM_GEN := $(VENV)/bin/lcm-gen
 BUILD := build
 CMAKE_BUILD := $(BUILD)/cmake
+# CMakePresets.json: dev = Release, every warning an error
+CMAKE_PRESET ?= dev
 LCMGEN_DIR := $(BUILD)/lcmgen
 JOBS ?= 2
 NETNS := scripts/netns-run
+# one progress line per step
+STEP := @printf '%-13s %s\n'
 
 .PHONY: all venv deps lcmgen gains build test run bench clean help
 all: build
@@ -25,48 +33,70 @@ help:
 
 $(VENV)/.stamp: requirements.txt pyproject.toml
 	@command -v python3 >/dev/null || { echo "python3 (>= 3.10) is needed"; exit 1; }
-	python3 -m venv $(VENV)
-	$(VENV)/bin/pip install -q --disable-pip-version-check -r requirements.txt
-	$(VENV)/bin/pip install -q --disable-pip-version-check --no-deps -e .
-	touch $@
+	$(STEP) '[venv]' '$(VENV): pip install -r requirements.txt (pinned) and the damperctl package'
+	@python3 -m venv $(VENV)
+	@$(VENV)/bin/pip install -q --disable-pip-version-check -r requirements.txt
+	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-deps -e .
+	@touch $@
 venv: $(VENV)/.stamp
 
 $(BUILD)/.deps-stamp: scripts/setup-deps.sh
-	scripts/setup-deps.sh
+	$(STEP) '[deps]' 'Debian packages (scripts/setup-deps.sh)'
+	@scripts/setup-deps.sh
 	@mkdir -p $(BUILD) && touch $@
 deps: $(BUILD)/.deps-stamp
 
+# Python bindings for the host (build/lcmgen/py); the C bindings are made by CMake (lcm_wrap_types)
 LCM_TYPES := $(wildcard lcmtypes/*.lcm)
 $(LCMGEN_DIR)/.stamp: $(LCM_TYPES) $(VENV)/.stamp
-	rm -rf $(LCMGEN_DIR) && mkdir -p $(LCMGEN_DIR)/c $(LCMGEN_DIR)/cpp $(LCMGEN_DIR)/py
-	$(LCM_GEN) -c --c-no-pubsub --c-cpath $(LCMGEN_DIR)/c --c-hpath $(LCMGEN_DIR)/c \
-	  -x --cpp-std c++11 --cpp-hpath $(LCMGEN_DIR)/cpp -p --ppath $(LCMGEN_DIR)/py $(LCM_TYPES)
-	touch $@
+	$(STEP) '[lcmgen]' 'lcm-gen -p lcmtypes/*.lcm -> $(LCMGEN_DIR)/py'
+	@rm -rf $(LCMGEN_DIR)/py && mkdir -p $(LCMGEN_DIR)/py
+	@$(LCM_GEN) -p --ppath $(LCMGEN_DIR)/py $(LCM_TYPES)
+	@touch $@
 lcmgen: $(LCMGEN_DIR)/.stamp
 
 GAIN_INPUTS := $(wildcard params/*.yaml designs/*.yaml) $(shell find host/damperctl -name '*.py' 2>/dev/null)
-firmware/gen/.stamp: $(GAIN_INPUTS) $(VENV)/.stamp
-	$(PY) -m damperctl gains
-	touch $@
-gains: $(VENV)/.stamp
-	$(PY) -m damperctl gains
+define run_gains
+	$(STEP) '[gains]' 'damperctl gains -> firmware/gen/, sim/plants/ (log: $(BUILD)/gains.log)'
+	@mkdir -p $(BUILD) && $(PY) -m damperctl gains >$(BUILD)/gains.log 2>&1 || { cat $(BUILD)/gains.log; exit 1; }
 	@touch firmware/gen/.stamp
+endef
+firmware/gen/.stamp: $(GAIN_INPUTS) $(VENV)/.stamp
+	$(run_gains)
+gains: $(VENV)/.stamp
+	$(run_gains)
 
-$(CMAKE_BUILD)/.configured: CMakeLists.txt $(BUILD)/.deps-stamp $(LCMGEN_DIR)/.stamp firmware/gen/.stamp
-	cmake -S . -B $(CMAKE_BUILD) -DCMAKE_BUILD_TYPE=Release \
-	  -DLCM_INCLUDE_DIR=$(abspath $(SITE)/include) -DLCM_LIBRARY=$(abspath $(SITE)/lib/liblcm.so) \
-	  -DLCMGEN_DIR=$(abspath $(LCMGEN_DIR)) -DFW_GEN_DIR=$(abspath firmware/gen) >/dev/null
-	touch $@
-build: $(CMAKE_BUILD)/.configured
-	cmake --build $(CMAKE_BUILD) -j $(JOBS)
+$(CMAKE_BUILD)/.configured: CMakeLists.txt CMakePresets.json $(BUILD)/.deps-stamp $(VENV)/.stamp firmware/gen/.stamp
+	$(STEP) '[configure]' 'cmake --preset $(CMAKE_PRESET) -B $(CMAKE_BUILD) -DCMAKE_PREFIX_PATH=<lcm wheel> (log: $(BUILD)/configure.log)'
+	@cmake --preset $(CMAKE_PRESET) -S . -B $(CMAKE_BUILD) -DCMAKE_PREFIX_PATH=$(LCM_PREFIX) \
+	  -DDAMPERCTL_PYTHON=$(abspath $(PY)) >$(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
+	@touch $@
+build: $(CMAKE_BUILD)/.configured $(LCMGEN_DIR)/.stamp
+	$(STEP) '[build]' 'cmake --build $(CMAKE_BUILD) -j $(JOBS) (log: $(BUILD)/build.log)'
+	@cmake --build $(CMAKE_BUILD) -j $(JOBS) >$(BUILD)/build.log 2>&1 || \
+	  { grep -E -B2 -A8 'error|Error [0-9]' $(BUILD)/build.log | head -120; echo "build failed: $(BUILD)/build.log"; exit 1; }
+	@grep -E 'warning:' $(BUILD)/build.log | sort -u || true
 
 test: build
-	cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
-	$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
+	$(STEP) '[ctest]' 'firmware (CMocka), sim (GoogleTest), CLI, golden replay, flash, stand-alone CMake'
+	@cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(STEP) '[pytest]' 'tests/host tests/integration tests/flash'
+	@$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
+
+# CI (.ci/run): pip install . into a fresh venv (the dependencies pyproject.toml declares), then
+# damperctl --version and damperctl design from the project folder; and the full stand-alone CMake
+# build of a fresh folder with only the lcm prefix given.
+check-install: $(VENV)/.stamp
+	$(STEP) '[check-install]' 'pip install . into a fresh venv; damperctl --version / design'
+	@DAMPERCTL_CHECK_INSTALL=1 $(PY) -m pytest -q tests/install
+check-cmake: $(VENV)/.stamp firmware/gen/.stamp $(BUILD)/.deps-stamp
+	$(STEP) '[check-cmake]' 'cmake -S . -B $(BUILD)/cmake-standalone -DCMAKE_PREFIX_PATH=<lcm wheel>; full build'
+	@sh tests/cmake/standalone.sh $(CURDIR) $(CURDIR)/$(BUILD)/cmake-standalone $(LCM_PREFIX)
+.PHONY: check-install check-cmake
 
 run: build
-	$(NETNS) $(PY) -m damperctl run --default
-	$(PY) -m damperctl run-report
+	@$(NETNS) $(PY) -m damperctl run --default
+	@$(PY) -m damperctl run-report
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench
@@ -77,7 +107,7 @@ bench: build
 # LCM runs inside scripts/netns-run (a private namespace): lcm-spy sees what SPY_WITH runs there.
 # Headless: xvfb-run -a -s "-screen 0 1360x850x24" make spy ... (docs/LCM_TOOLS.md).
 LCM_URL ?= udpm://239.255.76.67:7667?ttl=0
-LCM_JAVA := $(SITE)/share/java
+LCM_JAVA = $(LCM_PREFIX)/share/java
 SPY_JAR := $(LCMGEN_DIR)/damperctl_msgs.jar
 SPY_PROBE_JAR := $(LCMGEN_DIR)/damperctl_spy_probe.jar
 $(SPY_JAR): $(LCMGEN_DIR)/.stamp

@@ -19,4 +19,4 @@ add_library(damperctl_can_gen STATIC ${DAMPERCTL_CAN_GEN_DIR}/damperctl.c)
 target_include_directories(damperctl_can_gen PUBLIC ${DAMPERCTL_CAN_GEN_DIR})
 set_target_properties(damperctl_can_gen PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
   POSITION_INDEPENDENT_CODE ON)
-target_compile_options(damperctl_can_gen PRIVATE -Wall -Wextra -Werror)
+target_compile_options(damperctl_can_gen PRIVATE ${DAMPERCTL_WARNINGS})

@@ -2,7 +2,7 @@
 
 # Portable core: strict C99, no LCM, no OS. The same flags are used for the
 # Cortex-M4F cross build, so keep this warning-clean.
-set(FW_STRICT_C_FLAGS -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wshadow -Wconversion)
+set(FW_STRICT_C_FLAGS ${DAMPERCTL_FW_WARNINGS} -pedantic -Wdouble-promotion -Wshadow -Wconversion)
 
 add_library(damperctl_fw_core STATIC
   core/controller.c
@@ -35,15 +35,15 @@ add_library(damperctl_fw_hal_lcm STATIC hal/lcm/hal_lcm.c)
 target_include_directories(damperctl_fw_hal_lcm PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/hal ${CMAKE_CURRENT_SOURCE_DIR}/hal/lcm)
 target_link_libraries(damperctl_fw_hal_lcm PUBLIC damperctl_fw_core damperctl_msgs_c lcm_shared)
-target_compile_options(damperctl_fw_hal_lcm PRIVATE -Wall -Wextra -Werror)
+target_compile_options(damperctl_fw_hal_lcm PRIVATE ${DAMPERCTL_FW_WARNINGS})
 
 # POSIX glue shared by the Linux firmware programs (design lookup, stop signals).
 add_library(damperctl_fw_posix STATIC hal/posix/fw_posix.c)
 target_include_directories(damperctl_fw_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hal/posix)
 target_link_libraries(damperctl_fw_posix PUBLIC damperctl_fw_core damperctl_fw_gen)
 set_target_properties(damperctl_fw_posix PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
-target_compile_options(damperctl_fw_posix PRIVATE -Wall -Wextra -Werror)
+target_compile_options(damperctl_fw_posix PRIVATE ${DAMPERCTL_FW_WARNINGS})
 
 add_executable(damperctl-fw main_sil.c)
 target_link_libraries(damperctl-fw PRIVATE damperctl_fw_hal_lcm damperctl_fw_posix damperctl_fw_gen damperctl_fw_core)
-target_compile_options(damperctl-fw PRIVATE -Wall -Wextra -Werror)
+target_compile_options(damperctl-fw PRIVATE ${DAMPERCTL_FW_WARNINGS})

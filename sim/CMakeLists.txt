@@ -1,9 +1,10 @@
-# damperctl simulator: the plant library, the LCM simulator, the in-process SIL bench and
-# the LCM round-trip probe (docs/INTERFACES.md).
+# damperctl simulator: the plant library, the LCM simulator, the MR characterisation and the LCM
+# round-trip probe (docs/INTERFACES.md). It builds without firmware/ (the in-process SIL, which links
+# both, is in sil/).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)  # Debian: nlohmann-json3-dev
 
-set(DAMPERCTL_SIM_WARNINGS -Wall -Wextra -Werror)
+set(DAMPERCTL_SIM_WARNINGS ${DAMPERCTL_WARNINGS})  # -Werror only with DAMPERCTL_WERROR (CMakePresets.json)
 
 # Eigen is confined to plant_sim.cpp and road.cpp (slow to compile), JSON to plant_file.cpp.
 add_library(damperctl_sim STATIC
@@ -33,12 +34,3 @@ add_executable(damperctl-lcm-pingpong pingpong.cpp)
 target_include_directories(damperctl-lcm-pingpong PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(damperctl-lcm-pingpong PRIVATE damperctl_msgs_c lcm_shared)
 target_compile_options(damperctl-lcm-pingpong PRIVATE ${DAMPERCTL_SIM_WARNINGS})
-
-# The in-process bench links the firmware core (firmware/CMakeLists.txt); skipped until it exists.
-if(TARGET damperctl_fw_core AND TARGET damperctl_fw_gen)
-  add_executable(damperctl-sil-inproc inproc_main.cpp)
-  target_link_libraries(damperctl-sil-inproc PRIVATE damperctl_sim damperctl_fw_core damperctl_fw_gen)
-  target_compile_options(damperctl-sil-inproc PRIVATE ${DAMPERCTL_SIM_WARNINGS})
-else()
-  message(STATUS "sim: targets damperctl_fw_core/damperctl_fw_gen not defined: damperctl-sil-inproc not built")
-endif()

@@ -7,14 +7,14 @@ endif()
 
 add_library(fw_test_fixture STATIC fixture_gains.c)
 target_link_libraries(fw_test_fixture PUBLIC damperctl_fw_core)
-target_compile_options(fw_test_fixture PRIVATE -Wall -Wextra -Werror -pedantic)
+target_compile_options(fw_test_fixture PRIVATE ${DAMPERCTL_WARNINGS} -pedantic)
 
 # name -> sources; every test links the core, the fixture gains and CMocka
 function(fw_unit_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE fw_test_fixture damperctl_fw_core ${CMOCKA_LIBRARY})
-  target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(${name} PRIVATE ${DAMPERCTL_WARNINGS})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 

@@ -21,7 +21,7 @@ function(flash_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMOCKA_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../firmware)
   target_link_libraries(${name} PRIVATE ${CMOCKA_LIBRARY})
-  target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(${name} PRIVATE ${DAMPERCTL_WARNINGS})
 endfunction()
 
 flash_test(fw_can_test_codec test_fw_can.c)

@@ -12,7 +12,7 @@ foreach(name plant_file road integrator session devices ground)
   target_link_libraries(sim_${name}_test PRIVATE damperctl_sim GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(sim_${name}_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}"
                              DAMPERCTL_GROUND_MOTION="${DAMPERCTL_GROUND_MOTION}")
-  target_compile_options(sim_${name}_test PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(sim_${name}_test PRIVATE ${DAMPERCTL_WARNINGS})
   gtest_discover_tests(sim_${name}_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
 endforeach()
 
@@ -20,7 +20,7 @@ endforeach()
 add_executable(sim_fake_fw fake_fw.cpp)
 target_include_directories(sim_fake_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
 target_link_libraries(sim_fake_fw PRIVATE damperctl_msgs_c lcm_shared)
-target_compile_options(sim_fake_fw PRIVATE -Wall -Wextra -Werror)
+target_compile_options(sim_fake_fw PRIVATE ${DAMPERCTL_WARNINGS})
 
 # Command line (no LCM): plant file errors exit 2 naming the key; --dump-road rows.
 add_test(NAME sim_cli_plant_error

@@ -6,4 +6,4 @@ target_include_directories(damperctl_fw_hal_can PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(damperctl_fw_hal_can PUBLIC damperctl_fw_core damperctl_can_gen)
 set_target_properties(damperctl_fw_hal_can PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(damperctl_fw_hal_can PRIVATE
-  -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wshadow -Wconversion)
+  ${DAMPERCTL_FW_WARNINGS} -pedantic -Wdouble-promotion -Wshadow -Wconversion)

@@ -4,4 +4,4 @@ target_include_directories(damperctl_fw_hal_uart PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(damperctl_fw_hal_uart PUBLIC damperctl_fw_hal_can)
 set_target_properties(damperctl_fw_hal_uart PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(damperctl_fw_hal_uart PRIVATE
-  -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wshadow -Wconversion)
+  ${DAMPERCTL_FW_WARNINGS} -pedantic -Wdouble-promotion -Wshadow -Wconversion)

@@ -50,7 +50,7 @@ def run_bench(outdir: Path, seconds=20.0):
     summ = outdir / ".inproc.json"
     from .scenario import sim_road_args
     inproc_road = dict(road, duration_s=max(seconds, 10 * seconds))
-    subprocess.run([*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sil-inproc"), "--plant", str(scn.plant_file),
+    subprocess.run([*_pin(LOOP_CPU), lcmio.binary("sil/damperctl-sil-inproc"), "--plant", str(scn.plant_file),
                     *sim_road_args(inproc_road), "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps),
                     "--controller", case["controller"], "--summary-json", str(summ)],
                    check=True, capture_output=True, timeout=600, env=lcmio.env_with_lcm_lib())
