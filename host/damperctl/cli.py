@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from . import __version__
+from .config.clihelp import HelpFormatter
 from .config.errors import DamperctlError
 from .config.root import root, set_root
 
@@ -121,8 +122,9 @@ def cmd_tune(args):
     limits = dict(kv.split("=") for kv in args.limit)
     d, s, r = tune(args.file, args.comfort, {k: float(v) for k, v in limits.items()}, args.iso_class,
                    args.speed_kmh, n_random=args.random, n_nm=args.iterations, seed=args.seed, spread=args.spread)
+    fmt = lambda v: "[" + ", ".join(f"{x:.4g}" for x in v) + "]" if isinstance(v, list) else f"{v:.4g}"  # noqa: E731
     print(f"# score {s:.4f}; ratios closed loop / passive: " +
-          ", ".join(f"{k} {v}" for k, v in r.items() if k in set(args.comfort) | set(limits)))
+          ", ".join(f"{k} {fmt(v)}" for k, v in r.items() if k in set(args.comfort) | set(limits)))
     print(yaml.safe_dump({"weights": d["weights"], "gamma_factor": d["gamma_factor"]}, sort_keys=True))
 
 
@@ -191,10 +193,7 @@ def cmd_replay(args):
         extra += ["--controller", args.controller]
     for p in args.perturb_gain or []:
         extra += ["--perturb-gain", p]
-    if args.tol_ulp is not None:
-        extra += ["--tol-ulp", args.tol_ulp]
-    if args.tol_abs is not None:
-        extra += ["--tol-abs", args.tol_abs]
+    extra += ["--tol-ulp", str(args.tol_ulp), "--tol-abs", repr(args.tol_abs), "--max-print", str(args.max_print)]
     if args.no_stale_check:
         extra.append("--no-stale-check")
     worst = 0
@@ -235,15 +234,15 @@ def register_log_commands(sub):
     r.add_argument("--json", help="also write the metrics JSON here")
     r.add_argument("--out", help="directory for metrics.json, plots, report.html (default: out/report)")
     r.add_argument("--scenario", help="for logs recorded before RUN_INFO: their scenario file (names <road>__<case>)")
-    r.add_argument("--no-plots", action="store_true")
+    r.add_argument("--no-plots", action="store_true", help="metrics only")
     r.set_defaults(fn=cmd_report)
     h = sub.add_parser("run-report", help="out/report.html: tables, plots, hysteresis, log integrity of a make run")
     h.add_argument("--out", help="the make run output folder (default: out)")
-    h.add_argument("--no-check-logs", action="store_true")
+    h.add_argument("--no-check-logs", action="store_true", help="skip the log integrity check of every run")
     h.set_defaults(fn=cmd_run_report)
     c = sub.add_parser("check-log", help="log integrity: seq gaps, duplicates, order, per-channel rate and jitter")
-    c.add_argument("logs", nargs="+")
-    c.add_argument("--json", help="write the reports as JSON")
+    c.add_argument("logs", nargs="+", help="LCM logs (.lcmlog)")
+    c.add_argument("--json", help="also write the reports as JSON to this file")
     c.add_argument("--allow-no-run-info", action="store_true", help="logs recorded before RUN_INFO existed")
     c.add_argument("--expect-rate", nargs="*", metavar="CH=HZ", help="receive rate within 5 %% (real-time runs)")
     c.add_argument("--max-jitter-ms", nargs="*", metavar="CH=MS", help="std of the receive intervals at most MS")
@@ -251,60 +250,66 @@ def register_log_commands(sub):
                    help="receive timestamps stepping back by at most this are a warning (wall-clock adjustments)")
     c.set_defaults(fn=cmd_check_log)
     p = sub.add_parser("replay", help="feed a log's SENSORS to the firmware core, check every COMMANDS (exit 0/1/3)")
-    p.add_argument("logs", nargs="+")
+    p.add_argument("logs", nargs="+", help="LCM logs of lockstep runs (with RUN_INFO, else --controller)")
     p.add_argument("--controller", help="design name or passive (default: the log's RUN_INFO)")
-    p.add_argument("--perturb-gain", action="append", metavar="M:i:j:delta", help="alter a copy of the gains")
-    p.add_argument("--tol-ulp")
-    p.add_argument("--tol-abs")
-    p.add_argument("--no-stale-check", action="store_true")
+    p.add_argument("--perturb-gain", action="append", metavar="M:i:j:delta",
+                   help="add delta to entry (i, j) of matrix M (A, B, C, D) of a copy of the gains (M:i:j:*factor: multiply); repeatable")
+    p.add_argument("--tol-ulp", type=int, default=4, help="float32 ulps allowed per force / voltage")
+    p.add_argument("--tol-abs", type=float, default=1e-6, help="or this absolute difference [N, V]")
+    p.add_argument("--max-print", type=int, default=10, help="mismatches printed per log")
+    p.add_argument("--no-stale-check", action="store_true", help="replay even if the log's gains digest differs from the build's")
     p.set_defaults(fn=cmd_replay)
     g = sub.add_parser("golden", help="replay the golden logs (tests/golden); --update records them again")
     g.add_argument("--update", action="store_true", help="record every golden log with the current build")
     g.add_argument("--dir", help="golden logs folder (default: tests/golden)")
     g.set_defaults(fn=cmd_golden)
     w = sub.add_parser("watch", help="one run of a scenario on an LCM URL at real time (to look at with lcm-spy)")
-    w.add_argument("scenario")
+    w.add_argument("scenario", help="scenario file (scenarios/*.yaml)")
     w.add_argument("--road", help="road id (default: the last)")
     w.add_argument("--case", help="case id (default: the last)")
-    w.add_argument("--lcm-url", default=os.environ.get("DAMPERCTL_LCM_URL", "udpm://239.255.76.67:7667?ttl=0"))
-    w.add_argument("--speed", type=float, default=1.0, help="x real time (0: as fast as possible)")
+    w.add_argument("--lcm-url", default=os.environ.get("DAMPERCTL_LCM_URL", "udpm://239.255.76.67:7667?ttl=0"),
+                   help="LCM URL the run publishes on ($DAMPERCTL_LCM_URL, else udpm://239.255.76.67:7667?ttl=0)")
+    w.add_argument("--speed", type=float, default=1.0, help="speed as a multiple of real time (0: as fast as possible)")
     w.add_argument("--out", help="log folder (default: out/watch)")
     w.set_defaults(fn=cmd_watch)
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="damperctl", description=__doc__.splitlines()[0] + " See README.md.")
+    ap = argparse.ArgumentParser(prog="damperctl", description=__doc__.splitlines()[0] + " See README.md.",
+                                 formatter_class=HelpFormatter)
     ap.add_argument("--version", action="version", version=f"damperctl {version()}")
     ap.add_argument("--root", help="project folder (default: $DAMPERCTL_ROOT, else the working directory or its "
                                    "nearest parent holding scenarios/ and params/)")
-    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub = ap.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
+    _add = sub.add_parser
+    sub.add_parser = lambda *a, **k: _add(*a, formatter_class=HelpFormatter, description=k.get("help"), **k)
     g = sub.add_parser("gains", help="synthesize designs and write gain headers and plant files")
     g.add_argument("designs", nargs="*", help="design files (default: designs/*.yaml)")
     g.add_argument("--firmware-out", help="gain headers folder (default: firmware/gen)")
     g.add_argument("--plants-out", help="plant files folder (default: sim/plants)")
     g.set_defaults(fn=cmd_gains)
     d = sub.add_parser("design", help="synthesize one design and report gamma, order and linear ISO metrics")
-    d.add_argument("file")
-    d.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"))
-    d.add_argument("--speed-kmh", type=float, default=72.0)
+    d.add_argument("file", help="design file (designs/*.yaml; its name is the design's name)")
+    d.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"), help="ISO 8608 road class of the linear metrics")
+    d.add_argument("--speed-kmh", type=float, default=72.0, help="vehicle speed on that road [km/h]")
     d.set_defaults(fn=cmd_design)
     r = sub.add_parser("run", help="run scenarios through firmware + simulator over LCM, write out/<scenario>/")
     r.add_argument("scenarios", nargs="*", help="scenario files (scenarios/*.yaml)")
     r.add_argument("--default", action="store_true", help="run the default scenarios (make run)")
     r.add_argument("--out", help="output folder (default: out)")
-    r.add_argument("--no-plots", action="store_true")
+    r.add_argument("--no-plots", action="store_true", help="metrics only, no time-history or frequency-response plots")
     r.set_defaults(fn=cmd_run)
     t = sub.add_parser("tune", help="search the weights of a design on the linear model (prints YAML)")
-    t.add_argument("file")
+    t.add_argument("file", help="design file whose weights are searched (not written: paste the printed YAML)")
     t.add_argument("--comfort", nargs="+", default=["body_acc_wk_rms"], help="metrics to minimise (ratio)")
     t.add_argument("--limit", nargs="*", default=["susp_travel_rms=0.95", "tyre_load_rms_ratio=1.07"],
                    help="constraints METRIC=MAX_RATIO")
-    t.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"))
-    t.add_argument("--speed-kmh", type=float, default=72.0)
-    t.add_argument("--random", type=int, default=60)
-    t.add_argument("--iterations", type=int, default=250)
+    t.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"), help="ISO 8608 road class of the score")
+    t.add_argument("--speed-kmh", type=float, default=72.0, help="vehicle speed on that road [km/h]")
+    t.add_argument("--random", type=int, default=60, help="designs tried in the random search (first phase)")
+    t.add_argument("--iterations", type=int, default=250, help="designs evaluated by Nelder-Mead (second phase)")
     t.add_argument("--spread", type=float, default=1.0, help="decades of the random search around the file's values")
-    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--seed", type=int, default=0, help="seed of the random search")
     t.set_defaults(fn=cmd_tune)
     b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
     b.add_argument("--out", help="output folder (default: out/bench)")

@@ -17,6 +17,7 @@ import threading
 import time
 from pathlib import Path
 
+import lcm
 import pytest
 
 from .conftest import unique_port
@@ -25,7 +26,8 @@ from damperctl.sil.runner import run_one
 from damperctl.sil.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-JAVA = ROOT / ".venv" / "lib" / "python3.11" / "site-packages" / "share" / "java"
+# the lcm wheel's share/java (lcm.jar, jide): beside lcm's package in site-packages, whatever the Python version
+JAVA = Path(lcm.__file__).resolve().parents[1] / "share" / "java"
 SCENARIO = """
 scenario: spy_quarter
 plant: quarter_car

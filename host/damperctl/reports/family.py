@@ -16,6 +16,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..config.progress import Progress  # noqa: E402
+from ..config.root import root  # noqa: E402
 from ..models.statespace import road_frequency_response  # noqa: E402
 from ..sil import lcmio  # noqa: E402
 from ..sil.metrics import log_arrays  # noqa: E402
@@ -231,24 +233,29 @@ def family_report(outdir: Path | None = None):
     outdir = outdir or root() / "out" / "family"
     outdir.mkdir(parents=True, exist_ok=True)
     designs, frf_pngs, hump_pngs, checks, sil = [], [], [], {}, {}
-    for sc, dname in FAMILY.items():
-        d = run_design(root() / "designs" / f"{dname}.yaml")
-        designs.append(d)
-        frf_pngs.append(frf_figure(outdir, d))
-        plant_path = root() / "sim" / "plants" / f"{d.plant.model.name}.json"
-        plant_file = json.loads(plant_path.read_text())
-        hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
-        comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
-            or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
-        checks[sc] = sil_frf_check(sc, d, plant_file, comfort)
-        mpath = root() / "out" / sc / "metrics.json"
-        if mpath.exists():
-            runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
-            p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))
-            if p and a:
-                sil[sc] = {"ratio": ratios(a, p)}
-    table = comfort_table(designs)
-    (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
-    (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
-    write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil)
+    # steps: per scenario (synthesis + figures + SIL check), then the comfort table, then the page
+    with Progress(len(FAMILY) + 2, "family report", unit="steps") as bar:
+        for sc, dname in FAMILY.items():
+            d = run_design(root() / "designs" / f"{dname}.yaml")
+            designs.append(d)
+            frf_pngs.append(frf_figure(outdir, d))
+            plant_path = root() / "sim" / "plants" / f"{d.plant.model.name}.json"
+            plant_file = json.loads(plant_path.read_text())
+            hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
+            comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
+                or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
+            checks[sc] = sil_frf_check(sc, d, plant_file, comfort)
+            mpath = root() / "out" / sc / "metrics.json"
+            if mpath.exists():
+                runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
+                p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))
+                if p and a:
+                    sil[sc] = {"ratio": ratios(a, p)}
+            bar.update()
+        table = comfort_table(designs)
+        bar.update()
+        (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
+        (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
+        write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil)
+        bar.update()
     return checks

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.signal  # noqa: E402
 
+from ..config.progress import Progress  # noqa: E402
 from ..config.root import root  # noqa: E402
 from ..sil import lcmio  # noqa: E402
 from ..sil.metrics import log_arrays  # noqa: E402
@@ -85,12 +86,21 @@ def result_plots(scenario_path, out_root: Path, result):
 
 
 def scenario_plots(scn, outdir, plant_files, runs):
+    fr = scn.frequency_response
+    # steps: read each log, one time-history figure per road, one model response per case, the figure
+    steps = len(runs) + len({r["road"] for r in runs}) + (len(scn.cases) + 1 if fr else 0)
+    with Progress(steps, f"plots {scn.name}", unit="steps") as bar:
+        _scenario_plots(scn, outdir, plant_files, runs, fr, bar)
+
+
+def _scenario_plots(scn, outdir, plant_files, runs, fr, bar):
     arrays = {}
     for r in runs:
         arrays.setdefault(r["road"], {})[r["case"]] = log_arrays(lcmio.read_log(outdir / r["log"]), plant_files[r["case"]])
+        bar.update()
     for road_id, by_case in arrays.items():
         time_histories(outdir, road_id, by_case, f"{scn.name}: {road_id}")
-    fr = scn.frequency_response
+        bar.update()
     if not fr:
         return
     from ..synthesis.analysis import closed_loop
@@ -115,5 +125,7 @@ def scenario_plots(scn, outdir, plant_files, runs):
         model_curves[case["id"]] = (f, road_frequency_response(cl, f, nr, gains)[0])
         if fr["road"] in arrays and case["id"] in arrays[fr["road"]]:
             sil_curves[case["id"]] = estimate_frf(arrays[fr["road"]][case["id"]], fr["output"], scn.rate_hz)
+        bar.update()
     frequency_response(outdir, f"{scn.name}: passive vs closed loop", model_curves, sil_curves, fr["output"],
                        fr["f_lo"], fr["f_hi"])
+    bar.update()

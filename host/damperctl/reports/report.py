@@ -352,8 +352,8 @@ def run_report(out: Path | None = None, check_logs=True, progress=True):
                 cls.append("ok" if c["ok"] else "fail")
                 if not c["ok"]:
                     failed.append(str(lp))
-                if progress:
-                    print(f"[run-report] check-log {lp.relative_to(out)}: {'OK' if c['ok'] else 'FAIL'}",
+                if progress and not c["ok"]:  # integrity lines only when something is wrong
+                    print(f"[run-report] check-log {lp.relative_to(out)}: FAIL: {'; '.join(c['problems'])}",
                           file=sys.stderr, flush=True)
             body += ["<h3>Log integrity (damperctl check-log)</h3>",
                      html_table(["log", "integrity", "samples", "problems / warnings"], rows, cls)]

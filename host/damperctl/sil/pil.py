@@ -21,6 +21,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..config.clihelp import HelpFormatter
 from ..config.errors import DamperctlError
 from ..config.root import root
 from . import lcmio
@@ -114,12 +115,14 @@ def compare(sil: dict, pil: dict, keys=COMPARED):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="damperctl.sil.pil", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--scenario", default="scenarios/quarter_hinf.yaml")
+    ap = argparse.ArgumentParser(prog="python -m damperctl.sil.pil", description=__doc__.split("\n\n")[0],
+                                 formatter_class=HelpFormatter)
+    ap.add_argument("--scenario", default="scenarios/quarter_hinf.yaml", help="scenario file (relative: to the project root)")
     ap.add_argument("--image", type=Path, help="PIL image (default: build/cmake/fw_target/damperctl_mps2_pil.elf)")
     ap.add_argument("--out", type=Path, help="output folder (default: out/ of the project)")
     ap.add_argument("--no-sil", action="store_true", help="compare with the existing SIL metrics, do not rerun")
-    ap.add_argument("--tolerance", type=float, default=0.01)
+    ap.add_argument("--tolerance", type=float, default=0.01,
+                    help="largest relative difference PIL vs SIL of the compared metrics")
     ap.add_argument("--transport", choices=["qemu", "udp"], default="qemu",
                     help="qemu: the PIL image (default); udp: damperctl-fw-can over the UDP tunnel")
     a = ap.parse_args(argv)

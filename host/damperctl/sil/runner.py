@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 from ..config.errors import DamperctlError
+from ..config.progress import Progress
 from ..config.root import root
 from . import lcmio
 from .metrics import run_metrics
@@ -146,6 +147,7 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     fw_cmd = firmware_cmd(outdir) if firmware_cmd else None
     runs, k = [], 0
     total = len(scn.roads) * len(scn.cases)
+    bar = Progress(total, name, unit="runs", lines=False) if progress else None  # one line per case above it
     for road in scn.roads:
         for case in scn.cases:
             k += 1
@@ -168,10 +170,13 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
             if run_extra:
                 run.update(run_extra(outdir, case))
             runs.append(run)
-            if progress:
-                print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
-                      f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
-                      f"{m['commands_missing']} commands missing", file=sys.stderr, flush=True)
+            if bar:
+                bar.write(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
+                          f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
+                          f"{m['commands_missing']} commands missing")
+                bar.update()
+    if bar:
+        bar.close()
     result = {"scenario": name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
               "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
     write_json_atomic(outdir / "metrics.json", result)

@@ -3,9 +3,16 @@ synthesis + discretization pipeline that turns one into a checked discrete contr
 
 Output of ``run_design``: a ``Design`` with the continuous controller (SI: measurements -> N),
 the discrete one at the firmware rate, gamma, order and the discrete closed-loop check.
+
+A design's name is its file's name (``designs/quarter_hinf.yaml`` -> ``quarter_hinf``: the gain
+header, the firmware's design table and the scenarios' ``controller:`` use it), so a copy under a
+new name is a new design. The name must be a C identifier (lower case). The ``design:`` key is
+optional and descriptive: when it differs from the file name, a note says which name is used.
 """
 from __future__ import annotations
 
+import re
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,7 +30,7 @@ from .discrete import discrete_closed_loop, discretize_controller, spectral_radi
 
 
 COMMON_SPEC = {
-    "design": Field(str),
+    "design": Field(str, required=False, default=None),   # descriptive: the name is the file name
     "description": Field(str, required=False, default=""),
     "plant": Field(str),
     "variants": Field(dict, required=False, default={}),
@@ -81,12 +88,23 @@ def _spec(raw):
     return {**COMMON_SPEC, **METHOD_SPECS.get(method, {})}
 
 
+NAME = re.compile(r"[a-z_][a-z0-9_]*")
+_noted: set = set()
+
+
 def load_design_file(path):
     path = Path(path)
     raw = load_yaml(path)
     d = check(path, "", raw, _spec(raw))
-    if path.stem != d["design"]:
-        raise ConfigError(path, "design", d["design"], f"must equal the file name {path.stem!r}")
+    name = path.stem
+    if not NAME.fullmatch(name):
+        raise ConfigError(path, "file name", name, "a design is named after its file, which must be a lower-case "
+                          "C identifier (letters, digits, _), e.g. designs/my_design.yaml")
+    if d["design"] is not None and d["design"] != name and path.resolve() not in _noted:
+        _noted.add(path.resolve())
+        print(f"note: {path}: design: {d['design']!r} is not the file name; the design is named {name!r} "
+              "(after its file)", file=sys.stderr)
+    d["design"] = name
     return d
 
 

@@ -1,5 +1,6 @@
 """Weight tuning for a design file: random search then Nelder-Mead over the log of chosen weight
-parameters, scoring the linear model on an ISO road (``damperctl tune``).
+parameters, scoring the linear model on an ISO road (``damperctl tune``). Progress bars for both
+phases on stderr; the result is rounded to 4 significant digits (and scored as rounded).
 
 Score = worst comfort ratio (closed loop / passive) over the ``comfort`` metrics, plus a steep
 penalty where a constraint ratio exceeds its limit. Prints the best weights as YAML to paste into
@@ -9,12 +10,12 @@ from __future__ import annotations
 
 import copy
 import math
-import sys
 
 import numpy as np
 import scipy.optimize
 
 from ..config.errors import DamperctlError
+from ..config.progress import Progress
 from .analysis import linear_metrics, ratios
 from .design import load_design_file, run_design
 
@@ -57,6 +58,17 @@ def score(path, d, comfort, limits, road_class, speed_mps, passive):
     return s, r
 
 
+def round_sig(v, digits=4):
+    """v rounded to ``digits`` significant digits (floats inside dicts and lists too)."""
+    if isinstance(v, dict):
+        return {k: round_sig(x, digits) for k, x in v.items()}
+    if isinstance(v, list):
+        return [round_sig(x, digits) for x in v]
+    if isinstance(v, float) and math.isfinite(v) and v != 0.0:
+        return float(f"{v:.{digits - 1}e}")
+    return v
+
+
 def tune(path, comfort, limits, road_class="C", speed_kmh=72.0, n_random=60, n_nm=250, seed=0, spread=1.0):
     d0 = load_design_file(path)
     items = tunables(d0)
@@ -68,13 +80,32 @@ def tune(path, comfort, limits, road_class="C", speed_kmh=72.0, n_random=60, n_n
     f = lambda x: score(path, apply(d0, paths, 10 ** x), comfort, limits, road_class, V, passive)[0]  # noqa: E731
     rng = np.random.default_rng(seed)
     best_x, best = x0, f(x0)
-    for i in range(n_random):
-        x = x0 + rng.uniform(-spread, spread, size=len(x0))
-        s = f(x)
-        if s < best:
-            best_x, best = x, s
-            print(f"tune: random {i}: score {s:.4f}", file=sys.stderr, flush=True)
-    res = scipy.optimize.minimize(f, best_x, method="Nelder-Mead", options={"maxfev": n_nm, "xatol": 1e-3, "fatol": 1e-4})
+    with Progress(n_random, "tune: random search", unit="designs") as bar:
+        bar.postfix(f"best {best:.4f}")
+        for i in range(n_random):
+            x = x0 + rng.uniform(-spread, spread, size=len(x0))
+            s = f(x)
+            bar.update()
+            if s < best:
+                best_x, best = x, s
+                bar.postfix(f"best {best:.4f}")
+                bar.write(f"tune: random {i}: score {s:.4f}")
+    with Progress(n_nm, "tune: Nelder-Mead", unit="designs") as bar:
+        seen = [best]
+
+        def counted(x):
+            s = f(x)
+            bar.update()
+            if s < seen[0]:
+                seen[0] = s
+                bar.postfix(f"best {s:.4f}")
+            return s
+
+        bar.postfix(f"best {best:.4f}")
+        res = scipy.optimize.minimize(counted, best_x, method="Nelder-Mead",
+                                      options={"maxfev": n_nm, "xatol": 1e-3, "fatol": 1e-4})
+    # the values printed are rounded to 4 significant digits; the score is that of the rounded design
     d = apply(d0, paths, 10 ** res.x)
+    d = {**d, "weights": round_sig(d["weights"]), "gamma_factor": max(1.0, round_sig(d["gamma_factor"]))}
     s, r = score(path, d, comfort, limits, road_class, V, passive)
     return d, s, r
