@@ -37,7 +37,7 @@ def test_no_hard_coded_werror_outside_firmware():
             continue   # firmware keeps -Werror (DAMPERCTL_FW_WERROR); its cross build is firmware too
         if rel == Path("CMakeLists.txt"):
             continue   # where the options are defined
-        hits += [f"{rel}:{n}" for n, line in enumerate(f.read_text().splitlines(), 1) if "-Werror" in line]
+        hits += [f"{rel}:{n}" for n, line in enumerate(f.read_text().splitlines(), 1) if "-Werror" in line.split("#")[0]]
     assert not hits, hits
 
 
