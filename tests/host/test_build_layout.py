@@ -47,3 +47,15 @@ def test_presets_turn_werror_on():
     assert presets["dev"]["cacheVariables"]["DAMPERCTL_WERROR"] == "ON"
     assert presets["ci"]["inherits"] == "dev"
     assert "CMAKE_PRESET ?= dev" in (ROOT / "Makefile").read_text()
+
+
+def test_readme_layout_table_matches_the_tree():
+    """Every top-level folder of the project has a row in README.md's layout table, and every row's
+    folder exists (build/, out/ and .venv/ are made by make, never committed)."""
+    text = (ROOT / "README.md").read_text()
+    table = text[text.index("## Layout"):]
+    rows = set(re.findall(r"^\| `([^`/]+)/[^`]*` \|", table, flags=re.M))
+    tree = {p.name for p in ROOT.iterdir() if p.is_dir() and not p.name.startswith(".")} - {"build", "out"}
+    assert rows == tree, f"in the tree, not in the table: {tree - rows}; in the table, not in the tree: {rows - tree}"
+    for sub in re.findall(r"^\| `(host/damperctl/[a-z]+)/` \|", table, flags=re.M):
+        assert (ROOT / sub).is_dir(), sub

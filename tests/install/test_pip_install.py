@@ -62,7 +62,8 @@ def test_design_from_the_clone(installed):
 def test_root_outside_the_clone(installed, tmp_path):
     """Outside a project folder the installed tool says so (exit 2), and --root points it at one."""
     d, env = installed
-    r = _run([d / "bin" / "damperctl", "design", "designs/quarter_hinf.yaml"], cwd=tmp_path, env=env)
+    # the design file exists, but its plant is named relative to the project root, which is not here
+    r = _run([d / "bin" / "damperctl", "design", ROOT / "designs" / "quarter_hinf.yaml"], cwd=tmp_path, env=env)
     assert r.returncode == 2 and "no damperctl project folder" in r.stderr, (r.returncode, r.stderr)
     assert "Traceback" not in r.stderr
     r = _run([d / "bin" / "damperctl", "--root", ROOT, "design", ROOT / "designs" / "quarter_hinf.yaml"],

@@ -19,9 +19,10 @@ def discretize_controller(K, dt, method="tustin"):
 
 
 def sampled_plant(plant, sensors, outputs, dt):
-    """ZOH-sampled plant with inputs [r; r_dot; f], outputs [outputs; sensors], acceleration
-    feedthrough of f delayed one sample (see module docstring). Returns (Ad, Bw, Bu, C, Dw, Du_prev)
-    with state [x; u_prev]."""
+    """ZOH-sampled plant with inputs w = [r; r_dot] (every road input) and u = f, outputs
+    [outputs; sensors]; the feedthrough of f (accelerations) acts one sample late (see module
+    docstring). State [x; u_prev]. Returns (Ad, Bw, Bu, C, Dw): x+ = Ad x + Bw w + Bu u,
+    out = C x + Dw w (C holds the delayed feedthrough in its u_prev columns; no direct u term)."""
     G = plant_ss(plant, list(outputs) + list(sensors))
     n_a = len(plant.model.actuators)
     n_w = G.B.shape[1] - n_a

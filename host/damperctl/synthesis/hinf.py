@@ -1,17 +1,22 @@
 """H-infinity mixed-sensitivity synthesis (thesis ch. 3-4) through slycot's SB10AD.
 
-Generalized plant (all signals scaled to order one, see ``Scaling``):
+Generalized plant P: [w; u] -> [z; y] (:func:`generalized_plant`; signals scaled to order one by
+the design's ``scaling``: SI value x scale):
 
     w = [w_road, n_1 .. n_ny]          road shaping input and measurement noises
-    u = f / force_scale                actuator force(s) in kN by default
-    z = [W_zs x_body, W_zu d_tyre, W_zs2 a_body, (W_zs2 a_pitch), W_u u]
-    y = [y_1 + W_n n_1, ...]           the design's measurements, scaled
+    u = f / scaling.force              actuator force(s) in design units (scaling.force N each)
+    z = [W_1 s_1, .., W_p s_p,         the design's ``performance`` list (signal, weight), e.g.
+         W_u u_1, .., W_u u_na]        susp_travel by W_zs, tyre_defl by W_zu, body_acc by W_zs2;
+                                       then W_u on every actuator's u
+    y = [y_1 + g_n n_1, ...]           the design's measurements, scaled; g_n = |W_n(0)|
 
-The road displacement is white noise through r = a_r / (s + w_0) (ISO 8608 roads are integrated
-white noise in velocity, w_0 keeps the plant stabilisable); the tyre damper sees
-r_dot = -w_0 r + a_r w_road. SB10AD is run first with gamma bisection (job=1, bounded start) to
-estimate gamma_opt, then at ``gamma_factor`` x gamma_opt with job=4: a suboptimal, well
-conditioned controller that float32 firmware can carry (MODELS.md section 3).
+The road displacement is white noise through r = gain / (s + w_0) (``road_filter``: ISO 8608
+roads are integrated white noise in velocity, w_0 = 2 pi corner_hz keeps the plant stabilisable);
+every road input sees the same r (wheelbase delays ignored in the design) and the tyre damper
+r_dot = -w_0 r + gain w_road. gamma_opt is bracketed by bisection on log gamma between 1e-6 and
+``gamma_max``, each step asking SB10AD (job=4: a controller for a given gamma) for a stabilizing
+controller; the controller returned is SB10AD's at ``gamma_factor`` x gamma_opt: suboptimal and
+well conditioned, so that float32 firmware can carry it (docs/DESIGN_NOTES.md).
 Closed loop convention: positive feedback, u = K y.
 """
 from __future__ import annotations
