@@ -26,10 +26,13 @@ help:
 	@echo "make test   - every test (host pytest, firmware CMocka, sim GoogleTest, closed loop over LCM)"
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
 	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json"
-	@echo "make build  - firmware and simulator (CMake in build/cmake)"
+	@echo "make build  - firmware, simulator, SIL (cmake --preset dev in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
 	@echo "make flash  - Cortex-M4F (STM32F407) image with size report; make pil - that code under QEMU in the loop"
+	@echo "make check-install - pip install . into a fresh venv, damperctl --version and design (CI)"
+	@echo "make check-cmake   - the stand-alone CMake build of a fresh folder, only the lcm prefix given (CI)"
+	@echo "(make quiet: one line per step, tool output in build/*.log; CMAKE_PRESET=default: warnings not errors)"
 
 $(VENV)/.stamp: requirements.txt pyproject.toml
 	@command -v python3 >/dev/null || { echo "python3 (>= 3.10) is needed"; exit 1; }
