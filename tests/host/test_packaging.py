@@ -50,9 +50,32 @@ def pins() -> dict[str, str]:
     return out
 
 
+def required_by(names) -> set[str]:
+    """Every distribution the installed distributions ``names`` require, transitively (this venv)."""
+    from importlib.metadata import PackageNotFoundError, distribution
+    seen, todo = set(), list(names)
+    while todo:
+        n = todo.pop()
+        try:
+            reqs = distribution(n).requires or []
+        except PackageNotFoundError:
+            continue
+        for r in map(Requirement, reqs):
+            if r.marker is not None and not r.marker.evaluate({"extra": ""}):
+                continue
+            c = canonicalize_name(r.name)
+            if c not in seen:
+                seen.add(c)
+                todo.append(c)
+    return seen
+
+
 def test_pins_and_declarations_agree():
+    """Each declared package is pinned, each pin satisfies its declaration; a pin that is not declared
+    must be a (transitive) dependency of a declared one (pinned for reproducibility)."""
     d, p = declared(), pins()
-    assert set(p) - set(d) == set(), f"pinned in requirements.txt but not declared in pyproject.toml: {set(p) - set(d)}"
+    extra = set(p) - set(d) - required_by(d)
+    assert not extra, f"pinned in requirements.txt but neither declared in pyproject.toml nor needed by a declared package: {extra}"
     assert set(d) - set(p) == set(), f"declared in pyproject.toml but not pinned in requirements.txt: {set(d) - set(p)}"
     bad = {n: (str(d[n].specifier), v) for n, v in p.items() if not d[n].specifier.contains(v, prereleases=True)}
     assert not bad, f"pins outside the declared ranges (range, pin): {bad}"
