@@ -81,9 +81,8 @@ def cmd_design(args):
     r = ratios(a, p)
     print(f"linear model (sampled loop at {1 / d.dt:g} Hz), ISO class {args.iso_class} at {args.speed_kmh:g} km/h: "
           "closed loop, passive, ratio")
-    for k in a:
-        fmt = lambda v: "[" + ", ".join(f"{x:.4g}" for x in v) + "]" if isinstance(v, list) else f"{v:.4g}"  # noqa: E731
-        print(f"  {k:<22} {fmt(a[k]):>22} {fmt(p[k]):>22} {fmt(r.get(k, float('nan'))):>18}")
+    from .config.tables import text_table
+    print(text_table(["metric", "closed loop", "passive", "ratio"], [[k, a[k], p[k], r.get(k)] for k in a]))
 
 
 def cmd_run(args):
@@ -92,27 +91,33 @@ def cmd_run(args):
     if not files:
         raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
     out = _path(args.out, "out")
-    for f in files:
-        path = root() / f if not Path(f).is_absolute() else f
-        res = run_scenario(path, out_root=out)
+    # out/run.json: what this run is (the report shows only its scenarios: reports.summary)
+    import datetime
+    from .sil.runinfo import source_rev
+    from .sil.scenario import load_scenario
+    run_id = datetime.datetime.now().strftime("%Y%m%dT%H%M%S") + f"-{os.getpid()}"
+    paths = [root() / f if not Path(f).is_absolute() else Path(f) for f in files]
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "run.json").write_text(json.dumps({
+        "run_id": run_id, "commit": source_rev() or None, "started": datetime.datetime.now().isoformat(timespec="seconds"),
+        "scenarios": [load_scenario(p).name for p in paths], "default": bool(args.default)}, indent=1) + "\n")
+    for path in paths:
+        res = run_scenario(path, out_root=out, extra={"run_id": run_id})
         if not args.no_plots:
             from .reports.plots import result_plots
             result_plots(path, out, res)
-        print(table(res))
-        print(f"-> {out / res['scenario'] / 'metrics.json'}")
+        if not args.default:   # make run ends with the headline table of run-report instead
+            print(table(res))
+            print(f"-> {out / res['scenario'] / 'metrics.json'}")
     if args.default:
         from .reports.semiactive import building_case_plots, mr_characterization
         mr = mr_characterization(out / "mr_characterization")
-        print("MR damper, 2.5 Hz 1.5 cm: peak force " + ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()))
+        print("[run] MR damper, 2.5 Hz 1.5 cm: peak force " +
+              ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()), file=sys.stderr)
         building_case_plots(out / "building_el_centro")
         from .reports.family import family_report
-        checks = family_report(out / "family")
-        for sc, c in checks.items():
-            if c:
-                print(f"{sc}: SIL vs host frequency response, worst of comfort outputs ({c['output']}), 0.5-15 Hz: "
-                      f"{c['max_abs_db']:.2f} dB at {c['at_hz']:.2f} Hz ({'PASS' if c['pass'] else 'FAIL'} <= 1 dB; "
-                      f"{c['notch_bins_excluded']} of {c['bins']} bins in wheelbase notches excluded)")
-        print(f"-> {out / 'family' / 'report.html'}")
+        print("[run] family report (frequency responses, comfort table, SIL check)", file=sys.stderr, flush=True)
+        family_report(out / "family")
 
 
 def cmd_tune(args):
@@ -161,8 +166,9 @@ def cmd_report(args):
 
 def cmd_run_report(args):
     from .reports.report import run_report
-    page, failed = run_report(_path(args.out, "out"), check_logs=not args.no_check_logs)
-    print(f"-> {page}")
+    from .reports.summary import text
+    page, failed, summary = run_report(_path(args.out, "out"), check_logs=not args.no_check_logs)
+    print(text(summary, page))
     if failed:
         print(f"log integrity FAILED for {len(failed)} logs: " + ", ".join(failed), file=sys.stderr)
         sys.exit(1)

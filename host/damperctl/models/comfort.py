@@ -4,6 +4,11 @@ W_k = H_h H_l H_t H_s with the band-limiting high-pass (0.4 Hz) and low-pass (10
 acceleration-velocity transition (12.5 Hz) and the upward step (2.37/3.35 Hz); H_s is not
 normalised to unit DC gain (MODELS.md section 2). Check values |W_k|: 1 Hz 0.4825,
 6.31 Hz 1.054, 100 Hz 0.0887 (ISO 8041 Annex B).
+
+Shocks (ISO 2631-1, 6.3): when the crest factor (peak / RMS of the weighted acceleration) is above
+9 the RMS understates the discomfort; the standard then asks for the running RMS, whose maximum
+is the MTVV (integration time 1 s, eq. 3, linear integration), and the fourth-power vibration
+dose value VDV = (int a_w^4 dt)^(1/4) [m/s^1.75] (eq. 5).
 """
 from __future__ import annotations
 
@@ -51,3 +56,40 @@ def wk_rms(acc, fs, settle_s=2.0):
     y = wk_filter(acc, fs)
     n0 = min(int(settle_s * fs), len(y) // 2)
     return float(np.sqrt(np.mean(y[n0:] ** 2)))
+
+
+def vdv(a, fs):
+    """Vibration dose value (int a^4 dt)^(1/4) [m/s^1.75] of a (weighted) acceleration [m/s^2]
+    sampled at fs [Hz] (rectangle rule)."""
+    a = np.asarray(a, dtype=float)
+    return float((np.sum(a ** 4) / fs) ** 0.25) if a.size else float("nan")
+
+
+def running_rms(a, fs, tau_s=1.0):
+    """Running RMS with linear integration over the last tau_s seconds (ISO 2631-1 eq. 3),
+    one value per sample from the first full window on (empty if the record is shorter)."""
+    a = np.asarray(a, dtype=float)
+    n = int(round(tau_s * fs))
+    if n < 1 or a.size < n:
+        return np.zeros(0)
+    c = np.concatenate(([0.0], np.cumsum(a ** 2)))
+    return np.sqrt(np.maximum(c[n:] - c[:-n], 0.0) / n)
+
+
+def mtvv(a, fs, tau_s=1.0):
+    """Maximum transient vibration value: the largest running RMS (tau_s = 1 s) [m/s^2]; for a
+    record shorter than tau_s, the RMS over the whole record scaled to tau_s."""
+    a = np.asarray(a, dtype=float)
+    r = running_rms(a, fs, tau_s)
+    if r.size:
+        return float(r.max())
+    return float(np.sqrt(np.sum(a ** 2) / fs / tau_s)) if a.size else float("nan")
+
+
+def shock_metrics(acc, fs):
+    """W_k-weighted shock metrics of an acceleration [m/s^2] at fs [Hz]: VDV [m/s^1.75], MTVV
+    [m/s^2] and the crest factor (peak / RMS of the weighted signal, the whole record)."""
+    aw = wk_filter(acc, fs)
+    r = float(np.sqrt(np.mean(aw ** 2))) if aw.size else float("nan")
+    return {"vdv": vdv(aw, fs), "mtvv": mtvv(aw, fs),
+            "crest_factor": float(np.max(np.abs(aw)) / r) if aw.size and r > 0 else float("nan")}

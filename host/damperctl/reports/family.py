@@ -1,12 +1,12 @@
 """The thesis's vehicle-family results (issue 3): frequency responses passive vs active (figs.
 4.2-4.5, 4.7-4.12), passenger positions over the hump (figs. 4.6, 4.13), the ISO 2631 comfort
 table, the check that the firmware runs the design (SIL-estimated vs host frequency response)
-and one report page. Everything is written under out/family/ as PNG + CSV + report.md/.html.
+and one report page (reports.html, the package's page builder). Everything is written under
+out/family/ as PNG + CSV + report.html.
 """
 from __future__ import annotations
 
 import csv
-import html
 import json
 from pathlib import Path
 
@@ -16,13 +16,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..config.root import root  # noqa: E402
+from ..config.tables import cell  # noqa: E402
 from ..models.statespace import road_frequency_response  # noqa: E402
 from ..sil import lcmio  # noqa: E402
 from ..sil.metrics import log_arrays  # noqa: E402
 from ..synthesis.analysis import closed_loop, linear_metrics, ratios  # noqa: E402
 from ..synthesis.design import run_design  # noqa: E402
 from ..synthesis.discrete import discrete_closed_loop  # noqa: E402
-from .plots import estimate_frf  # noqa: E402
+from .acceptance import LIMITS  # noqa: E402
+from .plots import case_color, estimate_frf, hump_window, quantity  # noqa: E402
 
 # scenario -> (design, comfort signals for the plots)
 FAMILY = {
@@ -34,7 +37,7 @@ FAMILY = {
 FRF_SIGNALS = ("body_pos", "body_acc", "pitch_acc", "passenger_acc", "passenger_acc_1", "passenger_acc_2")
 CLASSES, SPEEDS_KMH = "ABCD", (36.0, 72.0, 108.0)
 FRF_BAND = (0.5, 15.0)      # [Hz] where the SIL estimate must match the host model within 1 dB
-FRF_TOL_DB = 1.0
+FRF_TOL_DB = next(lim.value for lim in LIMITS if lim.metric == "frf_check_db")   # [dB] (reports.acceptance)
 
 
 def _csv(path, header, rows):
@@ -60,8 +63,8 @@ def frf_figure(outdir: Path, design, speed_kmh=72.0):
     fig, axes = plt.subplots(len(sigs), 1, figsize=(8, 2.6 * len(sigs)), sharex=True)
     axes = np.atleast_1d(axes)
     for i, (ax, s) in enumerate(zip(axes, sigs)):
-        ax.loglog(f, np.abs(Hp[i]), label="passive")
-        ax.loglog(f, np.abs(Ha[i]), label="H-infinity")
+        ax.loglog(f, np.abs(Hp[i]), color=case_color("passive"), label="passive")
+        ax.loglog(f, np.abs(Ha[i]), color=case_color("hinf"), label="H-infinity (hinf)")
         ax.set_ylabel(f"|{s} / road|\n[{plant.signal(s).unit}/m]")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend()
@@ -80,7 +83,7 @@ def hump_positions_figure(outdir: Path, scenario: str, plant_file: dict):
     """Passenger (or chassis) positions over the hump from the SIL logs (figs. 4.6, 4.13)."""
     runs = {}
     for case in ("passive", "hinf"):
-        log = root() / "out" / scenario / f"hump_70kmh__{case}.lcmlog"
+        log = outdir.parent / scenario / f"hump_70kmh__{case}.lcmlog"
         if log.exists():
             runs[case] = log_arrays(lcmio.read_log(log), plant_file)
     if not runs:
@@ -89,10 +92,13 @@ def hump_positions_figure(outdir: Path, scenario: str, plant_file: dict):
     fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.8 * len(names)), sharex=True)
     axes = np.atleast_1d(axes)
     rows = []
+    t0, t1 = hump_window({"speed_kmh": 70.0, "start_s": 1.0, "length_m": 0.10, "duration_s": 5.0}, plant_file)
     for case, arr in runs.items():
         for ax, n in zip(axes, names):
-            ax.plot(arr["t"], 1e3 * arr["z"][n], label=case)
-            ax.set_ylabel(f"{n} [mm]")
+            sc, unit, _ = quantity(n)
+            w = (arr["t"] >= t0) & (arr["t"] <= t1)
+            ax.plot(arr["t"][w], sc * arr["z"][n][w], color=case_color(case), label=case)
+            ax.set_ylabel(f"{n} [{unit}]")
     t = next(iter(runs.values()))["t"]
     for k in range(0, len(t), 10):
         rows.append([t[k]] + [runs[c]["z"][n][k] for c in runs for n in names])
@@ -113,10 +119,10 @@ FRF_NOTCH = 0.1             # bins where |H_model| < 0.1 x its band median (whee
                             # the half car, where front and rear paths cancel) are excluded and counted
 
 
-def sil_frf_check(scenario: str, design, plant_file: dict, outputs):
+def sil_frf_check(scenario: str, design, plant_file: dict, outputs, out_root=None):
     """Worst |dB| difference over 0.5-15 Hz between the H1 frequency response estimated from the
     ISO-road SIL log of the H-infinity run and the host model's sampled closed loop."""
-    log = root() / "out" / scenario / "iso_C_72kmh__hinf.lcmlog"
+    log = (out_root or root() / "out") / scenario / "iso_C_72kmh__hinf.lcmlog"
     if not log.exists():
         return None
     arr = log_arrays(lcmio.read_log(log), plant_file)
@@ -153,78 +159,50 @@ def comfort_table(designs):
 
 
 def _fmt(v):
-    if isinstance(v, list):
-        return " / ".join(f"{x:.3g}" for x in v)
-    return f"{v:.3g}"
+    return " / ".join(cell(x, 3) for x in v) if isinstance(v, list) else cell(v, 3)
 
 
 def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_metrics):
-    md = ["# damperctl: the thesis's vehicle family, passive vs H-infinity", "",
-          "Frequency responses are the host model's; time histories, SIL metrics and the frequency-response "
-          "check come from the logs of runs through the firmware. The comfort table is the linear model of the "
-          "sampled loop (firmware rate, ZOH plant), ISO 8608 roads.", "", "## Designs", ""]
-    for d in designs:
-        md.append(f"- {d.summary()}; measurements: {', '.join(d.measurements)}")
-    md += ["", "## SIL through the firmware, ISO class C at 72 km/h (ratio H-infinity / passive)", "",
-           "| scenario | passenger W_k RMS | body W_k RMS | travel RMS | tyre load RMS | FRF check (0.5-15 Hz) |",
-           "|---|---|---|---|---|---|"]
+    """out/family/report.html through the package's page builder (reports.html)."""
+    from .html import write_page
+    b = [{"p": "Frequency responses are the host model's; time histories, SIL metrics and the frequency-response "
+               "check come from the logs of runs through the firmware. The comfort table is the linear model of the "
+               "sampled loop (firmware rate, ZOH plant), ISO 8608 roads."},
+         {"h2": "Designs"}, {"ul": [f"{d.summary()}; measurements: {', '.join(d.measurements)}" for d in designs]},
+         {"h2": "SIL through the firmware, ISO class C at 72 km/h (ratio H-infinity / passive)"}]
+    rows = []
     for sc, m in sil_metrics.items():
         c = checks.get(sc)
-        chk = f"{c['max_abs_db']:.2f} dB at {c['at_hz']:.2f} Hz ({'PASS' if c['pass'] else 'FAIL'})" if c else "-"
+        chk = (f"{c['max_abs_db']:.2f} dB at {c['at_hz']:.2f} Hz ({'PASS' if c['pass'] else 'FAIL'} <= {FRF_TOL_DB:g} dB)"
+               if c else "no ISO-road log of the hinf case")
         r = m["ratio"]
-        md.append(f"| {sc} | {_fmt(r['passenger_acc_wk_rms']) if 'passenger_acc_wk_rms' in r else '-'} | "
-                  f"{_fmt(r['body_acc_wk_rms'])} | {_fmt(r['susp_travel_rms'])} | {_fmt(r['tyre_load_rms_ratio'])} | {chk} |")
-    md += ["", "## Frequency responses (figs. 4.2-4.5, 4.7-4.12)", ""]
-    md += [f"![{p.stem}]({p.name})" for p in frf_pngs]
-    md += ["", "## Over the hump (figs. 4.6, 4.13)", ""]
-    md += [f"![{p.stem}]({p.name})" for p in hump_pngs if p]
-    md += ["", "## Comfort table (ISO 2631-1 W_k RMS [m/s^2]; ratios active / passive)", "",
-           "| design | class | km/h | passenger W_k passive | passenger W_k active | body W_k passive | body W_k active | travel ratio | tyre load ratio |",
-           "|---|---|---|---|---|---|---|---|---|"]
+        rows.append([sc, _fmt(r["passenger_acc_wk_rms"]) if "passenger_acc_wk_rms" in r else "no seat",
+                     _fmt(r["body_acc_wk_rms"]), _fmt(r["susp_travel_rms"]), _fmt(r["tyre_load_rms_ratio"]), chk])
+    if rows:
+        b.append({"table": (["scenario", "seat W_k RMS", "body W_k RMS", "travel RMS", "tyre load RMS",
+                             f"FRF check ({FRF_BAND[0]:g}-{FRF_BAND[1]:g} Hz)"], rows)})
+    else:
+        b.append({"p": "No SIL metrics: no out/<scenario>/metrics.json with iso_C_72kmh passive and hinf runs."})
+    b.append({"h2": "Frequency responses (figs. 4.2-4.5, 4.7-4.12)"})
+    b += [{"img": p.name, "alt": p.stem} for p in frf_pngs]
+    b.append({"h2": "Over the hump (figs. 4.6, 4.13)"})
+    for sc, p in zip(FAMILY, hump_pngs):
+        b.append({"img": p.name, "alt": p.stem} if p else
+                 {"missing": f"{sc} over the hump", "why": f"no out/{sc}/hump_70kmh__*.lcmlog"})
+    b += [{"h2": "Comfort table (ISO 2631-1 W_k RMS [m/s²]; ratios active / passive)"},
+          {"p": "'no seat': the model has no passenger seat."}]
+    rows = []
     for r in table:
         p, a, q = r["passive"], r["hinf"], r["ratio"]
-        md.append(f"| {r['design']} | {r['class']} | {r['speed_kmh']:g} | {_fmt(p.get('passenger_acc_wk_rms', float('nan')))} | "
-                  f"{_fmt(a.get('passenger_acc_wk_rms', float('nan')))} | {_fmt(p['body_acc_wk_rms'])} | "
-                  f"{_fmt(a['body_acc_wk_rms'])} | {_fmt(q['susp_travel_rms'])} | {_fmt(q['tyre_load_rms_ratio'])} |")
-    text = "\n".join(md) + "\n"
-    (outdir / "report.md").write_text(text)
-    (outdir / "report.html").write_text(markdown_to_html(text, "damperctl vehicle family"))
-
-
-def markdown_to_html(text, title):
-    """The small Markdown subset the reports use: headings, lists, tables, images, paragraphs."""
-    out, in_table = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-                     "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
-                     "table{border-collapse:collapse;font-size:0.85em}td,th{border:1px solid #bbb;padding:2px 6px}"
-                     "img{max-width:100%}</style></head><body>"], False
-    for line in text.splitlines():
-        if line.startswith("|"):
-            cells = [c.strip() for c in line.strip("|").split("|")]
-            if set("".join(cells)) <= set("-"):
-                continue
-            if not in_table:
-                out.append("<table>")
-                in_table = True
-                out.append("<tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cells) + "</tr>")
-            else:
-                out.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
-            continue
-        if in_table:
-            out.append("</table>")
-            in_table = False
-        if line.startswith("#"):
-            n = len(line) - len(line.lstrip("#"))
-            out.append(f"<h{n}>{html.escape(line[n:].strip())}</h{n}>")
-        elif line.startswith("!["):
-            alt, src = line[2:].split("](")
-            out.append(f"<p><img src='{html.escape(src.rstrip(')'))}' alt='{html.escape(alt)}'></p>")
-        elif line.startswith("- "):
-            out.append(f"<li>{html.escape(line[2:])}</li>")
-        elif line.strip():
-            out.append(f"<p>{html.escape(line)}</p>")
-    if in_table:
-        out.append("</table>")
-    return "\n".join(out + ["</body></html>"]) + "\n"
+        seat = "passenger_acc_wk_rms" in p
+        rows.append([r["design"], r["class"], f"{r['speed_kmh']:g}",
+                     _fmt(p["passenger_acc_wk_rms"]) if seat else "no seat",
+                     _fmt(a["passenger_acc_wk_rms"]) if seat else "no seat",
+                     _fmt(p["body_acc_wk_rms"]), _fmt(a["body_acc_wk_rms"]), _fmt(q["susp_travel_rms"]),
+                     _fmt(q["tyre_load_rms_ratio"])])
+    b.append({"table": (["design", "class", "km/h", "seat W_k passive", "seat W_k active", "body W_k passive",
+                         "body W_k active", "travel ratio", "tyre load ratio"], rows)})
+    write_page(outdir / "report.html", "damperctl vehicle family: passive vs H-infinity", b)
 
 
 def family_report(outdir: Path | None = None):
@@ -240,8 +218,8 @@ def family_report(outdir: Path | None = None):
         hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
         comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
             or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
-        checks[sc] = sil_frf_check(sc, d, plant_file, comfort)
-        mpath = root() / "out" / sc / "metrics.json"
+        checks[sc] = sil_frf_check(sc, d, plant_file, comfort, outdir.parent)
+        mpath = outdir.parent / sc / "metrics.json"
         if mpath.exists():
             runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
             p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))

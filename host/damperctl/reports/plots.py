@@ -1,8 +1,21 @@
-"""Plots of a scenario's runs: time histories per road (cases overlaid) and the frequency
-response passive vs closed loop: the host model's and the one estimated from the SIL logs."""
+"""Plots of a scenario's runs, made to be read at a glance (issue 13), all from the logs:
+
+- random (ISO) roads: the power spectral density (Welch) of the W_k-weighted body and seat
+  accelerations, cases overlaid, log-log with units, as the main figure; a few seconds of time
+  history beside it;
+- humps: a window around the event (from just before the front wheel meets the hump to the decay
+  after the last wheel left it);
+- earthquakes: small multiples, one axis per floor, at most three cases per axis;
+- the frequency response of a scenario (``frequency_response`` key): host model (line) and SIL
+  estimate (markers) of one case in one colour, units on both axes.
+
+Every case has one colour across the report (``case_color``); every quantity one unit (UNITS).
+Each scenario folder gets figures.json: the figures in reading order, and for a figure that could
+not be made the reason (the report says it instead of leaving a hole)."""
 from __future__ import annotations
 
 import json
+import zlib
 from pathlib import Path
 
 import matplotlib
@@ -13,39 +26,177 @@ import numpy as np  # noqa: E402
 import scipy.signal  # noqa: E402
 
 from ..config.root import root  # noqa: E402
+from ..models.comfort import wk_filter  # noqa: E402
 from ..sil import lcmio  # noqa: E402
 from ..sil.metrics import log_arrays  # noqa: E402
 from ..sil.scenario import load_scenario  # noqa: E402
 
-# signal groups plotted per axis: every truth output whose name starts with the prefix
-GROUPS = [("body_acc", "body acc [m/s^2]"), ("pitch_acc", "pitch acc [rad/s^2]"),
-          ("passenger_acc", "passenger acc [m/s^2]"), ("susp_travel", "susp. travel [m]"),
-          ("tyre_load", "dyn. tyre load [N]"), ("disp", "floor disp. [m]"), ("abs_acc", "floor abs. acc [m/s^2]")]
+# one colour per case id, across every figure of the report
+CASE_COLORS = {"passive": "#555555", "hinf": "#1f77b4", "clipped": "#ff7f0e", "active": "#2ca02c",
+               "uncontrolled": "#999999", "passive_off": "#8c564b", "passive_on": "#9467bd",
+               "clipped_optimal": "#ff7f0e", "ideal_active": "#2ca02c", "active_bracing": "#d62728"}
+_SPARE = ["#17becf", "#bcbd22", "#e377c2", "#7f7f7f", "#aec7e8", "#98df8a", "#ff9896", "#c5b0d5"]
+
+# one unit per quantity: (scale from SI, unit label)
+UNITS = {"acc": (1.0, "m/s²"), "ang_acc": (1.0, "rad/s²"), "disp": (1e3, "mm"), "force": (1.0, "N"),
+         "psd_acc": (1.0, "(m/s²)²/Hz")}
+MAX_CASES_PER_AXIS = 3
+TIME_WINDOW_S = 4.0        # [s] of time history beside a PSD
 
 
-def time_histories(outdir, road_id, arrays, title):
-    first = next(iter(arrays.values()))
-    groups = [(p, l, [n for n in first["z"] if n == p or n.startswith(p)]) for p, l in GROUPS]
-    groups = [g for g in groups if g[2]]
-    fig, axes = plt.subplots(len(groups) + 1, 1, figsize=(9, 2.2 * (len(groups) + 1)), sharex=True)
-    for case, arr in arrays.items():
-        t = arr["t"]
-        for ax, (_, label, names) in zip(axes, groups):
-            for n in names:
-                ax.plot(t, arr["z"][n], lw=0.7, label=f"{case} {n}" if len(names) > 1 else case)
-            ax.set_ylabel(label)
-        for j in range(arr["force"].shape[1]):
-            axes[-1].plot(t, arr["force"][:, j], lw=0.7, label=f"{case} {j}")
-    axes[-1].set_ylabel("device force [N]")
-    axes[-1].set_xlabel("time [s]")
-    for ax in axes:
-        ax.legend(loc="upper right", fontsize=7)
-    axes[0].set_title(title)
-    fig.tight_layout()
-    p = outdir / f"time_{road_id}.png"
-    fig.savefig(p, dpi=100)
+def case_color(case: str) -> str:
+    return CASE_COLORS.get(case) or _SPARE[zlib.crc32(case.encode()) % len(_SPARE)]
+
+
+def quantity(name: str):
+    """(scale, unit, label) of a truth output by its name."""
+    if name.startswith("pitch_acc"):
+        return (*UNITS["ang_acc"], name)
+    if "acc" in name:
+        return (*UNITS["acc"], name)
+    if name.startswith(("susp_travel", "disp", "drift", "body_pos", "wheel_pos", "passenger_pos", "pitch")):
+        if name == "pitch":
+            return 1.0, "rad", name
+        return (*UNITS["disp"], name)
+    if "force" in name or name.startswith("tyre_load"):
+        return (*UNITS["force"], name)
+    return 1.0, "SI", name
+
+
+def comfort_outputs(z) -> list:
+    """Seats where the plant has passengers, else the body (and its pitch)."""
+    seats = [n for n in z if n.startswith("passenger_acc")]
+    return seats + ["body_acc"] if seats else [n for n in ("body_acc", "pitch_acc") if n in z]
+
+
+def _save(fig, p):
+    fig.savefig(p, dpi=96)
     plt.close(fig)
     return p
+
+
+def _cases_legend(ax, n):
+    if n:
+        ax.legend(fontsize=8, loc="best", framealpha=0.8)
+
+
+def psd_figure(outdir: Path, name: str, arrays: dict, rate_hz: float, title: str, nperseg=4096):
+    """W_k-weighted PSD of the comfort outputs (main, left) and TIME_WINDOW_S of their time history
+    (right), cases overlaid in their colours."""
+    first = next(iter(arrays.values()))
+    outs = comfort_outputs(first["z"])
+    fig, axes = plt.subplots(len(outs), 2, figsize=(12, 3.1 * len(outs) + 0.6), squeeze=False,
+                             gridspec_kw={"width_ratios": [2.2, 1]})
+    t_end = first["t"][-1] if len(first["t"]) else 0.0
+    t0 = max(0.0, min(20.0, t_end - TIME_WINDOW_S))
+    for i, o in enumerate(outs):
+        ax_f, ax_t = axes[i]
+        for case, arr in arrays.items():
+            aw = wk_filter(arr["z"][o], rate_hz)
+            n = min(nperseg, len(aw))
+            f, P = scipy.signal.welch(aw, fs=rate_hz, nperseg=n)
+            k = (f >= 0.3) & (f <= 80.0)
+            ax_f.loglog(f[k], P[k], color=case_color(case), lw=1.2, label=case)
+            sel = (arr["t"] >= t0) & (arr["t"] <= t0 + TIME_WINDOW_S)
+            ax_t.plot(arr["t"][sel], aw[sel], color=case_color(case), lw=0.8, label=case)
+        unit = UNITS["ang_acc" if o.startswith("pitch") else "acc"][1]
+        ax_f.set_ylabel(f"PSD of W_k {o}\n[({unit})²/Hz]")
+        ax_f.grid(True, which="both", alpha=0.3)
+        ax_t.set_ylabel(f"W_k {o} [{unit}]")
+        ax_t.grid(alpha=0.3)
+        _cases_legend(ax_f, len(arrays))
+    axes[-1, 0].set_xlabel("frequency [Hz]")
+    axes[-1, 1].set_xlabel("time [s]")
+    axes[0, 0].set_title(f"{title}: power spectral density (Welch), W_k-weighted")
+    axes[0, 1].set_title(f"{TIME_WINDOW_S:g} s of the time history")
+    fig.tight_layout()
+    return _save(fig, outdir / f"psd_{name}.png")
+
+
+def hump_window(road: dict, plant_file: dict | None):
+    """(t0, t1) [s] around a hump: 0.2 s before the front wheel meets it to 1.5 s after the last
+    wheel left it (the body mode has decayed)."""
+    v = road.get("speed_kmh", 72.0) / 3.6
+    offsets = [r.get("offset_m", 0.0) for r in (plant_file or {}).get("road_inputs", [])] or [0.0]
+    start = road.get("start_s", 0.0)
+    t_last = start + (max(offsets) + road.get("length_m", 0.0)) / v
+    return max(0.0, start - 0.2), min(road.get("duration_s", t_last + 1.5), t_last + 1.5)
+
+
+def event_figure(outdir: Path, name: str, arrays: dict, title: str, window=None):
+    """Time histories in a window: comfort outputs, suspension travel, tyre load, device force;
+    cases overlaid in their colours (one axis per signal)."""
+    first = next(iter(arrays.values()))
+    z = first["z"]
+    sigs = comfort_outputs(z) + [n for n in z if n.startswith("susp_travel")] + [n for n in z if n.startswith("tyre_load")]
+    has_force = first["force"].size and np.any([np.any(a["force"]) for a in arrays.values()])
+    n_ax = len(sigs) + (1 if has_force else 0)
+    fig, axes = plt.subplots(n_ax, 1, figsize=(10, 1.9 * n_ax + 0.7), sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    for case, arr in arrays.items():
+        t = arr["t"]
+        sel = (t >= window[0]) & (t <= window[1]) if window else slice(None)
+        for ax, s in zip(axes, sigs):
+            sc, unit, _ = quantity(s)
+            ax.plot(t[sel], sc * arr["z"][s][sel], color=case_color(case), lw=0.9, label=case)
+            ax.set_ylabel(f"{s}\n[{unit}]", fontsize=8)
+        if has_force:
+            for j in range(arr["force"].shape[1]):
+                axes[-1].plot(t[sel], arr["force"][sel, j], color=case_color(case), lw=0.9,
+                              ls=["-", "--", ":", "-."][j % 4], label=case if j == 0 else None)
+            axes[-1].set_ylabel("device force\n[N]", fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    _cases_legend(axes[0], len(arrays))
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    return _save(fig, outdir / f"time_{name}.png")
+
+
+def floors_figure(outdir: Path, name: str, arrays: dict, kind: str, title: str):
+    """Small multiples: one row per floor, one column per group of at most three cases (shared y
+    per floor), for kind 'disp' (floor displacement) or 'abs_acc' (absolute acceleration)."""
+    cases = list(arrays)
+    groups = [cases[i:i + MAX_CASES_PER_AXIS] for i in range(0, len(cases), MAX_CASES_PER_AXIS)]
+    floors = sorted(int(n[len(kind):]) for n in next(iter(arrays.values()))["z"]
+                    if n.startswith(kind) and n[len(kind):].isdigit())
+    fig, axes = plt.subplots(len(floors), len(groups), figsize=(5.6 * len(groups), 2.1 * len(floors) + 0.8),
+                             sharex=True, sharey="row", squeeze=False)
+    sc, unit = UNITS["disp" if kind == "disp" else "acc"]
+    what = "displacement" if kind == "disp" else "absolute acceleration"
+    for j, g in enumerate(groups):
+        for i, fl in enumerate(reversed(floors)):   # top floor first, as in the building
+            ax = axes[i, j]
+            for case in g:
+                arr = arrays[case]
+                ax.plot(arr["t"], sc * arr["z"][f"{kind}{fl}"], color=case_color(case), lw=0.7, label=case)
+            ax.grid(alpha=0.3)
+            if j == 0:
+                ax.set_ylabel(f"floor {fl} {what.split()[0]}\n[{unit}]", fontsize=8)
+        axes[0, j].legend(fontsize=8, loc="upper right")
+        axes[-1, j].set_xlabel("time [s]")
+    fig.suptitle(f"{title}: floor {what}")
+    fig.tight_layout()
+    return _save(fig, outdir / f"floors_{kind}_{name}.png")
+
+
+def time_histories(outdir, road_id, arrays, title, road=None, plant_file=None, rate_hz=None):
+    """The figure of one road (cases overlaid), chosen by the road's type; ``damperctl report``
+    and the scenario plots use it. Returns the PNG path."""
+    first = next(iter(arrays.values()))
+    kind = (road or {}).get("type")
+    if kind is None:
+        kind = "earthquake" if "disp1" in first["z"] else "other"
+    if kind == "earthquake":
+        return floors_figure(outdir, road_id, arrays, "disp", title)
+    if kind == "iso" and rate_hz and len(first["t"]) >= 2048:
+        return psd_figure(outdir, road_id, arrays, rate_hz, title)
+    window = hump_window(road, plant_file) if kind == "hump" else None
+    if window is None and len(first["t"]):
+        t_end = first["t"][-1]
+        window = (max(0.0, t_end - 5.0), t_end) if t_end > 5.0 else None
+    return event_figure(outdir, road_id, arrays, title, window)
 
 
 def estimate_frf(arr, output, rate_hz, nperseg=8192):
@@ -57,48 +208,86 @@ def estimate_frf(arr, output, rate_hz, nperseg=8192):
     return f, Pry / np.where(Prr > 0, Prr, np.inf)
 
 
-def frequency_response(outdir, title, model_curves, sil_curves, output, f_lo=0.3, f_hi=30.0):
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+def frequency_response(outdir, title, model_curves, sil_curves, output, f_lo=0.3, f_hi=30.0, unit="SI"):
+    """Host model (line) and SIL estimate (markers) per case, one colour per case."""
+    fig, ax = plt.subplots(figsize=(9, 4.8))
     for label, (f, H) in model_curves.items():
-        ax.loglog(f, np.abs(H), lw=1.5, label=f"{label} (host model)")
+        ax.loglog(f, np.abs(H), lw=1.6, color=case_color(label), label=f"{label}: host model (line)")
     for label, (f, H) in sil_curves.items():
         k = (f >= f_lo) & (f <= f_hi)
-        ax.loglog(f[k], np.abs(H[k]), ".", ms=2.5, label=f"{label} (SIL log)")
+        ax.loglog(f[k], np.abs(H[k]), "o", ms=2.5, color=case_color(label), alpha=0.7,
+                  label=f"{label}: SIL log (markers)")
     ax.set_xlim(f_lo, f_hi)
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel(f"|{output} / road| ")
+    ax.set_ylabel(f"|{output} / road displacement| [({unit})/m]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8)
     ax.set_title(title)
     fig.tight_layout()
-    p = outdir / f"frf_{output}.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    return p
+    return _save(fig, outdir / f"frf_{output}.png")
+
+
+# ---- figures.json: what a scenario folder shows, in order ---------------------------------------
+
+def write_figures(outdir: Path, entries: list):
+    """entries: {"png": name, "caption": text} or {"missing": what, "why": reason}."""
+    (Path(outdir) / "figures.json").write_text(json.dumps(entries, indent=1) + "\n")
+
+
+def read_figures(outdir: Path) -> list:
+    p = Path(outdir) / "figures.json"
+    if not p.exists():
+        return [{"missing": "the plots of this scenario", "why": "not made (damperctl run --no-plots?)"}]
+    return [e for e in json.loads(p.read_text()) if "missing" in e or (Path(outdir) / e["png"]).exists()]
 
 
 def result_plots(scenario_path, out_root: Path, result):
     """The plots of a sil.runner.run_scenario result, in out_root/<result scenario>/."""
     scn = load_scenario(scenario_path)
     plant_files = {c["id"]: json.loads(scn.case_plant_file(c).read_text()) for c in scn.cases}
-    scenario_plots(scn, out_root / result["scenario"], plant_files, result["runs"])
+    return scenario_plots(scn, out_root / result["scenario"], plant_files, result["runs"])
+
+
+CAPTIONS = {
+    "iso": "W_k-weighted acceleration: PSD (main) and a few seconds of the time history, cases overlaid",
+    "hump": "Around the hump: from just before the front wheel meets it to the decay after the last wheel",
+    "earthquake": "Floor displacements, one axis per floor, at most three cases per axis",
+}
 
 
 def scenario_plots(scn, outdir, plant_files, runs):
-    arrays = {}
+    arrays, entries = {}, []
     for r in runs:
         arrays.setdefault(r["road"], {})[r["case"]] = log_arrays(lcmio.read_log(outdir / r["log"]), plant_files[r["case"]])
+    roads = {r["id"]: r for r in scn.roads}
     for road_id, by_case in arrays.items():
-        time_histories(outdir, road_id, by_case, f"{scn.name}: {road_id}")
+        road = roads[road_id]
+        title = f"{scn.name}: {road_id}"
+        pf = next(iter(plant_files.values()))
+        p = time_histories(outdir, road_id, by_case, title, road=road, plant_file=pf, rate_hz=scn.rate_hz)
+        entries.append({"png": p.name, "caption": CAPTIONS.get(road["type"], "time history, cases overlaid")})
+        if road["type"] == "earthquake":
+            p = floors_figure(outdir, road_id, by_case, "abs_acc", title)
+            entries.append({"png": p.name, "caption": "Floor absolute accelerations, one axis per floor"})
     fr = scn.frequency_response
-    if not fr:
-        return
+    if fr:
+        if fr["road"] not in arrays:
+            entries.append({"missing": "frequency response", "why": f"no run on road {fr['road']}"})
+        else:
+            entries.append(frf_entry(scn, outdir, arrays, fr))
+    write_figures(outdir, entries)
+    return entries
+
+
+def frf_entry(scn, outdir, arrays, fr):
+    from ..config.params import load_params
+    from ..models import build_model
+    from ..models.statespace import road_frequency_response
     from ..synthesis.analysis import closed_loop
     from ..synthesis.design import run_design
-    from ..models.statespace import road_frequency_response
     f = np.geomspace(fr["f_lo"], fr["f_hi"], 400)
     speed = next(r for r in scn.roads if r["id"] == fr["road"])["speed_kmh"] / 3.6
-    model_curves, sil_curves = {}, {}
+    model_curves, sil_curves, unit = {}, {}, "SI"
     for case in scn.cases:
         if case["controller"] == "passive":
             plant, K, sensors = None, None, []
@@ -106,14 +295,15 @@ def scenario_plots(scn, outdir, plant_files, runs):
             d = run_design(root() / "designs" / f"{case['controller']}.yaml")
             plant, K, sensors = d.plant, d.K, d.measurements
         if plant is None:
-            from ..models import build_model
-            from ..config.params import load_params
             plant = build_model(load_params(root() / "params" / f"{scn.plant}.yaml"))
+        unit = plant.signal(fr["output"]).unit
         cl = closed_loop(plant, K, sensors, [fr["output"]])
         nr = len(plant.model.roads)
         gains = np.array([np.exp(-2j * np.pi * f * r.offset_m / speed) for r in plant.model.roads])
         model_curves[case["id"]] = (f, road_frequency_response(cl, f, nr, gains)[0])
-        if fr["road"] in arrays and case["id"] in arrays[fr["road"]]:
+        if case["id"] in arrays[fr["road"]]:
             sil_curves[case["id"]] = estimate_frf(arrays[fr["road"]][case["id"]], fr["output"], scn.rate_hz)
-    frequency_response(outdir, f"{scn.name}: passive vs closed loop", model_curves, sil_curves, fr["output"],
-                       fr["f_lo"], fr["f_hi"])
+    p = frequency_response(outdir, f"{scn.name}: passive vs closed loop, road {fr['road']}", model_curves,
+                           sil_curves, fr["output"], fr["f_lo"], fr["f_hi"], unit=unit)
+    return {"png": p.name, "caption": "Frequency response: host model (lines) and estimated from the SIL logs "
+                                      "(markers), one colour per case"}

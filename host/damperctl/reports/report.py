@@ -10,7 +10,6 @@ logs, a side-by-side table (one column per log, ratios to the first).
 from __future__ import annotations
 
 import datetime
-import html
 import json
 from pathlib import Path
 
@@ -99,7 +98,7 @@ def _groups(runs):
 def frf_figure(outdir: Path, name, runs, labels, rate_hz, f_lo=0.3, f_hi=30.0):
     """|output / road| estimated from the logs (plots.estimate_frf), runs overlaid, one axis per
     comfort output (body_acc, pitch_acc, passenger_acc*)."""
-    from .plots import estimate_frf
+    from .plots import case_color, estimate_frf
     outs = [n for n in runs[0].arr["z"] if n in ("body_acc", "pitch_acc") or n.startswith("passenger_acc")]
     if not outs or len(runs[0].arr["t"]) < 4 * 8192:
         return None
@@ -108,8 +107,9 @@ def frf_figure(outdir: Path, name, runs, labels, rate_hz, f_lo=0.3, f_hi=30.0):
         for r, lab in zip(runs, labels):
             f, H = estimate_frf(r.arr, o, rate_hz)
             k = (f >= f_lo) & (f <= f_hi)
-            ax.loglog(f[k], np.abs(H[k]), lw=1.0, label=lab)
-        ax.set_ylabel(f"|{o} / road|")
+            ax.loglog(f[k], np.abs(H[k]), lw=1.0, color=case_color(r.info["case_id"]), label=lab)
+        unit = next((x.get("unit", "SI") for x in runs[0].info["plant_file"]["outputs"] if x["name"] == o), "SI")
+        ax.set_ylabel(f"|{o} / road| [({unit})/m]")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     axes[-1, 0].set_xlabel("frequency [Hz]")
@@ -125,6 +125,7 @@ def hysteresis_figure(outdir: Path, name, runs, labels):
     """MR damper force (damper convention: -f_dev, resists extension) against the device stroke
     x = Bf^T q and its velocity Bf^T q_dot, from the logged truth. force_applied is the mean over
     each period, x the value at its start: the loops lag by half a period (0.5 ms)."""
+    from .plots import case_color
     sel = [(r, lab) for r, lab in zip(runs, labels)
            if any(a.get("type") == "mr_damper" for a in r.info["plant_file"].get("actuators", []))]
     if not sel:
@@ -139,9 +140,10 @@ def hysteresis_figure(outdir: Path, name, runs, labels):
             continue
         x, xd = r.x[:, :n] @ bf, r.x[:, n:2 * n] @ bf
         F = -r.arr["force"][:, j]
-        axes[0].plot(100 * x, F, lw=0.5, label=lab)
-        axes[1].plot(100 * xd, F, lw=0.5, label=lab)
-    for ax, xl in zip(axes, ("device displacement [cm]", "device velocity [cm/s]")):
+        col = case_color(r.info["case_id"])
+        axes[0].plot(1e3 * x, F, lw=0.5, color=col, label=lab)
+        axes[1].plot(1e3 * xd, F, lw=0.5, color=col, label=lab)
+    for ax, xl in zip(axes, ("device displacement [mm]", "device velocity [mm/s]")):
         ax.set_xlabel(xl)
         ax.set_ylabel("damper force [N]")
         ax.grid(alpha=0.3)
@@ -165,7 +167,9 @@ def make_plots(outdir: Path, runs):
         road = g[0].info["road_id"]
         name = road if road_names.count(road) == 1 else f"{road}__{g[0].info['plant']}"
         title = (f"{g[0].info['scenario']}: {road}" if len({r.info["scenario"] for r in g}) == 1 else road)
-        pngs.append(time_histories(outdir, name, {lab: r.arr for lab, r in zip(labels, g)}, title))
+        pngs.append(time_histories(outdir, name, {lab: r.arr for lab, r in zip(labels, g)}, title,
+                                   road=g[0].info["road"], plant_file=g[0].info["plant_file"],
+                                   rate_hz=g[0].info["rate_hz"]))
         if g[0].info["road"].get("type") == "iso":
             p = frf_figure(outdir, name, g, labels, g[0].info["rate_hz"])
             if p:
@@ -178,14 +182,7 @@ def make_plots(outdir: Path, runs):
 
 # ---- tables ------------------------------------------------------------------------------------
 
-def fmt(v):
-    if isinstance(v, list):
-        return "/".join(fmt(x) for x in v)
-    if isinstance(v, bool) or isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return f"{v:.5g}"
-    return str(v)
+from ..config.tables import cell as fmt, text_table  # noqa: E402,F401  (the package's one formatter)
 
 
 def _ratio(a, b):
@@ -221,50 +218,15 @@ def comparison(runs):
     return head, rows
 
 
-def text_table(head, rows):
-    widths = [max(len(str(c)) for c in col) for col in zip(head, *rows)]
-    line = lambda row: "  ".join(str(c).ljust(w) if i == 0 else str(c).rjust(w)  # noqa: E731
-                                 for i, (c, w) in enumerate(zip(row, widths)))
-    return "\n".join([line(head)] + [line(r) for r in rows])
-
-
 def metrics_rows(result):
     """metrics.json -> (header, rows): one row per run (like runner.table)."""
     keys = []
     for r in result["runs"]:
         keys += [k for k in r["metrics"] if k not in keys]
     head = ["road", "case", "controller"] + keys
-    rows = [[r["road"], r["case"], r.get("controller", "")] + [fmt(r["metrics"][k]) if k in r["metrics"] else "-"
-                                                               for k in keys] for r in result["runs"]]
+    rows = [[r["road"], r["case"], r.get("controller", "")] + [fmt(r["metrics"].get(k)) for k in keys]
+            for r in result["runs"]]
     return head, rows
-
-
-# ---- HTML --------------------------------------------------------------------------------------
-
-CSS = ("body{font-family:sans-serif;max-width:1200px;margin:1.5em auto;padding:0 1em}"
-       "table{border-collapse:collapse;font-size:0.8em;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px;"
-       "text-align:right}td:first-child,th:first-child{text-align:left}th{background:#eee}"
-       "img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}.ok{color:#070}.fail{color:#b00;font-weight:bold}"
-       "nav a{margin-right:1em}.scroll{overflow-x:auto}")
-
-
-def html_table(head, rows, cls=None):
-    e = html.escape
-    out = ["<div class='scroll'><table>", "<tr>" + "".join(f"<th>{e(str(h))}</th>" for h in head) + "</tr>"]
-    for k, r in enumerate(rows):
-        c = f" class='{cls[k]}'" if cls and cls[k] else ""
-        out.append(f"<tr{c}>" + "".join(f"<td>{e(str(v))}</td>" for v in r) + "</tr>")
-    return "\n".join(out + ["</table></div>"])
-
-
-def html_page(title, body):
-    return (f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{CSS}</style></head><body>\n<h1>{html.escape(title)}</h1>\n" + "\n".join(body) +
-            "\n</body></html>\n")
-
-
-def img(src, alt):
-    return f"<p><img src='{html.escape(str(src))}' alt='{html.escape(str(alt))}'></p>"
 
 
 # ---- damperctl report --------------------------------------------------------------------------
@@ -282,82 +244,58 @@ def report(logs, out: Path, json_path=None, scenario_file=None, plots=True):
         json_path.parent.mkdir(parents=True, exist_ok=True)
         write_json_atomic(json_path, data)
     pngs = make_plots(out, runs) if plots else []
-    body = [f"<p>{len(runs)} log(s); metrics recomputed from each log's RUN_INFO and logged truth "
-            f"({datetime.datetime.now().isoformat(timespec='seconds')}).</p>"]
+    from .html import write_page
+    blocks = [{"p": f"{len(runs)} log(s); metrics recomputed from each log's RUN_INFO and logged truth "
+                    f"({datetime.datetime.now().isoformat(timespec='seconds')})."}]
     for r in runs:
         i = r.info
-        body.append(f"<p><code>{html.escape(str(r.path))}</code>: {html.escape(r.label)}, controller "
-                    f"{html.escape(i['controller'])}, plant {html.escape(i['plant'])} "
-                    f"({html.escape(i['plant_sha256'][:12])}), {i['mode']} at {i['rate_hz']:g} Hz"
-                    f"{', source ' + html.escape(i['source_rev']) if i.get('source_rev') else ''}"
-                    f"{' (no RUN_INFO: described by --scenario)' if r.legacy else ''}</p>")
+        blocks.append({"p": ["", str(r.path),
+                             f": {r.label}, controller {i['controller']}, plant {i['plant']} ({i['plant_sha256'][:12]}), "
+                             f"{i['mode']} at {i['rate_hz']:g} Hz" + (f", source {i['source_rev']}" if i.get("source_rev") else "")
+                             + (" (no RUN_INFO: described by --scenario)" if r.legacy else "")]})
     if len(runs) > 1:
-        body += ["<h2>Side by side</h2>", html_table(*comparison(runs))]
+        blocks += [{"h2": "Side by side"}, {"table": comparison(runs)}]
     for res in results:
-        body += [f"<h2>{html.escape(res['scenario'])} (metrics.json layout)</h2>", html_table(*metrics_rows(res))]
+        blocks += [{"h2": f"{res['scenario']} (metrics.json layout)"}, {"table": metrics_rows(res)}]
     if pngs:
-        body.append("<h2>Plots</h2>")
-        body += [img(p.name, p.stem) for p in pngs]
-    (out / "report.html").write_text(html_page("damperctl report", body))
+        blocks.append({"h2": "Plots"})
+        blocks += [{"img": p.name, "alt": p.stem} for p in pngs]
+    write_page(out / "report.html", "damperctl report", blocks)
     return results, runs, pngs
 
 
 # ---- damperctl run-report: out/report.html ------------------------------------------------------
 
 def run_report(out: Path | None = None, check_logs=True, progress=True):
-    """One HTML page over a `make run` output directory (default: out/ of the project): per scenario
-    the metrics table, its plots (time histories, frequency responses, floor responses), MR
-    hysteresis loops from the logs, the MR damper characterisation, log integrity per log, and a
-    link to the family report."""
-    out = out or root() / "out"
+    """out/report.html of a `make run` output folder (default: out/ of the project), only the
+    scenarios of the run named in out/run.json: the headline summary first (reports.summary, also
+    written to out/summary.json), then per scenario its figures (reports.plots: figures.json of the
+    folder, in order, missing ones with the reason), MR hysteresis loops, the metrics table and log
+    integrity; the MR damper characterisation and a link to the family report.
+    Returns (page, failed logs, summary)."""
     import sys
 
     from ..logs.logcheck import check_log
-    from ..sil.runner import DEFAULT_SCENARIOS
-    out = Path(out)
-    order = [Path(s).stem for s in DEFAULT_SCENARIOS]
-    dirs = sorted((p.parent for p in out.glob("*/metrics.json")),
-                  key=lambda d: (order.index(d.name) if d.name in order else len(order), d.name))
+    from ..sil.runner import write_json_atomic
+    from . import summary as summ
+    from .html import summary_blocks, write_page
+    from .plots import read_figures
+    out = Path(out or root() / "out")
+    dirs, run, _ = summ.current_dirs(out)
     if not dirs:
-        raise DamperctlError(f"no {out}/<scenario>/metrics.json: run `make run` first")
-    nav = ["<nav>"] + [f"<a href='#{html.escape(d.name)}'>{html.escape(d.name)}</a>" for d in dirs]
-    family = out / "family" / "report.html"
-    if family.exists():
-        nav.append("<a href='family/report.html'>vehicle family report</a>")
-    mrc = out / "mr_characterization"
-    if (mrc / "mr_characterization.png").exists():
-        nav.append("<a href='#mr_characterization'>MR damper characterisation</a>")
-    nav.append("</nav>")
-    body = [f"<p>Generated {datetime.datetime.now().isoformat(timespec='seconds')} from <code>{html.escape(str(out))}"
-            f"</code> (source {html.escape(runinfo.source_rev() or '?')}). Every number and plot below comes from "
-            "the logs of runs through the firmware and the simulator over LCM.</p>", *nav]
-    failed = []
+        raise DamperctlError(f"no {out}/<scenario>/metrics.json of this run: run `make run` first")
+    failed, sections = [], []
     for d in dirs:
         res = json.loads((d / "metrics.json").read_text())
-        body.append(f"<h2 id='{html.escape(d.name)}'>{html.escape(res.get('scenario', d.name))}</h2>")
-        body.append(f"<p>plant {html.escape(str(res.get('plant')))}, {res.get('rate_hz', 0):g} Hz, "
-                    f"<a href='{html.escape(d.name)}/metrics.json'>metrics.json</a></p>")
-        body.append(html_table(*metrics_rows(res)))
-        if check_logs:
-            rows, cls = [], []
-            for r in res["runs"]:
-                lp = d / r["log"]
-                if not lp.exists():
-                    rows.append([r["log"], "missing", "", ""])
-                    cls.append("fail")
-                    continue
-                c = check_log(lp, require_run_info=False)
-                rows.append([r["log"], "OK" if c["ok"] else "FAIL", c["channels"].get("SENSORS", {}).get("count", 0),
-                             "; ".join(c["problems"] + c["warnings"]) or "-"])
-                cls.append("ok" if c["ok"] else "fail")
-                if not c["ok"]:
-                    failed.append(str(lp))
-                if progress:
-                    print(f"[run-report] check-log {lp.relative_to(out)}: {'OK' if c['ok'] else 'FAIL'}",
-                          file=sys.stderr, flush=True)
-            body += ["<h3>Log integrity (damperctl check-log)</h3>",
-                     html_table(["log", "integrity", "samples", "problems / warnings"], rows, cls)]
-        pngs = [p for pat in ("time_*.png", "frf_*.png", "floors_*.png") for p in sorted(d.glob(pat))]
+        name = res.get("scenario", d.name)
+        sec = [{"h2": name, "id": d.name},
+               {"p": f"plant {res.get('plant')}, {res.get('rate_hz', 0):g} Hz; numbers: metrics.json of the "
+                     f"folder {d.name}/, SI units"}]
+        for f in read_figures(d):
+            if "missing" in f:
+                sec.append({"missing": f["missing"], "why": f["why"]})
+            else:
+                sec.append({"img": f"{d.name}/{f['png']}", "alt": f["png"], "caption": f.get("caption", "")})
         # MR hysteresis loops in the loop, from the logs of the runs with an MR damper
         mr_runs = []
         for r in res["runs"]:
@@ -374,16 +312,50 @@ def run_report(out: Path | None = None, check_logs=True, progress=True):
             for g in _groups(runs):
                 p = hysteresis_figure(d, g[0].info["road_id"], g, _labels(g))
                 if p:
-                    pngs.append(p)
-        body += [img(p.relative_to(out), p.stem) for p in pngs]
-    if (mrc / "mr_characterization.png").exists():
-        body += ["<h2 id='mr_characterization'>MR damper characterisation (damperctl-mr-char)</h2>",
-                 img((mrc / "mr_characterization.png").relative_to(out), "mr_characterization")]
+                    sec.append({"img": f"{d.name}/{p.name}", "alt": p.stem,
+                                "caption": "MR damper force against device stroke and velocity, from the logs"})
+        sec += [{"h3": "Metrics (every run, SI units)"}, {"table": metrics_rows(res)}]
+        if check_logs:
+            rows, cls = [], []
+            for r in res["runs"]:
+                lp = d / r["log"]
+                if not lp.exists():
+                    rows.append([r["log"], "missing", "-", "-"])
+                    cls.append("fail")
+                    failed.append(str(lp))
+                    continue
+                c = check_log(lp, require_run_info=False)
+                rows.append([r["log"], "OK" if c["ok"] else "FAIL", c["channels"].get("SENSORS", {}).get("count", 0),
+                             "; ".join(c["problems"] + c["warnings"]) or "-"])
+                cls.append("ok" if c["ok"] else "fail")
+                if not c["ok"]:
+                    failed.append(str(lp))
+                    if progress:   # integrity lines only when something is wrong
+                        print(f"[run-report] check-log {lp.relative_to(out)}: FAIL: {'; '.join(c['problems'])}",
+                              file=sys.stderr, flush=True)
+            sec += [{"h3": "Log integrity (damperctl check-log)"},
+                    {"table": (["log", "integrity", "samples", "problems / warnings"], rows), "cls": cls}]
+        sections.append(sec)
+    summary = summ.build(out, log_problems=[f"log integrity FAILED: {f}" for f in failed])
+    write_json_atomic(out / "summary.json", summary)
+    nav = [(f"#{d.name}", d.name) for d in dirs]
+    family = out / "family" / "report.html"
     if family.exists():
-        body += ["<h2>Vehicle family</h2>", "<p><a href='family/report.html'>out/family/report.html</a>: frequency "
-                 "responses, hump positions, comfort table, SIL frequency-response check.</p>"]
-    page = out / "report.html"
-    tmp = page.with_suffix(".html.part")
-    tmp.write_text(html_page("damperctl: make run", body))
-    tmp.replace(page)
-    return page, failed
+        nav.append(("family/report.html", "vehicle family report"))
+    mrc = out / "mr_characterization"
+    if (mrc / "mr_characterization.png").exists():
+        nav.append(("#mr_characterization", "MR damper characterisation"))
+    blocks = summary_blocks(summary) + [{"nav": nav}]
+    blocks.append({"p": ["Every number and plot below comes from the logs of runs through the firmware and the "
+                         "simulator over LCM, in ", str(out), "."]})
+    for sec in sections:
+        blocks += sec
+    if (mrc / "mr_characterization.png").exists():
+        blocks += [{"h2": "MR damper characterisation (damperctl-mr-char)", "id": "mr_characterization"},
+                   {"img": "mr_characterization/mr_characterization.png", "alt": "mr_characterization"}]
+    if family.exists():
+        blocks += [{"h2": "Vehicle family"},
+                   {"p": "out/family/report.html: frequency responses, hump positions, comfort table, SIL "
+                         "frequency-response check."}, {"nav": [("family/report.html", "vehicle family report")]}]
+    page = write_page(out / "report.html", "damperctl: make run", blocks)
+    return page, failed, summary

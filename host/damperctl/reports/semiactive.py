@@ -41,16 +41,16 @@ def mr_characterization(outdir: Path | None = None, plant=None, amplitude=0.015,
         k = np.isclose(rows["voltage"], v)
         t, x, xd, f = rows["t"][k], rows["x"][k], rows["x_dot"][k], rows["force"][k]
         axes[0].plot(t - t[0], f, label=f"{v:g} V")
-        axes[1].plot(100 * x, f, label=f"{v:g} V")
-        axes[2].plot(100 * xd, f, label=f"{v:g} V")
+        axes[1].plot(1e3 * x, f, label=f"{v:g} V")
+        axes[2].plot(1e3 * xd, f, label=f"{v:g} V")
         summary[f"{v:g}"] = {"force_peak_n": float(np.max(np.abs(f))),
                              "dissipated_j_per_cycle": float(np.trapezoid(f, x))}
-    for ax, xl in zip(axes, ("time [s]", "displacement [cm]", "velocity [cm/s]")):
+    for ax, xl in zip(axes, ("time [s]", "displacement [mm]", "velocity [mm/s]")):
         ax.set_xlabel(xl)
         ax.set_ylabel("damper force [N]")
         ax.grid(alpha=0.3)
     axes[0].legend()
-    fig.suptitle(f"Spencer MR damper, {frequency:g} Hz, {100 * amplitude:g} cm sinusoid (thesis figs. 5.7-5.8)")
+    fig.suptitle(f"Spencer MR damper, {frequency:g} Hz, {1e3 * amplitude:g} mm sinusoid (thesis figs. 5.7-5.8)")
     fig.tight_layout()
     fig.savefig(outdir / "mr_characterization.png", dpi=100)
     plt.close(fig)
@@ -59,34 +59,23 @@ def mr_characterization(outdir: Path | None = None, plant=None, amplitude=0.015,
 
 
 def building_case_plots(outdir: Path | None = None):
-    """Floor displacements and absolute accelerations per case (figs. 6.3-6.5), PNG + CSV
-    (default: out/building_el_centro of the project)."""
+    """Floor displacements, absolute accelerations and device force per case as CSV (default:
+    out/building_el_centro of the project); the figures (small multiples, one axis per floor) are
+    reports.plots.floors_figure. Returns the CSV paths."""
     outdir = outdir or root() / "out" / "building_el_centro"
     m = json.loads((outdir / "metrics.json").read_text())
-    pngs = []
+    paths = []
     for r in m["runs"]:
         plant = root() / "sim" / "plants" / f"{r['plant']}.json"
         arr = log_arrays(lcmio.read_log(outdir / r["log"]), json.loads(plant.read_text()))
         t = arr["t"]
-        fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)
-        for i in range(3):
-            axes[i, 0].plot(t, 100 * arr["z"][f"disp{i + 1}"], lw=0.7)
-            axes[i, 0].set_ylabel(f"x{i + 1} [cm]")
-            axes[i, 1].plot(t, arr["z"][f"abs_acc{i + 1}"], lw=0.7)
-            axes[i, 1].set_ylabel(f"abs. acc {i + 1} [m/s^2]")
-        for ax in axes[-1]:
-            ax.set_xlabel("time [s]")
-        fig.suptitle(f"building_el_centro: {r['case']} ({r['controller']})")
-        fig.tight_layout()
-        png = outdir / f"floors_{r['case']}.png"
-        fig.savefig(png, dpi=90)
-        plt.close(fig)
-        pngs.append(png)
-        with open(outdir / f"floors_{r['case']}.csv", "w", newline="") as f:
+        p = outdir / f"floors_{r['case']}.csv"
+        with open(p, "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["t_s"] + [f"disp{i}_m" for i in (1, 2, 3)] + [f"abs_acc{i}_mps2" for i in (1, 2, 3)] + ["force_n"])
             force = arr["force"][:, 0] if arr["force"].size else np.zeros_like(t)
             for k in range(0, len(t), 5):
                 w.writerow([t[k]] + [arr["z"][f"disp{i}"][k] for i in (1, 2, 3)] +
                            [arr["z"][f"abs_acc{i}"][k] for i in (1, 2, 3)] + [force[k]])
-    return pngs
+        paths.append(p)
+    return paths

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..models.comfort import wk_rms
+from ..models.comfort import shock_metrics, wk_rms
 
 
 def log_arrays(log, plant_file: dict):
@@ -47,7 +47,9 @@ def _per(values, force_list=False):
 
 def vehicle_metrics(arr, rate_hz):
     """The vehicle metric set (SI). Per-wheel metrics (travel, tyre load) are lists [front, rear]
-    on the half car and scalars on the quarter car; passenger metrics are lists, one per seat."""
+    on the half car and scalars on the quarter car; passenger metrics are lists, one per seat.
+    ISO 2631-1 shock metrics of every run (W_k-weighted, models.comfort.shock_metrics):
+    *_vdv [m/s^1.75], *_mtvv [m/s^2] (largest 1 s running RMS), *_crest_factor [-]."""
     z = arr["z"]
     seqs = arr["sensor_seqs"]
     missing = sum(1 for s in set(seqs) if s not in arr["answered"])
@@ -65,10 +67,15 @@ def vehicle_metrics(arr, rate_hz):
     }
     if "pitch_acc" in z:
         m["pitch_acc_rms"] = rms(z["pitch_acc"])
+    shock = shock_metrics(z["body_acc"], rate_hz)
+    m.update({f"body_acc_{k}": v for k, v in shock.items()})
     seats = _named(z, "passenger_acc")
     if seats:
         m["passenger_acc_rms"] = [rms(z[n]) for n in seats]
         m["passenger_acc_wk_rms"] = [wk_rms(z[n], rate_hz, settle_s=0.0) for n in seats]
+        per_seat = [shock_metrics(z[n], rate_hz) for n in seats]
+        for k in ("vdv", "mtvv", "crest_factor"):
+            m[f"passenger_acc_{k}"] = [s[k] for s in per_seat]
     return m
 
 

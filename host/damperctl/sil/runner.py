@@ -180,17 +180,12 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
 
 def table(result) -> str:
     """The metrics table of a scenario: one row per run, every metric (lists joined by '/')."""
+    from ..config.tables import text_table
     keys = []
     for r in result["runs"]:
         keys += [k for k in r["metrics"] if k not in keys]
-    fmt = lambda v: "/".join(f"{x:.4g}" for x in v) if isinstance(v, list) else (  # noqa: E731
-        str(v) if isinstance(v, int) else f"{v:.5g}")
-    cells = [[r["road"], r["case"]] + [fmt(r["metrics"].get(k, "")) if k in r["metrics"] else "-" for k in keys]
-             for r in result["runs"]]
-    head = ["road", "case"] + keys
-    widths = [max(len(str(c)) for c in col) for col in zip(head, *cells)]
-    line = lambda row: "  ".join(str(c).rjust(w) if i > 1 else str(c).ljust(w) for i, (c, w) in enumerate(zip(row, widths)))  # noqa: E731
-    return "\n".join([f"== {result['scenario']} ==", line(head)] + [line(c) for c in cells])
+    rows = [[r["road"], r["case"]] + [r["metrics"].get(k) for k in keys] for r in result["runs"]]
+    return f"== {result['scenario']} ==\n" + text_table(["road", "case"] + keys, rows, left=2)
 
 
 def watch(scenario, road_id, case_id, lcm_url: str, speed: float, out: Path):

@@ -1,0 +1,218 @@
+"""The headline summary of a `make run`: one row per scenario, road and case with the key metrics
+as ratios to the reference case (passive), the acceptance figure beside each (reports.acceptance)
+and PASS/FAIL. The same rows are out/summary.json, the first table of out/report.html and the
+table `make run` ends with (``text``).
+
+Only what one `make run` produced counts: ``out/run.json`` (written by ``damperctl run``) names
+its run id, commit and scenarios, and a scenario folder whose metrics.json carries another run id
+is left out (``current_dirs``)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..config.root import root
+from ..config.tables import cell, text_table
+from ..sil.runner import DEFAULT_SCENARIOS
+from .acceptance import EXTRA_FIGURES, Figure, figures_for, holds, limits_for
+
+BUILDING_CASES = ("uncontrolled", "passive_off", "passive_on", "clipped_optimal", "ideal_active", "active_bracing")
+
+
+def read_run(out: Path) -> dict | None:
+    p = Path(out) / "run.json"
+    return json.loads(p.read_text()) if p.exists() else None
+
+
+def current_dirs(out: Path):
+    """(scenario folders of this run in DEFAULT_SCENARIOS order, run.json or None, problems).
+    Without run.json (an output folder from before it existed) every <name>/metrics.json counts."""
+    out = Path(out)
+    run = read_run(out)
+    problems = []
+    order = [Path(s).stem for s in DEFAULT_SCENARIOS]
+    if run is None:
+        dirs = [p.parent for p in out.glob("*/metrics.json")]
+    else:
+        dirs = []
+        for name in run.get("scenarios", []):
+            m = out / name / "metrics.json"
+            if not m.exists():
+                problems.append(f"{name}: no {m} (the run stopped before it)")
+                continue
+            if json.loads(m.read_text()).get("run_id") != run.get("run_id"):
+                problems.append(f"{name}: {m} is from another run")
+                continue
+            dirs.append(m.parent)
+    dirs.sort(key=lambda d: (order.index(d.name) if d.name in order else len(order), d.name))
+    return dirs, run, problems
+
+
+def _road_types(name: str, res: dict) -> dict:
+    """road id -> road entry (id, type) from the scenario file, else guessed from the metrics."""
+    from ..sil.scenario import load_scenario
+    p = root() / "scenarios" / f"{name}.yaml"
+    try:
+        return {r["id"]: r for r in load_scenario(p).roads}
+    except Exception:  # noqa: BLE001 (a scenario file edited since the run: guess)
+        out = {}
+        for r in res["runs"]:
+            t = ("earthquake" if "peak_disp_m" in r["metrics"] else "hump" if "hump" in r["road"]
+                 else "iso" if "iso" in r["road"] else "other")
+            out[r["road"]] = {"id": r["road"], "type": t}
+        return out
+
+
+def _pick(v, index, absolute):
+    vals = v if isinstance(v, list) else [v]
+    if index is not None:
+        vals = [vals[index]] if index < len(vals) else []
+    return [abs(x) for x in vals] if absolute else list(vals)
+
+
+def _value(metrics, fig: Figure, ref_metrics):
+    """(worst value, is_ratio): the worst ratio to the reference, or the worst absolute value."""
+    if fig.metric not in metrics:
+        return None, False
+    v = _pick(metrics[fig.metric], fig.index, fig.absolute)
+    if fig.ref and ref_metrics is not None and fig.metric in ref_metrics:
+        p = _pick(ref_metrics[fig.metric], fig.index, fig.absolute)
+        ratios = [a / b for a, b in zip(v, p) if b]
+        return (max(ratios) if ratios else None), True
+    if not v:
+        return None, False
+    return (max(v) if fig.absolute or fig.ref is None else v[0] if len(v) == 1 else max(v)), False
+
+
+def _extras(out: Path, name: str, run: dict, scn_dir: Path) -> dict:
+    """Figures that are not in metrics.json: the family FRF check (hinf on the ISO road) and the
+    size of the run's log."""
+    m = {}
+    log = scn_dir / run["log"]
+    if log.exists():
+        m["log_mb"] = log.stat().st_size / 1e6
+    chk = out / "family" / "frf_check.json"
+    if chk.exists() and run["road"] == "iso_C_72kmh" and run["case"] == "hinf":
+        c = json.loads(chk.read_text()).get(name)
+        if c:
+            m["frf_check_db"] = c["max_abs_db"]
+    return m
+
+
+def scenario_rows(out: Path, scn_dir: Path, res: dict) -> tuple[list, list]:
+    """(rows, problems) of one scenario's metrics.json."""
+    name = res.get("scenario", scn_dir.name)
+    roads = _road_types(name, res)
+    by = {(r["road"], r["case"]): r for r in res["runs"]}
+    problems = []
+    miss = sum(r["metrics"].get("commands_missing", 0) for r in res["runs"])
+    if miss:
+        problems.append(f"{name}: {miss} commands missing over its runs (must be 0)")
+    if name == "building_el_centro":
+        absent = [c for c in BUILDING_CASES if c not in {r["case"] for r in res["runs"]}]
+        if absent:
+            problems.append(f"{name}: cases missing: {', '.join(absent)}")
+    rows = []
+    ratio_of = {}   # (road, case, metric) -> ratio, for "case:<id>" limits
+    pending = []
+    for r in res["runs"]:
+        metrics = {**r["metrics"], **_extras(out, name, r, scn_dir)}
+        road = roads.get(r["road"], {"id": r["road"], "type": "other"})
+        figs = figures_for(road, metrics)
+        figs += [f for f in EXTRA_FIGURES if f.metric in metrics and limits_for(name, r["road"], f.metric, r["case"])]
+        cells, is_ref = [], False
+        for f in figs:
+            ref = by.get((r["road"], f.ref)) if f.ref else None
+            this_is_ref = f.ref == r["case"]
+            is_ref |= this_is_ref
+            v, is_ratio = _value(metrics, f, None if this_is_ref or ref is None else ref["metrics"])
+            c = {"metric": f.metric, "label": f.label, "value": v, "ratio": is_ratio,
+                 "unit": "" if is_ratio else f.unit, "ref": f.ref if is_ratio else None,
+                 "index": f.index, "limit": None, "op": None, "ok": None, "limit_text": None}
+            if is_ratio:
+                ratio_of[(r["road"], r["case"], f.metric)] = v
+            lims = [lim for lim in limits_for(name, r["road"], f.metric, r["case"])
+                    if lim.index == f.index and (lim.ref is None) == (not is_ratio)]
+            if lims:
+                pending.append((c, lims[0], r["road"]))
+            cells.append(c)
+        rows.append({"scenario": name, "road": r["road"], "case": r["case"], "controller": r.get("controller"),
+                     "reference": is_ref and not any(c["ratio"] for c in cells), "figures": cells,
+                     "detail": f"#{name}", "log": f"{scn_dir.name}/{r['log']}"})
+    for c, lim, road in pending:
+        limit = lim.value
+        if isinstance(limit, str) and limit.startswith("case:"):
+            limit = ratio_of.get((road, limit[5:], c["metric"]))
+            c["limit_text"] = f"{lim.value[5:]}'s"
+        c["limit"], c["op"] = limit, lim.op
+        c["ok"] = None if (c["value"] is None or limit is None) else bool(holds(c["value"], lim.op, limit))
+        if c["ok"] is None:
+            c["ok"] = False   # a stated figure that cannot be computed fails
+    for row in rows:
+        oks = [c["ok"] for c in row["figures"] if c["op"]]
+        row["verdict"] = ("FAIL" if not all(oks) else "PASS") if oks else ("reference" if row["reference"] else "-")
+    return rows, problems
+
+
+def build(out: Path | None = None, log_problems=()) -> dict:
+    """The summary dict (out/summary.json layout)."""
+    import datetime
+    out = Path(out or root() / "out")
+    dirs, run, problems = current_dirs(out)
+    rows = []
+    for d in dirs:
+        r, p = scenario_rows(out, d, json.loads((d / "metrics.json").read_text()))
+        rows += r
+        problems += p
+    problems += list(log_problems)
+    if run is None:
+        problems.insert(0, f"no {out / 'run.json'}: every scenario folder of {out} is shown, whichever run made it")
+    verdicts = [r["verdict"] for r in rows]
+    return {"run_id": (run or {}).get("run_id"), "commit": (run or {}).get("commit"),
+            "started": (run or {}).get("started"),
+            "generated": datetime.datetime.now().isoformat(timespec="seconds"),
+            "pass": bool(rows) and "FAIL" not in verdicts and not problems,
+            "rows": rows, "problems": problems}
+
+
+def figure_text(c) -> str:
+    """One figure as the cell text: 'label value (op limit)', the comparison turned round when it
+    fails ('tyre load 1.12 > 1.1')."""
+    if c["value"] is None:
+        v = "-"
+    elif c["ratio"]:
+        v = f"{c['value']:.3f}"
+    else:
+        v = f"{cell(c['value'], 3)} {c['unit']}".rstrip() if c["unit"] not in ("", "-") else cell(c["value"], 3)
+    s = f"{c['label']} {v}"
+    if c["op"]:
+        lim = c["limit_text"] or ("-" if c["limit"] is None else cell(c["limit"], 3))
+        op = c["op"] if c["ok"] else {"<=": ">", "<": ">="}[c["op"]]
+        s += f" {op} {lim}"
+    return s
+
+
+def table_rows(summary):
+    """(head, rows) of the headline table; figure columns as many as the widest row."""
+    n = max((len(r["figures"]) for r in summary["rows"]), default=0)
+    head = ["scenario", "road", "case"] + [f"figure {k + 1}" for k in range(n)] + ["verdict"]
+    rows = [[r["scenario"], r["road"], r["case"]] + [figure_text(c) for c in r["figures"]] +
+            [""] * (n - len(r["figures"])) + [r["verdict"]] for r in summary["rows"]]
+    return head, rows
+
+
+def text(summary, page=None) -> str:
+    """The table `make run` ends with: ratios to passive (the reference rows: absolute SI values),
+    the acceptance figure beside each, PASS/FAIL; problems only when there are any; the page."""
+    head, rows = table_rows(summary)
+    lines = [f"run {summary['run_id'] or '?'} (commit {summary['commit'] or '?'}): ratio to passive "
+             "unless a unit is shown; 'x <= L' holds, 'x > L' fails"]
+    lines.append(text_table(head, rows, left=len(head)))
+    for p in summary["problems"]:
+        lines.append(f"PROBLEM: {p}")
+    n_fail = sum(r["verdict"] == "FAIL" for r in summary["rows"])
+    lines.append(f"{'PASS' if summary['pass'] else 'FAIL'}: {sum(r['verdict'] == 'PASS' for r in summary['rows'])} "
+                 f"rows pass, {n_fail} fail, {len(summary['problems'])} problems")
+    if page:
+        lines.append(f"-> {page}")
+    return "\n".join(lines)
