@@ -234,6 +234,14 @@ def cmd_watch(args):
     print(f"-> {log} ({summ['steps']} steps)")
 
 
+def cmd_export(args):
+    from .logs.export import export
+    for log in args.logs:
+        files, counts = export(log, args.format, args.out)
+        print(f"{log}: " + ", ".join(f"{ch} {n}" for ch, n in counts.items()) + " messages -> " +
+              ", ".join(str(f) for f in files))
+
+
 def register_log_commands(sub):
     """report, run-report, check-log, replay, golden, watch (issue 6)."""
     r = sub.add_parser("report", help="metrics (metrics.json layout) and plots from logs alone; 2+ logs side by side")
@@ -268,6 +276,13 @@ def register_log_commands(sub):
     g.add_argument("--update", action="store_true", help="record every golden log with the current build")
     g.add_argument("--dir", help="golden logs folder (default: tests/golden)")
     g.set_defaults(fn=cmd_golden)
+    e = sub.add_parser("export", help="logs to MCAP (Foxglove), CSV or Parquet, every vector entry named "
+                                      "(names from the log's RUN_INFO plant file)")
+    e.add_argument("logs", nargs="+", help="LCM logs of runs (with RUN_INFO)")
+    e.add_argument("--format", required=True, choices=["mcap", "csv", "parquet"],
+                   help="mcap: one file per log, JSON schema per channel; csv/parquet: one file per channel")
+    e.add_argument("--out", help="output folder (default: the folder of each log)")
+    e.set_defaults(fn=cmd_export)
     w = sub.add_parser("watch", help="one run of a scenario on an LCM URL at real time (to look at with lcm-spy)")
     w.add_argument("scenario")
     w.add_argument("--road", help="road id (default: the last)")

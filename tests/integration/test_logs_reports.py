@@ -58,9 +58,13 @@ def runs(tmp_path_factory):
     d = tmp_path_factory.mktemp("logs")
     out = d / "out"
     res = {}
+    from damperctl.reports.plots import result_plots
     for name, text in SCENARIOS.items():
         (d / f"{name}.yaml").write_text(text)
-        res[name] = run_scenario(d / f"{name}.yaml", out_root=out, progress=False)
+        res[name] = run_scenario(d / f"{name}.yaml", out_root=out, progress=False, extra={"run_id": "test-run"})
+        result_plots(d / f"{name}.yaml", out, res[name])
+    # what `damperctl run` writes: the report shows only this run's scenarios
+    (out / "run.json").write_text(json.dumps({"run_id": "test-run", "commit": "test", "scenarios": list(SCENARIOS)}))
     return out, res
 
 
@@ -103,7 +107,10 @@ def test_report_reproduces_metrics_json_exactly(runs, name, tmp_path):
     r = subprocess.run([*PY, "report", *map(str, logs), "--json", str(tmp_path / "m.json"),
                         "--out", str(tmp_path / "rep"), "--no-plots"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "m.json").read_bytes() == (out / name / "metrics.json").read_bytes()
+    # byte for byte, but for the run id (a label of the `damperctl run` that made it, not in RUN_INFO)
+    orig = json.loads((out / name / "metrics.json").read_text())
+    assert orig.pop("run_id") == "test-run"
+    assert (tmp_path / "m.json").read_text() == json.dumps(orig, indent=1) + "\n"
 
 
 def test_report_compares_logs_side_by_side(runs, tmp_path):
@@ -115,10 +122,10 @@ def test_report_compares_logs_side_by_side(runs, tmp_path):
     data = json.loads((tmp_path / "metrics.json").read_text())
     assert [s["scenario"] for s in data["scenarios"]] == list(SCENARIOS)
     names = {p.name for p in tmp_path.glob("*.png")}
-    assert {"time_hump_1s.png", "time_iso_C_34s.png", "time_el_centro_3s.png", "frf_iso_C_34s.png",
+    assert {"time_hump_1s.png", "psd_iso_C_34s.png", "floors_disp_el_centro_3s.png", "frf_iso_C_34s.png",
             "hysteresis_el_centro_3s.png"} <= names, names
     page = (tmp_path / "report.html").read_text()
-    assert "Side by side" in page and all(f"src='{n}'" in page for n in names)
+    assert "Side by side" in page and all(f'src="{n}"' in page for n in names)
 
 
 # ---- check-log ----------------------------------------------------------------------------------
@@ -278,7 +285,7 @@ def _wd(port, method, path, body=None):
 
 def test_run_report_renders_in_headless_chromium(runs, tmp_path):
     assert CHROMIUM and DRIVER, "needs Debian chromium and chromium-driver: run scripts/setup-deps.sh"
-    out, _ = runs
+    out, results = runs
     (out / "family").mkdir(exist_ok=True)
     (out / "family" / "report.html").write_text("<!DOCTYPE html><title>family</title><p>family report</p>")
     r = subprocess.run([*PY, "run-report", "--out", str(out)], capture_output=True, text=True)
@@ -301,7 +308,19 @@ def test_run_report_renders_in_headless_chromium(runs, tmp_path):
         try:
             _wd(port, "POST", f"/session/{sid}/url", {"url": page.as_uri()})
             info = _wd(port, "POST", f"/session/{sid}/execute/sync", {"args": [], "script": """
+                const first_img = document.images[0], summary = document.getElementById('summary-table');
+                const rows = summary ? Array.from(summary.querySelectorAll('tbody tr')).map(
+                    tr => Array.from(tr.cells).slice(0, 3).map(td => td.innerText.trim())) : [];
                 return {ready: document.readyState, title: document.title,
+                        summary_above_first_plot: !!(summary && first_img &&
+                            (summary.compareDocumentPosition(first_img) & Node.DOCUMENT_POSITION_FOLLOWING) &&
+                            summary.getBoundingClientRect().bottom <= first_img.getBoundingClientRect().top),
+                        summary_rows: rows,
+                        verdicts: summary ? Array.from(summary.querySelectorAll('tbody tr')).map(
+                            tr => tr.cells[tr.cells.length - 1].innerText.trim()) : [],
+                        viewport: document.documentElement.clientWidth,
+                        page_width: Math.max(document.documentElement.scrollWidth, document.body.scrollWidth),
+                        h_scroll: (window.scrollTo(10000, 0), window.scrollX),
                         tables: document.querySelectorAll('table').length,
                         imgs: Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]),
                         family: Array.from(document.links).some(a => a.getAttribute('href') === 'family/report.html'),
@@ -314,9 +333,40 @@ def test_run_report_renders_in_headless_chromium(runs, tmp_path):
         driver.wait(10)
     (tmp_path / "report.png").write_bytes(png)
     assert info["ready"] == "complete" and info["title"] == "damperctl: make run"
+    # issue 13: the summary table comes first, a row per scenario (road) and case, and the page
+    # itself never scrolls sideways at 1280 px (wide tables scroll inside their box)
+    assert info["summary_above_first_plot"], info
+    want = {(name, r["road"], r["case"]) for name, res in results.items() for r in res["runs"]}
+    assert {tuple(r) for r in info["summary_rows"]} == want and len(info["summary_rows"]) == len(want)
+    assert set(info["verdicts"]) <= {"PASS", "FAIL", "reference", "-"}, info["verdicts"]
+    assert info["viewport"] <= 1280 and info["page_width"] <= info["viewport"] and info["h_scroll"] == 0, info
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["run_id"] == "test-run" and len(summary["rows"]) == len(want)
+    import re
+    assert not re.search(r"\bnan\b", page.read_text(), re.I), "a nan cell in the report"
     assert info["tables"] >= 4 and info["family"] and info["text"] > 500
     srcs = [s for s, _, _ in info["imgs"]]
     assert any("hysteresis" in s for s in srcs), srcs
     bad = [i for i in info["imgs"] if not (i[1] and i[2] > 0)]
     assert info["imgs"] and not bad, f"images that did not load: {bad}"
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000
+
+
+# ---- damperctl export of a run's log (issue 13) ------------------------------------------------
+
+def test_export_of_run_logs_to_mcap_matches_check_log(runs, tmp_path):
+    from mcap.reader import make_reader
+    out, _ = runs
+    for log in [logs_of(out, "logs_quarter")[0], logs_of(out, "logs_building")[-1]]:
+        r = subprocess.run([*PY, "export", str(log), "--format", "mcap", "--out", str(tmp_path)],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        counts = {}
+        with open(tmp_path / (log.stem + ".mcap"), "rb") as f:
+            reader = make_reader(f)
+            for _, channel, _ in reader.iter_messages():
+                counts[channel.topic] = counts.get(channel.topic, 0) + 1
+        c = check_log(log)
+        assert counts == {ch: v["count"] for ch, v in c["channels"].items() if v["count"]}, (counts, c["channels"])
+        decoded = lcmio.read_log(log)
+        assert counts["TRUTH"] == len(decoded["TRUTH"]) > 0

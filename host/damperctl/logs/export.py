@@ -1,0 +1,232 @@
+"""damperctl export: a run's LCM log in formats other tools open, with every vector entry named.
+
+The names come from the log itself: RUN_INFO carries the plant file the simulator ran
+(``plant_json``), whose lists name the entries of each vector (lcmtypes/README.md):
+
+    SENSORS  y[]                        plant "sensors"
+    TRUTH    x[] = [q; q_dot]           plant "dof" (q), then "<dof>_dot"
+             z[]                        plant "outputs"
+             road[]                     plant "road_inputs"
+             force_applied[], power[]   plant "actuators"
+    COMMANDS force[], voltage[]         plant "actuators"
+
+Only the valid entries (n_y, n_x, n_z, n_r, n_u) are exported. Every message of the log is
+exported: one of a channel with no damperctl type (e.g. LCM_SELF_TEST) as ``raw_base64``. Names are made safe for paths
+(anything but letters, digits and '_' becomes '_': dof ``body.pitch`` -> ``body_pitch``).
+
+Formats (``--format``):
+- ``mcap``: one <log>.mcap, one channel per LCM channel, each with a JSON schema (named nested
+  fields, e.g. ``y.body_acc``) and JSON messages; log time = the LCM event timestamp, publish
+  time = the message's utime. Foxglove opens and plots it.
+- ``csv`` / ``parquet``: one file per channel, <log>.<CHANNEL>.csv|parquet, one column per named
+  signal: ``t_s`` (the message's utime in seconds), ``log_time_s`` (event timestamp, seconds),
+  the scalar fields, then ``<vector>.<name>`` columns. RUN_INFO keeps its strings (plant_json
+  included) in one row.
+"""
+from __future__ import annotations
+
+import base64
+import json
+import re
+from pathlib import Path
+
+import lcm
+
+from ..config.errors import DamperctlError
+from ..sil import lcmio
+
+FORMATS = ("mcap", "csv", "parquet")
+# vector field -> (count field, plant list it is named by)
+VECTORS = {
+    "SENSORS": {"y": ("n_y", "sensors")},
+    "TRUTH": {"x": ("n_x", "state"), "z": ("n_z", "outputs"), "road": ("n_r", "road_inputs"),
+              "force_applied": ("n_u", "actuators"), "power": ("n_u", "actuators")},
+    "COMMANDS": {"force": ("n_u", "actuators"), "voltage": ("n_u", "actuators")},
+}
+
+
+def _types():
+    m = lcmio.msgs()
+    return {"SENSORS": m.sensor_sample_t, "COMMANDS": m.actuator_command_t, "TRUTH": m.plant_truth_t,
+            "CONTROLLER_STATUS": m.controller_status_t, "RUN_INFO": m.run_info_t}
+
+
+def safe(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_]", "_", str(name))
+
+
+def plant_names(plant: dict) -> dict:
+    """{plant list: [entry names]} of a plant file (the names of every vector entry)."""
+    dof = [safe(d) for d in plant.get("dof", [])]
+    return {"sensors": [safe(s["name"]) for s in plant.get("sensors", [])],
+            "outputs": [safe(o["name"]) for o in plant.get("outputs", [])],
+            "state": dof + [f"{d}_dot" for d in dof],
+            "road_inputs": [safe(r["name"]) for r in plant.get("road_inputs", [])],
+            "actuators": [safe(a["name"]) for a in plant.get("actuators", [])]}
+
+
+def _names_for(names: dict, plant_list: str, n: int) -> list:
+    got = names.get(plant_list, [])
+    return [got[i] if i < len(got) else f"{i}" for i in range(n)]
+
+
+def flatten(channel: str, msg, names: dict) -> dict:
+    """A decoded message as {field: scalar} with vectors as nested {name: value} dicts (only the
+    valid entries)."""
+    out = {}
+    vectors = VECTORS.get(channel, {})
+    for slot in msg.__slots__:
+        v = getattr(msg, slot)
+        if slot in vectors:
+            count, plant_list = vectors[slot]
+            n = int(getattr(msg, count))
+            out[slot] = dict(zip(_names_for(names, plant_list, n), (float(x) for x in list(v)[:n])))
+        elif isinstance(v, (list, tuple)):
+            out[slot] = [float(x) if isinstance(x, float) else x for x in v]
+        elif isinstance(v, bytes):
+            out[slot] = v.decode("utf-8", "replace")
+        else:
+            out[slot] = v
+    return out
+
+
+def read_events(path: Path):
+    """[(channel, event timestamp [us], flattened message)] in log order, and the names used."""
+    types = _types()
+    raw = []
+    try:
+        log = lcm.EventLog(str(path), "r")
+    except (OSError, ValueError) as e:
+        raise DamperctlError(f"{path}: not an LCM log ({e})") from None
+    for ev in log:
+        raw.append((ev.channel, ev.timestamp, ev.data))
+    log.close()
+    names = {}
+    decoded = []
+    for ch, ts, data in raw:
+        if ch not in types:   # a channel of no damperctl type (LCM_SELF_TEST...): its bytes, base64
+            decoded.append((ch, ts, {"raw_base64": base64.b64encode(data).decode()}))
+            continue
+        try:
+            m = types[ch].decode(data)
+        except ValueError:
+            raise DamperctlError(f"{path}: a {ch} message does not decode as {types[ch].__name__} "
+                                 "(log from another version of lcmtypes/?)") from None
+        if ch == "RUN_INFO" and not names:
+            try:
+                names = plant_names(json.loads(m.plant_json))
+            except ValueError:
+                names = {}
+        decoded.append((ch, ts, m))
+    return [(ch, ts, m if isinstance(m, dict) else flatten(ch, m, names)) for ch, ts, m in decoded], names
+
+
+def columns(rec: dict) -> dict:
+    """Flat columns of a flattened message: vectors as '<vector>.<name>'."""
+    out = {}
+    for k, v in rec.items():
+        if isinstance(v, dict):
+            out.update({f"{k}.{n}": x for n, x in v.items()})
+        elif isinstance(v, list):
+            out.update({f"{k}.{i}": x for i, x in enumerate(v)})
+        else:
+            out[k] = v
+    return out
+
+
+def tables(events) -> dict:
+    """{channel: (column names, rows)}: t_s, log_time_s, then the message's columns."""
+    out = {}
+    for ch, ts, rec in events:
+        row = {"t_s": rec["utime"] * 1e-6 if "utime" in rec else None, "log_time_s": ts * 1e-6, **columns(rec)}
+        cols, rows = out.setdefault(ch, ([], []))
+        for c in row:
+            if c not in cols:
+                cols.append(c)
+        rows.append(row)
+    return out
+
+
+def _json_schema(rec: dict, title: str) -> dict:
+    def prop(v):
+        if isinstance(v, dict):
+            return {"type": "object", "properties": {k: prop(x) for k, x in v.items()}}
+        if isinstance(v, list):
+            return {"type": "array", "items": prop(v[0]) if v else {}}
+        if isinstance(v, bool):
+            return {"type": "boolean"}
+        if isinstance(v, int):
+            return {"type": "integer"}
+        if isinstance(v, float):
+            return {"type": "number"}
+        return {"type": "string"}
+    return {"title": title, "type": "object", "properties": {k: prop(v) for k, v in rec.items()}}
+
+
+def write_mcap(events, path: Path):
+    from mcap.writer import Writer
+    schema_of = {}
+    with open(path, "wb") as f:
+        w = Writer(f)
+        w.start(profile="", library="damperctl export")
+        chan_ids = {}
+        for ch, ts, rec in events:
+            if ch not in chan_ids:
+                sid = w.register_schema(name=f"damperctl_msgs.{ch}", encoding="jsonschema",
+                                        data=json.dumps(_json_schema(rec, ch)).encode())
+                schema_of[ch] = sid
+                chan_ids[ch] = w.register_channel(topic=ch, message_encoding="json", schema_id=sid)
+            ns = int(ts) * 1000
+            pub = int(rec.get("utime", ts)) * 1000
+            w.add_message(channel_id=chan_ids[ch], log_time=ns, publish_time=max(pub, 0),
+                          data=json.dumps(rec, separators=(",", ":")).encode())
+        w.finish()
+    return path
+
+
+def write_csv(events, stem: Path) -> list:
+    import csv
+    paths = []
+    for ch, (cols, rows) in tables(events).items():
+        p = stem.parent / f"{stem.name}.{ch}.csv"
+        with open(p, "w", newline="") as f:
+            wr = csv.writer(f)
+            wr.writerow(cols)
+            for r in rows:
+                wr.writerow(["" if r.get(c) is None else repr(r[c]) if isinstance(r[c], float) else r[c] for c in cols])
+        paths.append(p)
+    return paths
+
+
+def write_parquet(events, stem: Path) -> list:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    paths = []
+    for ch, (cols, rows) in tables(events).items():
+        p = stem.parent / f"{stem.name}.{ch}.parquet"
+        pq.write_table(pa.table({c: [r.get(c) for r in rows] for c in cols}), p)
+        paths.append(p)
+    return paths
+
+
+def export(log, fmt: str, out_dir=None) -> tuple[list, dict]:
+    """Export one log; returns (files written, {channel: message count})."""
+    log = Path(log)
+    if fmt not in FORMATS:
+        raise DamperctlError(f"--format {fmt!r}: choose one of {', '.join(FORMATS)}")
+    if not log.exists():
+        raise DamperctlError(f"{log}: no such log")
+    out_dir = Path(out_dir) if out_dir else log.parent
+    out_dir.mkdir(parents=True, exist_ok=True)
+    events, _ = read_events(log)
+    counts = {}
+    for ch, _, _ in events:
+        counts[ch] = counts.get(ch, 0) + 1
+    stem = out_dir / log.name.removesuffix(".lcmlog")
+    if fmt == "mcap":
+        files = [write_mcap(events, stem.with_name(stem.name + ".mcap"))]
+    elif fmt == "csv":
+        files = write_csv(events, stem)
+    else:
+        files = write_parquet(events, stem)
+    return files, counts

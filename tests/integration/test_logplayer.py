@@ -1,0 +1,66 @@
+"""Stock lcm-logplayer plays a run's log at real speed (issue 13): the log's event timestamps are
+the run's simulated time, so a 5 s hump log replays in 5 s +- 10 %.
+
+The log comes from the current run path (sil.runner.run_scenario: firmware + simulator over LCM).
+Until the simulator writes lockstep logs itself with simulated-time timestamps (the lossless
+branch), the logger stamps events with the wall clock of a 20-30x lockstep run and this test
+fails: it is marked xfail(strict=True), so it turns into a failure the moment it passes: then
+remove the marker."""
+import os
+import select
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from damperctl.sil import lcmio
+from damperctl.sil.runner import run_scenario
+
+SCENARIO = """
+scenario: logplayer_hump
+plant: quarter_car
+rate_hz: 1000.0
+substeps: 10
+mode: lockstep
+roads:
+  - {id: hump_5s, type: hump, speed_kmh: 70.0, duration_s: 5.0, height_m: 0.01, length_m: 0.10, start_s: 1.0}
+cases:
+  - {id: hinf, controller: quarter_hinf}
+"""
+
+
+def _replay_seconds(log: Path, port: int):
+    """(seconds between the first and the last SENSORS lcm-logplayer published, samples heard)."""
+    import lcm
+    url = lcmio.lcm_url(port)
+    lc = lcm.LCM(url)
+    times = []
+    lc.subscribe("SENSORS", lambda ch, data: times.append(time.monotonic()))
+    player = subprocess.Popen([lcmio.lcm_bin("lcm-logplayer"), "--lcm-url", url, str(log)], env=lcmio.env_with_lcm_lib(),
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            r, _, _ = select.select([lc.fileno()], [], [], 0.5)
+            if r:
+                lc.handle()
+            elif player.poll() is not None:
+                break
+    finally:
+        if player.poll() is None:
+            player.kill()
+        player.wait()
+    return (times[-1] - times[0] if len(times) > 1 else 0.0), len(times)
+
+
+@pytest.mark.xfail(strict=True, reason="event timestamps are still the logger's wall clock (lossless branch: "
+                                       "sim-written logs in simulated time)")
+def test_logplayer_replays_a_5s_hump_log_in_5s(tmp_path):
+    lcmio.check_multicast_route()
+    (tmp_path / "logplayer_hump.yaml").write_text(SCENARIO)
+    res = run_scenario(tmp_path / "logplayer_hump.yaml", out_root=tmp_path / "out", progress=False)
+    log = tmp_path / "out" / "logplayer_hump" / res["runs"][0]["log"]
+    seconds, heard = _replay_seconds(log, 20000 + os.getpid() % 20000)
+    assert heard >= 4500, f"heard {heard} of 5000 samples"      # UDP on loopback: nearly all
+    assert seconds == pytest.approx(4.999, rel=0.10), f"5 s of simulation replayed in {seconds:.2f} s"
