@@ -26,6 +26,7 @@ table{border-collapse:collapse;font-size:0.8em;margin:0.5em 0}
 td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;white-space:nowrap}
 td:first-child,th:first-child{text-align:left}th{background:#eee}
 td.l{text-align:left}
+#summary-table td{white-space:normal;min-width:4em}#summary-table td:last-child{white-space:nowrap}
 img{max-width:100%;height:auto;border:1px solid #ddd;margin:0.3em 0}
 figure{margin:0.5em 0}figcaption{font-size:0.85em;color:#444}
 .pass,.ok{color:#070}.fail{color:#b00;font-weight:bold}.ref{color:#555}
