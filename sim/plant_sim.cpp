@@ -24,6 +24,8 @@ struct Reduced {
   Eigen::MatrixXd Bq;   // n x n_u  M^-1 [Bf Kr Cr (Bg)]
   Eigen::MatrixXd BfT;  // n_a x n
   Eigen::MatrixXd Cy, Dy, Cz, Dz;
+  // A constant generalized force f_q: its acceleration M^-1 f_q and what it adds to each row.
+  Eigen::VectorXd g, yg, zg;
 };
 
 class PlantCore {
@@ -35,8 +37,10 @@ class PlantCore {
   virtual void advance(double t0, double period_s, int substeps) = 0;
   virtual void evaluate(double t, PlantSample& out) const = 0;
   virtual const double* state() const = 0;
+  virtual void set_reduced(const Reduced& red) = 0;
 
-  std::size_t n_x = 0, n_a = 0;
+  std::size_t n_x = 0, n_a = 0, n_r = 0, n_y = 0, n_z = 0;
+  bool ground_input = false;
   bool force_held = true;
   double max_step = 0.0;  // [s] smallest device step limit (0: none)
 
@@ -81,13 +85,11 @@ class PlantCoreT final : public PlantCore {
     nu_ = na_ + 2 * nr_ + (ground_ ? 1 : 0);
     n_x = p.n_x();
     n_a = p.n_a();
-    aq_ = red.Aq;
-    bq_ = red.Bq;
-    bft_ = red.BfT;
-    cy_ = red.Cy;
-    dy_ = red.Dy;
-    cz_ = red.Cz;
-    dz_ = red.Dz;
+    n_r = p.n_r();
+    n_y = p.sensors.size();
+    n_z = p.outputs.size();
+    ground_input = ground_;
+    set_reduced(red);
     for (int j = 0; j < nr_; ++j) offsets_[j] = p.road_inputs[j].offset_m;
     n_xa_ = 0;
     for (int i = 0; i < na_; ++i) {
@@ -132,7 +134,7 @@ class PlantCoreT final : public PlantCore {
     for (int i = 0; i < na_; ++i)
       u[i] = actuators_[i]->force(xa_.data() + xa_offset_[i], stroke[i], rate[i], cmd_[i]);
     fill_road(t, u);
-    const VecQ qdd = aq_ * x_ + bq_ * u;
+    const VecQ qdd = aq_ * x_ + bq_ * u + g_;
     out.ground_acc = ground_ ? u[nu_ - 1] : road_.ground_acceleration(t);
     out.t = t;
     out.n_x = n_x;
@@ -147,11 +149,24 @@ class PlantCoreT final : public PlantCore {
       out.road[j] = u[na_ + j];
       out.road_rate[j] = u[na_ + nr_ + j];
     }
-    for (Eigen::Index i = 0; i < cy_.rows(); ++i) out.y[i] = cy_.row(i).dot(x_) + dy_.row(i).dot(u);
-    for (Eigen::Index i = 0; i < cz_.rows(); ++i) out.z[i] = cz_.row(i).dot(x_) + dz_.row(i).dot(u);
+    for (Eigen::Index i = 0; i < cy_.rows(); ++i) out.y[i] = cy_.row(i).dot(x_) + dy_.row(i).dot(u) + yg_[i];
+    for (Eigen::Index i = 0; i < cz_.rows(); ++i) out.z[i] = cz_.row(i).dot(x_) + dz_.row(i).dot(u) + zg_[i];
   }
 
   const double* state() const override { return x_.data(); }
+
+  void set_reduced(const Reduced& red) override {
+    aq_ = red.Aq;
+    bq_ = red.Bq;
+    bft_ = red.BfT;
+    cy_ = red.Cy;
+    dy_ = red.Dy;
+    cz_ = red.Cz;
+    dz_ = red.Dz;
+    g_ = red.g;
+    yg_ = red.yg;
+    zg_ = red.zg;
+  }
 
  private:
 
@@ -191,13 +206,13 @@ class PlantCoreT final : public PlantCore {
       u[i] = actuators_[i]->force(xa_.data() + xa_offset_[i], 0.0, 0.0, cmd_[i]);
     const VecA stroke0 = bft_ * top(x_);
     fill_road(t0, u);
-    VecQ b0 = bq_ * u;
+    VecQ b0 = bq_ * u + g_;
     for (int s = 0; s < substeps; ++s) {
       const double ts = t0 + s * h;
       fill_road(ts + 0.5 * h, u);
-      const VecQ bh = bq_ * u;
+      const VecQ bh = bq_ * u + g_;
       fill_road(ts + h, u);
-      const VecQ b1 = bq_ * u;
+      const VecQ b1 = bq_ * u + g_;
       const VecX k1 = derivative(x_, b0);
       const VecX k2 = derivative(x_ + (0.5 * h) * k1, bh);
       const VecX k3 = derivative(x_ + (0.5 * h) * k2, bh);
@@ -229,7 +244,7 @@ class PlantCoreT final : public PlantCore {
       out.power[i] = u[i] * rate[i];
     }
     fill_road(t, u);
-    out.dx = derivative(x, bq_ * u);
+    out.dx = derivative(x, bq_ * u + g_);
   }
 
   // Devices with internal state or motion-dependent force: their states join the RK4 stages,
@@ -274,6 +289,8 @@ class PlantCoreT final : public PlantCore {
   MatAQ bft_;
   MatOX cy_, cz_;
   MatOU dy_, dz_;
+  VecQ g_;                          // M^-1 f_q (zero without a constant load)
+  Mat<kDyn, 1, MO, 1> yg_, zg_;     // what f_q adds to each sensor and output row
   VecX x_;
   std::array<double, kMaxDeviceStates> xa_{};
   std::array<int, kMaxActuators> xa_offset_{};
@@ -310,10 +327,8 @@ void reduce_rows(const std::vector<SignalRow>& rows, const Reduced& red, bool gr
   }
 }
 
-std::unique_ptr<PlantCore> make_core(const PlantModel& p, const Road& road,
-                                     std::vector<std::unique_ptr<Actuator>> acts) {
+Reduced reduce(const PlantModel& p, const std::vector<double>& f_q) {
   const Eigen::Index n = static_cast<Eigen::Index>(p.n_q());
-  if (acts.size() != p.n_a()) throw std::invalid_argument("one actuator device per plant actuator");
   const Eigen::MatrixXd M = to_eigen(p.M);
   Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (llt.info() != Eigen::Success)
@@ -334,6 +349,26 @@ std::unique_ptr<PlantCore> make_core(const PlantModel& p, const Road& road,
   red.BfT = to_eigen(p.Bf).transpose();
   reduce_rows(p.sensors, red, ground, red.Cy, red.Dy);
   reduce_rows(p.outputs, red, ground, red.Cz, red.Dz);
+  Eigen::VectorXd fq = Eigen::VectorXd::Zero(n);
+  if (!f_q.empty()) {
+    if (f_q.size() != p.n_q()) throw std::invalid_argument("constant generalized force: one entry per dof");
+    for (Eigen::Index i = 0; i < n; ++i) fq[i] = f_q[static_cast<std::size_t>(i)];
+  }
+  red.g = m_inv * fq;
+  // rows: value = ... + a . q_dd, and q_dd gains g
+  red.yg = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.sensors.size()));
+  red.zg = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.outputs.size()));
+  for (std::size_t i = 0; i < p.sensors.size(); ++i) red.yg[i] = to_row(p.sensors[i].a).dot(red.g);
+  for (std::size_t i = 0; i < p.outputs.size(); ++i) red.zg[i] = to_row(p.outputs[i].a).dot(red.g);
+  return red;
+}
+
+std::unique_ptr<PlantCore> make_core(const PlantModel& p, const Road& road,
+                                     std::vector<std::unique_ptr<Actuator>> acts) {
+  const Eigen::Index n = static_cast<Eigen::Index>(p.n_q());
+  if (acts.size() != p.n_a()) throw std::invalid_argument("one actuator device per plant actuator");
+  const Reduced red = reduce(p, {});
+  const Eigen::Index nu = red.Bq.cols();
 
   if (n == 2 && nu == 3) return std::make_unique<PlantCoreT<2, 3>>(p, road, std::move(acts), red);
   if (n == 3 && nu == 3) return std::make_unique<PlantCoreT<3, 3>>(p, road, std::move(acts), red);
@@ -364,6 +399,14 @@ PlantSimulator::PlantSimulator(const PlantModel& plant, const Road& road,
 PlantSimulator::~PlantSimulator() = default;
 
 void PlantSimulator::reset() { core_->reset(); }
+void PlantSimulator::change_plant(const PlantModel& plant, const std::vector<double>& f_q) {
+  if (2 * plant.n_q() != core_->n_x || plant.n_a() != core_->n_a)
+    throw std::invalid_argument("change_plant: plant of another size");
+  if (plant.sensors.size() != core_->n_y || plant.outputs.size() != core_->n_z || plant.n_r() != core_->n_r ||
+      plant.has_ground_input() != core_->ground_input)
+    throw std::invalid_argument("change_plant: plant of another size");
+  core_->set_reduced(detail::reduce(plant, f_q));
+}
 void PlantSimulator::set_state(const double* x, std::size_t n_x) { core_->set_state(x, n_x); }
 void PlantSimulator::set_command(const ActuatorCommand* cmd, std::size_t n) { core_->set_command(cmd, n); }
 void PlantSimulator::advance(double t0, double period_s, int substeps) {

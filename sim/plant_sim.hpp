@@ -45,6 +45,12 @@ class PlantSimulator {
   PlantSimulator& operator=(const PlantSimulator&) = delete;
 
   void reset();                                  // x = 0, device states initial, zero command
+  // From now on integrates `plant` (same dof, inputs, devices and rows as the simulator's; the
+  // payload step passes its plant with M changed) with a constant generalized force f_q [n]
+  // (N or N m) on the right-hand side of M q_dd + C q_d + K q = ... (docs/INTERFACES.md,
+  // "Scenario events"). State, device states and command are kept; the devices are not rebuilt.
+  // Throws std::invalid_argument if M is not positive definite.
+  void change_plant(const PlantModel& plant, const std::vector<double>& f_q);
   void set_state(const double* x, std::size_t n_x);
   // Held from now on, until the next call.
   void set_command(const ActuatorCommand* cmd, std::size_t n);

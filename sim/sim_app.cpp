@@ -63,6 +63,20 @@ std::string sim_options_help() {
       "  --record-units m/s2|g     earthquake: units of the record (default m/s2)\n"
       "  --sensor-noise SIGMA...   Gaussian noise, one sigma for all sensors or one per sensor\n"
       "                            (plant file units; values or a comma list; default 0)\n"
+      "  --sensor-bias B...        constant bias added to the sensors, one for all or one per sensor\n"
+      "                            (plant file units; values or a comma list; default 0)\n"
+      "  --accel-bias B            [m/s^2] bias step on every sensor whose unit is m/s^2\n"
+      "  --accel-bias-time S       [s] the step from the first sample at t >= S (default 0)\n"
+      "  --payload-mass KG         [kg] payload step: mass added to the plant and its weight\n"
+      "                            (KG x 9.81 N, downwards) applied there (default 0: none)\n"
+      "  --payload-time S          [s] from the first sample at t >= S (default 0)\n"
+      "  --payload-dof NAME        heave dof the payload sits on (default body)\n"
+      "  --payload-x M             [m] forward of that dof's point, on the lever of the dof\n"
+      "                            NAME.pitch (parallel-axis inertia added; default 0: at the CoM)\n"
+      "  --f-max N                 [N] force limit of every ideal_force actuator (default: the\n"
+      "                            plant file's)\n"
+      "  --mr-force-scale S        every MR damper's force parameters (c0a c0b k0 c1a c1b k1\n"
+      "                            alpha_a alpha_b) times S (default 1)\n"
       "  --dump-road FILE          write t,x_m,r0,rd0,... per sub-step for the duration and exit\n"
       "  --summary-json FILE       write {steps, commands_missing, wall_s, sim_s, realtime_factor}\n"
       "  --progress                progress on stderr once per 10 s simulated\n"
@@ -71,15 +85,26 @@ std::string sim_options_help() {
 
 namespace {
 
-void add_noise_values(const std::string& option, const std::string& text, std::vector<double>& out) {
+void add_noise_values(const std::string& option, const std::string& text, std::vector<double>& out,
+                      bool signed_values = false) {
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     const double v = parse_number(option, item);
-    if (v < 0.0) throw UsageError("option " + option + ": sigma '" + item + "' is negative");
+    if (v < 0.0 && !signed_values) throw UsageError("option " + option + ": sigma '" + item + "' is negative");
     out.push_back(v);
   }
+}
+
+// One value for every sensor, one per sensor, or none (zeros).
+std::vector<double> per_sensor(const std::vector<double>& given, std::size_t n_y, const char* option,
+                               const std::string& plant_path) {
+  if (given.size() == 1) return std::vector<double>(n_y, given[0]);
+  if (given.empty()) return std::vector<double>(n_y, 0.0);
+  if (given.size() == n_y) return given;
+  throw UsageError(std::string("option ") + option + ": " + std::to_string(given.size()) + " values, expected 1 or " +
+                   std::to_string(n_y) + " (one per sensor of '" + plant_path + "')");
 }
 
 }  // namespace
@@ -160,6 +185,28 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
       o.sensor_noise.clear();
       add_noise_values(opt, args.value(opt), o.sensor_noise);
       while (!args.has_inline_value() && args.value_follows()) add_noise_values(opt, args.next(), o.sensor_noise);
+    } else if (opt == "--sensor-bias") {
+      o.sensor_bias.clear();
+      add_noise_values(opt, args.value(opt), o.sensor_bias, true);
+      while (!args.has_inline_value() && args.value_follows()) add_noise_values(opt, args.next(), o.sensor_bias, true);
+    } else if (opt == "--accel-bias") o.accel_bias = parse_number(opt, args.value(opt));
+    else if (opt == "--accel-bias-time") {
+      o.accel_bias_t0_s = parse_number(opt, args.value(opt));
+      if (o.accel_bias_t0_s < 0.0) throw UsageError("option --accel-bias-time: must be >= 0");
+    } else if (opt == "--payload-mass") {
+      o.payload_kg = parse_number(opt, args.value(opt));
+      if (o.payload_kg < 0.0) throw UsageError("option --payload-mass: '" + std::to_string(o.payload_kg) + "' must be >= 0");
+    } else if (opt == "--payload-time") {
+      o.payload_t0_s = parse_number(opt, args.value(opt));
+      if (o.payload_t0_s < 0.0) throw UsageError("option --payload-time: must be >= 0");
+    } else if (opt == "--payload-dof") o.payload_dof = args.value(opt);
+    else if (opt == "--payload-x") o.payload_x_m = parse_number(opt, args.value(opt));
+    else if (opt == "--f-max") {
+      o.f_max = parse_number(opt, args.value(opt));
+      if (!(o.f_max > 0.0)) throw UsageError("option --f-max: must be > 0");
+    } else if (opt == "--mr-force-scale") {
+      o.mr_force_scale = parse_number(opt, args.value(opt));
+      if (!(o.mr_force_scale > 0.0)) throw UsageError("option --mr-force-scale: must be > 0");
     } else if (opt == "--wait-ready-ms") {
       const long long v = parse_integer(opt, args.value(opt));
       if (v < 0 || v > 3600000) throw UsageError("option --wait-ready-ms: must be 0..3600000");
@@ -193,8 +240,46 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
   o.road.seed = o.seed;
 }
 
-SimSession::SimSession(const SimOptions& opt)
-    : plant_(read_plant_file(opt.plant_path)), noise_rng_(opt.seed, kStreamSensorNoise) {
+SimSession::SimSession(const SimOptions& opt) : SimSession(opt, read_plant_file(opt.plant_path)) {}
+
+SimSession::SimSession(const SimOptions& opt, PlantModel plant)
+    : plant_(std::move(plant)), noise_rng_(opt.seed, kStreamSensorNoise) {
+  setup(opt);
+}
+
+namespace {
+
+// --f-max and --mr-force-scale on the plant's devices.
+void override_devices(const SimOptions& opt, PlantModel& p) {
+  bool ideal = false, mr = false;
+  for (auto& a : p.actuators) {
+    if (a.type == "ideal_force") {
+      ideal = true;
+      if (opt.f_max > 0.0) a.f_max = opt.f_max;
+    } else if (a.type == "mr_damper") {
+      mr = true;
+      for (const char* k : {"c0a", "c0b", "k0", "c1a", "c1b", "k1", "alpha_a", "alpha_b"})
+        a.params.at(k) *= opt.mr_force_scale;
+    }
+  }
+  if (opt.f_max > 0.0 && !ideal)
+    throw UsageError("option --f-max: plant '" + opt.plant_path + "' has no ideal_force actuator");
+  if (opt.mr_force_scale != 1.0 && !mr)
+    throw UsageError("option --mr-force-scale: plant '" + opt.plant_path + "' has no mr_damper actuator");
+}
+
+std::size_t dof_index(const PlantModel& p, const std::string& name, const char* option) {
+  for (std::size_t i = 0; i < p.dof.size(); ++i)
+    if (p.dof[i] == name) return i;
+  std::string known;
+  for (const auto& d : p.dof) known += (known.empty() ? "" : ", ") + d;
+  throw UsageError(std::string("option ") + option + ": plant has no dof '" + name + "' (dof: " + known + ")");
+}
+
+}  // namespace
+
+void SimSession::setup(const SimOptions& opt) {
+  override_devices(opt, plant_);
   try {
     road_ = make_road(opt.road);
   } catch (const std::invalid_argument& e) {
@@ -222,16 +307,45 @@ SimSession::SimSession(const SimOptions& opt)
   substeps_ = opt.substeps;
   steps_ = std::llround(duration_s_ * opt.rate_hz);
   if (steps_ < 1) throw UsageError("option --duration: shorter than one period at --rate");
+  // first sample index k with t_k >= t0 (a relative slack keeps t0 = k / rate on k)
+  auto first_sample_at = [&](double t0) {
+    return static_cast<std::int64_t>(std::ceil(t0 * opt.rate_hz * (1.0 - 1e-12) - 1e-9));
+  };
 
   const std::size_t n_y = plant_.sensors.size();
-  if (opt.sensor_noise.size() == 1) noise_sigma_.assign(n_y, opt.sensor_noise[0]);
-  else if (opt.sensor_noise.empty()) noise_sigma_.assign(n_y, 0.0);
-  else if (opt.sensor_noise.size() == n_y) noise_sigma_ = opt.sensor_noise;
-  else
-    throw UsageError("option --sensor-noise: " + std::to_string(opt.sensor_noise.size()) +
-                     " values, expected 1 or " + std::to_string(n_y) + " (one per sensor of '" +
-                     opt.plant_path + "')");
+  noise_sigma_ = per_sensor(opt.sensor_noise, n_y, "--sensor-noise", opt.plant_path);
   for (double s : noise_sigma_) any_noise_ = any_noise_ || s > 0.0;
+
+  bias_const_ = per_sensor(opt.sensor_bias, n_y, "--sensor-bias", opt.plant_path);
+  bias_step_.assign(n_y, 0.0);
+  if (opt.accel_bias != 0.0) {
+    bool any = false;
+    for (std::size_t i = 0; i < n_y; ++i)
+      if (plant_.sensors[i].unit == "m/s^2") bias_step_[i] = opt.accel_bias, any = true;
+    if (!any) throw UsageError("option --accel-bias: plant '" + opt.plant_path + "' has no sensor in m/s^2");
+    accel_k_ = first_sample_at(opt.accel_bias_t0_s);
+  }
+  for (double b : bias_const_) any_bias_ = any_bias_ || b != 0.0;
+  any_bias_ = any_bias_ || accel_k_ >= 0;
+
+  if (opt.payload_kg > 0.0) {
+    // A point mass dm whose vertical displacement is e.q: M += dm e e^T (at x != 0 the pitch
+    // entry gains dm x^2, the parallel-axis term), and its weight -dm g e as a constant force.
+    const std::size_t n = plant_.n_q();
+    std::vector<double> e(n, 0.0);
+    const std::size_t i = dof_index(plant_, opt.payload_dof, "--payload-dof");
+    if (plant_.dof[i].size() > 6 && plant_.dof[i].compare(plant_.dof[i].size() - 6, 6, ".pitch") == 0)
+      throw UsageError("option --payload-dof: '" + opt.payload_dof + "' is a pitch dof; name the heave dof");
+    e[i] = 1.0;
+    if (opt.payload_x_m != 0.0) e[dof_index(plant_, opt.payload_dof + ".pitch", "--payload-x")] = opt.payload_x_m;
+    payload_plant_ = plant_;
+    payload_force_.assign(n, 0.0);
+    for (std::size_t r = 0; r < n; ++r) {
+      payload_force_[r] = -opt.payload_kg * kVehicleGravity * e[r];
+      for (std::size_t c = 0; c < n; ++c) payload_plant_.M(r, c) += opt.payload_kg * e[r] * e[c];
+    }
+    payload_k_ = first_sample_at(opt.payload_t0_s);
+  }
 }
 
 std::int64_t SimSession::utime_of(std::int64_t k) const {
@@ -239,9 +353,15 @@ std::int64_t SimSession::utime_of(std::int64_t k) const {
 }
 
 void SimSession::observe(std::int64_t k, PlantSample& truth, float* y) {
+  if (payload_k_ >= 0 && !payload_applied_ && k >= payload_k_) {
+    sim_->change_plant(payload_plant_, payload_force_);
+    payload_applied_ = true;
+  }
   sim_->evaluate(time_of(k), truth);
+  const bool step_on = accel_k_ >= 0 && k >= accel_k_;
   for (std::size_t i = 0; i < truth.n_y; ++i) {
     double v = truth.y[i];
+    if (any_bias_) v += bias_const_[i] + (step_on ? bias_step_[i] : 0.0);
     if (any_noise_ && noise_sigma_[i] > 0.0) v += noise_sigma_[i] * noise_rng_.gaussian();
     y[i] = static_cast<float>(v);
   }
@@ -355,6 +475,12 @@ void write_summary_json(const std::string& path, const RunSummary& s) {
   std::fprintf(f, "}\n");
   const bool ok = std::ferror(f) == 0;
   if (std::fclose(f) != 0 || !ok) throw std::runtime_error("--summary-json: error writing '" + path + "'");
+}
+
+bool plant_diverged(const PlantSample& s, double limit) {
+  for (std::size_t i = 0; i < s.n_x; ++i)
+    if (!(std::fabs(s.x[i]) <= limit)) return true;  // NaN fails the comparison too
+  return false;
 }
 
 double monotonic_s() {

@@ -40,6 +40,9 @@ class UsageError : public std::runtime_error {
 
 enum class RunMode { lockstep, realtime };
 
+// [m/s^2] the weight of a payload: the host models' GRAVITY (host/damperctl/models/assembly.py).
+constexpr double kVehicleGravity = 9.81;
+
 struct SimOptions {
   std::string plant_path;
   RoadConfig road;          // kind, speed, duration, road parameters, seed
@@ -53,6 +56,16 @@ struct SimOptions {
   std::uint64_t seed = 1;
   std::string dump_road_path;
   std::vector<double> sensor_noise;  // [SI] one sigma for all sensors, or one per sensor
+  // Scenario events and plant overrides (docs/INTERFACES.md, "Scenario events and overrides").
+  double payload_kg = 0.0;            // [kg] payload step (0: none)
+  double payload_t0_s = 0.0;          // [s] from the first sample at t >= t0
+  std::string payload_dof = "body";   // heave dof it sits on
+  double payload_x_m = 0.0;           // [m] forward of that dof's point (lever on "<dof>.pitch")
+  double accel_bias = 0.0;            // [m/s^2] bias step on every sensor in m/s^2
+  double accel_bias_t0_s = 0.0;       // [s]
+  std::vector<double> sensor_bias;    // [SI] constant bias, one for all sensors or one per sensor
+  double f_max = 0.0;                 // [N] > 0: every ideal_force actuator's limit
+  double mr_force_scale = 1.0;        // [-] times every MR damper's force parameters
   int wait_ready_ms = 10000;
   int command_timeout_ms = 2000;
   bool progress = false;
@@ -92,6 +105,8 @@ std::string sim_options_help();
 class SimSession {
  public:
   explicit SimSession(const SimOptions& opt);  // throws UsageError / PlantFileError
+  // With the plant given (an inline plant of a batch job); opt.plant_path only names it.
+  SimSession(const SimOptions& opt, PlantModel plant);
 
   const PlantModel& plant() const { return plant_; }
   const Road& road() const { return *road_; }
@@ -110,6 +125,9 @@ class SimSession {
   // Hold a decoded command from now on; returns false (and holds nothing new) if it is unusable.
   bool hold(const damperctl_msgs_actuator_command_t& cmd);
   void advance(std::int64_t k) { sim_->advance(time_of(k), period_s_, substeps_); }
+  // The first sample index that sees the payload / the accelerometer bias step (-1: none).
+  std::int64_t payload_step_k() const { return payload_k_; }
+  std::int64_t accel_bias_step_k() const { return accel_k_; }
 
   void fill_truth(std::int64_t k, const PlantSample& s, damperctl_msgs_plant_truth_t& m) const;
   void fill_sensors(std::int64_t k, std::int64_t utime, const float* y,
@@ -128,7 +146,21 @@ class SimSession {
   double rate_hz_ = 0.0, period_s_ = 0.0;
   int substeps_ = 1;
   bool first_period_ = true;
+  // payload step: the plant with the payload's mass and its weight as a generalized force
+  std::int64_t payload_k_ = -1;
+  bool payload_applied_ = false;
+  PlantModel payload_plant_;
+  std::vector<double> payload_force_;
+  // sensor bias: constant, and the step on the m/s^2 sensors from sample accel_k_ on
+  std::int64_t accel_k_ = -1;
+  std::vector<double> bias_const_, bias_step_;
+  bool any_bias_ = false;
+
+  void setup(const SimOptions& opt);
 };
+
+// True when the state is not finite or some |x_i| exceeds `limit` (a diverging loop).
+bool plant_diverged(const PlantSample& s, double limit);
 
 // Writes the road under every input (t,x_m,r0,rd0,...; earthquake: and ag), one row per
 // sub-step over [0, duration).

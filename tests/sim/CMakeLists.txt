@@ -16,6 +16,14 @@ foreach(name plant_file road integrator session devices ground)
   gtest_discover_tests(sim_${name}_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
 endforeach()
 
+# Scenario events and overrides (Eigen for the reference eigenvalues and the periodogram).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_executable(sim_scenario_test test_scenario.cpp)
+target_link_libraries(sim_scenario_test PRIVATE damperctl_sim GTest::gtest_main Eigen3::Eigen)
+target_compile_definitions(sim_scenario_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}")
+target_compile_options(sim_scenario_test PRIVATE -Wall -Wextra -Werror)
+gtest_discover_tests(sim_scenario_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
+
 # A stand-in firmware for the lockstep protocol tests over LCM.
 add_executable(sim_fake_fw fake_fw.cpp)
 target_include_directories(sim_fake_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
