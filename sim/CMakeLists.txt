@@ -5,9 +5,11 @@ find_package(nlohmann_json 3.2 REQUIRED)  # Debian: nlohmann-json3-dev
 
 set(DAMPERCTL_SIM_WARNINGS -Wall -Wextra -Werror)
 
-# Eigen is confined to plant_sim.cpp and road.cpp (slow to compile), JSON to plant_file.cpp.
+# Eigen is confined to plant_sim.cpp and road.cpp (slow to compile), JSON to plant_file.cpp and
+# batch.cpp.
 add_library(damperctl_sim STATIC
   actuator.cpp
+  batch.cpp
   ground_motion.cpp
   mr_characterize.cpp
   plant_file.cpp

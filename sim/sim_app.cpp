@@ -240,11 +240,31 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
   o.road.seed = o.seed;
 }
 
-SimSession::SimSession(const SimOptions& opt) : SimSession(opt, read_plant_file(opt.plant_path)) {}
+SimSession::SimSession(const SimOptions& opt) : SimSession(opt, read_plant_file(opt.plant_path), nullptr) {}
 
-SimSession::SimSession(const SimOptions& opt, PlantModel plant)
+SimSession::SimSession(const SimOptions& opt, PlantModel plant, std::shared_ptr<const Road> road)
     : plant_(std::move(plant)), noise_rng_(opt.seed, kStreamSensorNoise) {
-  setup(opt);
+  setup(opt, std::move(road));
+}
+
+std::string road_key(const RoadConfig& c) {
+  std::ostringstream os;
+  os.precision(17);
+  os << static_cast<int>(c.kind) << '|' << c.speed_mps << '|' << c.duration_s << '|' << c.hump_height_m << '|'
+     << c.hump_length_m << '|' << c.hump_start_s << '|' << c.sine_amplitude_m << '|' << c.sine_frequency_hz << '|'
+     << c.iso_class << '|' << c.iso_n_min << '|' << c.iso_n_max << '|' << c.iso_fade_in_m << '|' << c.seed << '|'
+     << c.record_path << '|' << c.record_dt_s << '|' << c.time_scale << '|' << c.record_in_g;
+  return os.str();
+}
+
+std::shared_ptr<const Road> make_road_checked(const RoadConfig& c) {
+  try {
+    return make_road(c);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("road: ") + e.what());
+  } catch (const RecordFileError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 namespace {
@@ -278,15 +298,9 @@ std::size_t dof_index(const PlantModel& p, const std::string& name, const char* 
 
 }  // namespace
 
-void SimSession::setup(const SimOptions& opt) {
+void SimSession::setup(const SimOptions& opt, std::shared_ptr<const Road> road) {
   override_devices(opt, plant_);
-  try {
-    road_ = make_road(opt.road);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("road: ") + e.what());
-  } catch (const RecordFileError& e) {
-    throw UsageError(e.what());
-  }
+  road_ = road ? std::move(road) : make_road_checked(opt.road);
   duration_s_ = opt.duration_s;
   earthquake_ = dynamic_cast<const EarthquakeRoad*>(road_.get());
   if (earthquake_) {

@@ -106,7 +106,8 @@ class SimSession {
  public:
   explicit SimSession(const SimOptions& opt);  // throws UsageError / PlantFileError
   // With the plant given (an inline plant of a batch job); opt.plant_path only names it.
-  SimSession(const SimOptions& opt, PlantModel plant);
+  // `road`, when given, must be make_road(opt.road) (a batch reuses roads: road_key()).
+  SimSession(const SimOptions& opt, PlantModel plant, std::shared_ptr<const Road> road = nullptr);
 
   const PlantModel& plant() const { return plant_; }
   const Road& road() const { return *road_; }
@@ -135,7 +136,7 @@ class SimSession {
 
  private:
   PlantModel plant_;
-  std::unique_ptr<Road> road_;
+  std::shared_ptr<const Road> road_;
   const EarthquakeRoad* earthquake_ = nullptr;
   double duration_s_ = 0.0;
   std::unique_ptr<PlantSimulator> sim_;
@@ -156,11 +157,16 @@ class SimSession {
   std::vector<double> bias_const_, bias_step_;
   bool any_bias_ = false;
 
-  void setup(const SimOptions& opt);
+  void setup(const SimOptions& opt, std::shared_ptr<const Road> road);
 };
 
 // True when the state is not finite or some |x_i| exceeds `limit` (a diverging loop).
 bool plant_diverged(const PlantSample& s, double limit);
+
+// Every field make_road() reads, as text: equal keys give equal roads.
+std::string road_key(const RoadConfig& c);
+// make_road() as a UsageError on bad parameters (the message names the road).
+std::shared_ptr<const Road> make_road_checked(const RoadConfig& c);
 
 // Writes the road under every input (t,x_m,r0,rd0,...; earthquake: and ag), one row per
 // sub-step over [0, duration).

@@ -1,0 +1,212 @@
+#include "batch.hpp"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "plant_file.hpp"
+
+namespace damperctl::sim {
+
+using nlohmann::json;
+
+SosFilter::SosFilter(std::vector<std::array<double, 6>> sos) : sos_(std::move(sos)), z_(sos_.size(), {0.0, 0.0}) {
+  for (auto& s : sos_) {
+    const double a0 = s[3];
+    for (auto& c : s) c /= a0;
+  }
+}
+
+double SosFilter::step(double x) {
+  for (std::size_t i = 0; i < sos_.size(); ++i) {
+    const auto& s = sos_[i];
+    auto& z = z_[i];
+    const double y = s[0] * x + z[0];
+    z[0] = s[1] * x - s[4] * y + z[1];
+    z[1] = s[2] * x - s[5] * y;
+    x = y;
+  }
+  return x;
+}
+
+RunStats::RunStats(const PlantModel& plant, const std::vector<FilterSpec>& filters, std::int64_t steps,
+                   double rate_hz, double final_seconds)
+    : final_s(final_seconds) {
+  for (const auto& o : plant.outputs) output_names.push_back(o.name);
+  for (const auto& a : plant.actuators) actuator_names.push_back(a.name);
+  outputs.resize(output_names.size());
+  forces.resize(actuator_names.size());
+  // samples t_k = k / rate >= t_end - final_s, t_end = steps / rate (the run's duration)
+  final_from_ = steps - static_cast<std::int64_t>(std::llround(final_s * rate_hz));
+  if (final_from_ < 0) final_from_ = 0;
+  for (const auto& f : filters)
+    for (const auto& name : f.outputs) {
+      std::size_t i = 0;
+      while (i < output_names.size() && output_names[i] != name) ++i;
+      if (i == output_names.size())
+        throw UsageError("filter \"" + f.name + "\": plant '" + plant.name + "' has no output '" + name + "'");
+      filtered.push_back({f.name, name, i, SosFilter(f.sos), 0.0, 0});
+    }
+}
+
+namespace {
+inline void accumulate(RunStats::Signal& s, double v, bool final) {
+  s.sum += v;
+  s.sum_sq += v * v;
+  const double a = std::fabs(v);
+  if (a > s.peak || std::isnan(v)) s.peak = a;
+  ++s.n;
+  if (final) s.final_sum += v, ++s.final_n;
+}
+}  // namespace
+
+void RunStats::add(std::int64_t k, const double* z, const double* force) {
+  const bool final = k >= final_from_;
+  for (std::size_t i = 0; i < outputs.size(); ++i) accumulate(outputs[i], z[i], final);
+  for (std::size_t i = 0; i < forces.size(); ++i) accumulate(forces[i], force[i], final);
+  for (auto& f : filtered) {
+    const double y = f.sos.step(z[f.index]);
+    f.sum_sq += y * y;
+    ++f.n;
+  }
+}
+
+namespace {
+
+thread_local std::string g_job_id = "null";  // id of the job being parsed, for its errors
+
+[[noreturn]] void bad(std::size_t line_no, const std::string& key, const std::string& what) {
+  throw BatchJobError("job line " + std::to_string(line_no) + ": key \"" + key + "\": " + what, g_job_id);
+}
+
+std::string show(const json& v) {
+  std::string s = v.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+double positive_number(const json& v, std::size_t line_no, const std::string& key) {
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || !(v.get<double>() > 0.0))
+    bad(line_no, key, "expected a number > 0, got " + show(v));
+  return v.get<double>();
+}
+
+}  // namespace
+
+BatchJob parse_batch_job(const std::string& line, std::size_t line_no) {
+  json doc;
+  g_job_id = "null";
+  try {
+    doc = json::parse(line);
+  } catch (const json::exception& e) {
+    throw BatchJobError("job line " + std::to_string(line_no) + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw BatchJobError("job line " + std::to_string(line_no) + ": not a JSON object");
+  BatchJob job;
+  if (doc.contains("id")) job.id_json = doc["id"].dump();
+  g_job_id = job.id_json;
+  static const char* known[] = {"id", "args", "plant", "filters", "final_s", "timeout_s"};
+  for (auto it = doc.begin(); it != doc.end(); ++it) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) bad(line_no, it.key(), "unknown key (known: id, args, plant, filters, final_s, timeout_s)");
+  }
+  if (!doc.contains("args") || !doc["args"].is_array()) bad(line_no, "args", "missing or not an array of strings");
+  for (std::size_t i = 0; i < doc["args"].size(); ++i) {
+    const json& a = doc["args"][i];
+    if (!a.is_string()) bad(line_no, "args[" + std::to_string(i) + "]", "expected a string, got " + show(a));
+    job.args.push_back(a.get<std::string>());
+  }
+  if (doc.contains("plant")) {
+    if (!doc["plant"].is_object()) bad(line_no, "plant", "expected a plant file object, got " + show(doc["plant"]));
+    for (const auto& a : job.args)
+      if (a == "--plant" || a.rfind("--plant=", 0) == 0) bad(line_no, "plant", "given inline and as --plant in args");
+    try {
+      job.plant = parse_plant_json(doc["plant"].dump(), "job line " + std::to_string(line_no) + " \"plant\"");
+    } catch (const PlantFileError& e) {
+      throw BatchJobError(e.what(), job.id_json);
+    }
+    job.has_plant = true;
+  }
+  if (doc.contains("final_s")) job.final_s = positive_number(doc["final_s"], line_no, "final_s");
+  if (doc.contains("timeout_s")) job.timeout_s = positive_number(doc["timeout_s"], line_no, "timeout_s");
+  if (doc.contains("filters")) {
+    const json& fs = doc["filters"];
+    if (!fs.is_object()) bad(line_no, "filters", "expected an object {name: {sos, outputs}}, got " + show(fs));
+    for (auto it = fs.begin(); it != fs.end(); ++it) {
+      const std::string key = "filters." + it.key();
+      const json& f = it.value();
+      if (!f.is_object() || !f.contains("sos") || !f.contains("outputs"))
+        bad(line_no, key, "expected {\"sos\": [[b0, b1, b2, a0, a1, a2], ...], \"outputs\": [names]}");
+      FilterSpec spec;
+      spec.name = it.key();
+      const json& sos = f["sos"];
+      if (!sos.is_array() || sos.empty()) bad(line_no, key + ".sos", "expected a non-empty array of sections");
+      for (std::size_t i = 0; i < sos.size(); ++i) {
+        const std::string sk = key + ".sos[" + std::to_string(i) + "]";
+        if (!sos[i].is_array() || sos[i].size() != 6) bad(line_no, sk, "expected 6 numbers [b0, b1, b2, a0, a1, a2]");
+        std::array<double, 6> s{};
+        for (std::size_t j = 0; j < 6; ++j) {
+          if (!sos[i][j].is_number() || !std::isfinite(sos[i][j].get<double>()))
+            bad(line_no, sk, "expected finite numbers, got " + show(sos[i]));
+          s[j] = sos[i][j].get<double>();
+        }
+        if (s[3] == 0.0) bad(line_no, sk, "a0 is 0");
+        spec.sos.push_back(s);
+      }
+      const json& outs = f["outputs"];
+      if (!outs.is_array()) bad(line_no, key + ".outputs", "expected an array of output names");
+      for (const auto& o : outs) {
+        if (!o.is_string()) bad(line_no, key + ".outputs", "expected output names, got " + show(o));
+        spec.outputs.push_back(o.get<std::string>());
+      }
+      job.filters.push_back(std::move(spec));
+    }
+  }
+  return job;
+}
+
+namespace {
+
+// NaN and infinities are not JSON: null.
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json signal_json(const RunStats::Signal& s) {
+  const double n = static_cast<double>(s.n);
+  return {{"rms", s.n ? num(std::sqrt(s.sum_sq / n)) : json(nullptr)},
+          {"peak", s.n ? num(s.peak) : json(nullptr)},
+          {"mean", s.n ? num(s.sum / n) : json(nullptr)},
+          {"final", s.final_n ? num(s.final_sum / static_cast<double>(s.final_n)) : json(nullptr)}};
+}
+
+}  // namespace
+
+std::string format_batch_result(const BatchResult& r) {
+  json out = json::object();
+  out["id"] = json::parse(r.id_json);
+  out["status"] = r.status;
+  out["exit_code"] = r.exit_code;
+  out["message"] = r.message;
+  out["steps"] = r.summary.steps;
+  out["commands_missing"] = r.summary.commands_missing;
+  out["commands_invalid"] = r.summary.commands_invalid;
+  out["sim_s"] = num(r.summary.sim_s);
+  out["wall_s"] = num(r.summary.wall_s);
+  out["controller"] = r.summary.controller;
+  if (r.stats) {
+    const RunStats& s = *r.stats;
+    json outputs = json::object(), forces = json::object(), filtered = json::object();
+    for (std::size_t i = 0; i < s.outputs.size(); ++i) outputs[s.output_names[i]] = signal_json(s.outputs[i]);
+    for (std::size_t i = 0; i < s.forces.size(); ++i) forces[s.actuator_names[i]] = signal_json(s.forces[i]);
+    for (const auto& f : s.filtered) {
+      if (!filtered.contains(f.filter)) filtered[f.filter] = json::object();
+      filtered[f.filter][f.output] = f.n ? num(std::sqrt(f.sum_sq / static_cast<double>(f.n))) : json(nullptr);
+    }
+    out["final_s"] = s.final_s;
+    out["outputs"] = outputs;
+    out["forces"] = forces;
+    out["filtered"] = filtered;
+  }
+  return out.dump();
+}
+
+}  // namespace damperctl::sim

@@ -1,0 +1,97 @@
+// Batch runs of the in-process SIL program (damperctl-sil-inproc --batch, docs/INTERFACES.md
+// "Batch mode"): one JSON job per line in, one JSON result per line out, and the per-run
+// statistics of the truth the result carries (so a sweep does not write or read logs).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "plant_model.hpp"
+#include "sim_app.hpp"
+
+namespace damperctl::sim {
+
+// Second-order sections [b0 b1 b2 a0 a1 a2] in cascade, direct form II transposed (the same
+// recursion as scipy.signal.sosfilt), zero initial state.
+class SosFilter {
+ public:
+  explicit SosFilter(std::vector<std::array<double, 6>> sos);
+  double step(double x);
+
+ private:
+  std::vector<std::array<double, 6>> sos_;
+  std::vector<std::array<double, 2>> z_;
+};
+
+struct FilterSpec {
+  std::string name;                          // e.g. "wk"
+  std::vector<std::array<double, 6>> sos;
+  std::vector<std::string> outputs;          // plant outputs it filters
+};
+
+// rms, peak |.|, mean of every output and actuator force over a run, and the mean over the
+// final window (the samples with t_k >= t_end - final_s); rms of the filtered outputs.
+class RunStats {
+ public:
+  struct Signal {
+    double sum = 0.0, sum_sq = 0.0, peak = 0.0, final_sum = 0.0;
+    std::int64_t n = 0, final_n = 0;
+  };
+  // Throws UsageError when a filter names no output of the plant.
+  RunStats(const PlantModel& plant, const std::vector<FilterSpec>& filters, std::int64_t steps, double rate_hz,
+           double final_s);
+  // Sample k: outputs z [n_z] and applied forces [n_a] as in plant_truth_t.
+  void add(std::int64_t k, const double* z, const double* force);
+
+  std::vector<std::string> output_names, actuator_names;
+  std::vector<Signal> outputs, forces;
+  struct Filtered {
+    std::string filter, output;
+    std::size_t index;  // into outputs
+    SosFilter sos;
+    double sum_sq = 0.0;
+    std::int64_t n = 0;
+  };
+  std::vector<Filtered> filtered;
+  double final_s = 1.0;
+
+ private:
+  std::int64_t final_from_ = 0;
+};
+
+class BatchJobError : public std::runtime_error {
+ public:
+  explicit BatchJobError(const std::string& what, std::string id = "null")
+      : std::runtime_error(what), id_json(std::move(id)) {}
+  std::string id_json;  // the job's "id" when it could be read
+};
+
+struct BatchJob {
+  std::string id_json = "null";        // the job's "id", re-emitted verbatim
+  std::vector<std::string> args;       // command-line options of one run (no program name)
+  bool has_plant = false;              // "plant": an inline plant file object
+  PlantModel plant;
+  std::vector<FilterSpec> filters;
+  double final_s = 1.0;                // [s]
+  double timeout_s = 0.0;              // [s] wall-clock limit (0: none)
+};
+
+// One line of the job file (line_no from 1, for messages). Throws BatchJobError.
+BatchJob parse_batch_job(const std::string& line, std::size_t line_no);
+
+struct BatchResult {
+  std::string id_json = "null";
+  std::string status;       // ok | bad_job | usage_error | firmware_stopped | diverged | timeout | error
+  int exit_code = 0;        // what the single-run program would have exited with
+  std::string message;
+  RunSummary summary;
+  const RunStats* stats = nullptr;
+};
+
+// One JSON line (no newline).
+std::string format_batch_result(const BatchResult& r);
+
+}  // namespace damperctl::sim
