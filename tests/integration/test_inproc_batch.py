@@ -9,15 +9,16 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from damperctl import lcmio
-from damperctl.comfort import wk_filter, wk_transfer
+from damperctl.config.root import root
+from damperctl.models.comfort import wk_filter, wk_transfer
+from damperctl.sil import lcmio
 
 INPROC = "sim/damperctl-sil-inproc"
 G = 9.81
 
 
 def plant_path(name):
-    return str(lcmio.ROOT / "sim" / "plants" / f"{name}.json")
+    return str(root() / "sim" / "plants" / f"{name}.json")
 
 
 def wk_sos(fs):
