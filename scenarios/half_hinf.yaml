@@ -8,6 +8,11 @@ mode: lockstep
 roads:
   - {id: hump_70kmh, type: hump, speed_kmh: 70.0, duration_s: 5.0, height_m: 0.01, length_m: 0.10, start_s: 1.0}
   - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 60.0, seed: 8608, fade_in_m: 20.0}
+  # robustness roads (issue 9): ISO C with content down to 0.001 cycles/m (long undulations),
+  # +200 kg at the centre of mass (body heave dof; pitch inertia unchanged) at t = 1 s, a 0.05 m/s^2 bias step on every accelerometer at t = 1 s
+  - {id: iso_C_72kmh_lf, type: iso, class: C, speed_kmh: 72.0, duration_s: 120.0, seed: 8608, fade_in_m: 20.0, n_min: 0.001}
+  - {id: payload_step, type: flat, speed_kmh: 72.0, duration_s: 15.0, payload: {mass_kg: 200.0, t0_s: 1.0, dof: body}}
+  - {id: accel_bias, type: flat, speed_kmh: 72.0, duration_s: 15.0, accel_bias: {bias_mps2: 0.05, t0_s: 1.0}}
 cases:
   - {id: passive, controller: passive}
   - {id: hinf, controller: half_hinf}

@@ -29,7 +29,7 @@ fw_app_t g_app;  // static storage, as on the target
 
 void usage() {
   std::printf(
-      "usage: %s --plant FILE --road hump|sine|iso --speed-kmh V --duration S\n"
+      "usage: %s --plant FILE --road hump|sine|iso|flat --speed-kmh V --duration S\n"
       "       --controller NAME|passive [options]\n"
       "   or: --road earthquake --record FILE --record-dt S --time-scale K instead of the road\n"
       "Plant and firmware core in one process, lockstep, messages encoded and decoded as over LCM.\n\n%s"

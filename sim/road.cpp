@@ -155,6 +155,7 @@ bool parse_road_kind(const std::string& s, RoadKind& kind) {
   else if (s == "sine") kind = RoadKind::sine;
   else if (s == "iso") kind = RoadKind::iso;
   else if (s == "earthquake") kind = RoadKind::earthquake;
+  else if (s == "flat") kind = RoadKind::flat;
   else return false;
   return true;
 }
@@ -170,6 +171,8 @@ std::unique_ptr<Road> make_road(const RoadConfig& c) {
       // +1 m: the last sub-step may look a little past the end of the drive.
       return std::make_unique<IsoRoad>(c.speed_mps, c.iso_class, c.iso_n_min, c.iso_n_max, c.seed,
                                        c.speed_mps * c.duration_s + 1.0, c.iso_fade_in_m);
+    case RoadKind::flat:
+      return std::make_unique<FlatRoad>();
     case RoadKind::earthquake:
       return std::make_unique<EarthquakeRoad>(
           read_ground_record(c.record_path, c.record_in_g ? kStandardGravity : 1.0), c.record_dt_s,

@@ -10,7 +10,7 @@
 
 namespace damperctl::sim {
 
-enum class RoadKind { hump, sine, iso, earthquake };
+enum class RoadKind { hump, sine, iso, earthquake, flat };
 
 struct RoadConfig {
   RoadKind kind = RoadKind::hump;
@@ -42,6 +42,12 @@ class Road {
   // Ground acceleration a_g [m/s^2] at time t (earthquake roads; 0 for the others).
   virtual double ground_acceleration(double /*t*/) const { return 0.0; }
   virtual bool has_ground_acceleration() const { return false; }
+};
+
+// A smooth road: r = 0 everywhere (scenario events on a quiet car: payload, sensor bias).
+class FlatRoad final : public Road {
+ public:
+  void sample(double, double, double& r, double& r_dot) const override { r = r_dot = 0.0; }
 };
 
 // Raised cosine: r = h/2 (1 - cos(2 pi (s - s0) / L)) on s0 <= s <= s0 + L, s0 = V * start.

@@ -41,7 +41,8 @@ long long parse_integer(const std::string& option, const std::string& text) {
 std::string sim_options_help() {
   return
       "  --plant FILE              plant file (sim/plants/<plant>.json)\n"
-      "  --road hump|sine|iso|earthquake  road profile, or a ground acceleration record\n"
+      "  --road hump|sine|iso|flat|earthquake  road profile (flat: r = 0), or a ground\n"
+      "                            acceleration record\n"
       "  --speed-kmh V             [km/h] driving speed (not for earthquake)\n"
       "  --duration S              [s] simulated time (earthquake: default the scaled record + 2 s)\n"
       "  --rate HZ                 [Hz] control/sample rate (default 1000)\n"
@@ -124,7 +125,7 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
     else if (opt == "--road") {
       const std::string v = args.value(opt);
       if (!parse_road_kind(v, o.road.kind))
-        throw UsageError("option --road: unknown road '" + v + "' (hump, sine, iso or earthquake)");
+        throw UsageError("option --road: unknown road '" + v + "' (hump, sine, iso, flat or earthquake)");
       o.road_given = true;
     } else if (opt == "--speed-kmh") {
       o.speed_kmh = parse_number(opt, args.value(opt));
@@ -222,7 +223,7 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
   }
   if (o.help) return;
   if (o.plant_path.empty()) throw UsageError("option --plant is required");
-  if (!o.road_given) throw UsageError("option --road is required (hump, sine, iso or earthquake)");
+  if (!o.road_given) throw UsageError("option --road is required (hump, sine, iso, flat or earthquake)");
   if (o.road.kind == RoadKind::earthquake) {
     if (o.road.record_path.empty()) throw UsageError("option --record is required for --road earthquake");
     if (!(o.road.record_dt_s > 0.0)) throw UsageError("option --record-dt is required for --road earthquake");

@@ -37,6 +37,16 @@ def peak(x):
     return float(np.max(np.abs(x))) if x.size else float("nan")
 
 
+FINAL_S = 1.0  # [s] window of the *_final metrics
+
+
+def final_mean(x, rate_hz, window_s=FINAL_S):
+    """Mean of the last round(window_s * rate_hz) samples (the last second: a settled value)."""
+    x = np.asarray(x, dtype=float)
+    n = min(len(x), int(round(window_s * rate_hz)))
+    return float(np.mean(x[-n:])) if n > 0 else float("nan")
+
+
 def _named(z, prefix):
     return [n for n in z if n == prefix or n.startswith(prefix + "_")]
 
@@ -60,6 +70,9 @@ def vehicle_metrics(arr, rate_hz):
         "susp_travel_peak": _per([peak(z[n]) for n in travel]),
         "tyre_load_rms_ratio": _per([rms(z[n]) / arr["static"][n] for n in tyres]),
         "force_rms": _per([rms(arr["force"][:, j]) for j in range(arr["force"].shape[1])] or [0.0]),
+        # signed means over the last second (payload sag, the steady force a sensor bias leaves)
+        "susp_travel_final": _per([final_mean(z[n], rate_hz) for n in travel]),
+        "force_final": _per([final_mean(arr["force"][:, j], rate_hz) for j in range(arr["force"].shape[1])] or [0.0]),
         "steps": len(set(seqs)),
         "commands_missing": missing,
     }

@@ -25,14 +25,27 @@ ROAD_SPECS = {
              "start_s": Field(float, lo=0.0, hi=100.0)},
     "sine": {"amplitude_m": Field(float, positive=True, hi=0.5), "frequency_hz": Field(float, positive=True, hi=100.0)},
     # fade_in_m: raised-cosine fade over the first metres, so the road's slope does not jump at s = 0
+    # n_min/n_max [cycles/m]: the synthesized band (ISO 8608's lowest frequency is 0.001 cycles/m)
     "iso": {"class": Field(str, choices=tuple("ABCDEFGH")), "seed": Field(int, lo=0),
-            "fade_in_m": Field(float, required=False, default=0.0, lo=0.0, hi=1000.0)},
+            "fade_in_m": Field(float, required=False, default=0.0, lo=0.0, hi=1000.0),
+            "n_min": Field(float, required=False, default=0.01, lo=0.001, hi=1.0),
+            "n_max": Field(float, required=False, default=10.0, lo=0.1, hi=100.0)},
+    "flat": {},   # a smooth road (r = 0), for the scenario events below
     # ground acceleration record; `record` relative to the project root (data/ground_motion/...)
     "earthquake": {"record": Field(str), "record_dt": Field(float, positive=True),
                    "time_scale": Field(float, positive=True, hi=10.0), "units": Field(str, choices=("m/s2", "g"))},
 }
 COMMON_ROAD = {"id": Field(str), "type": Field(str, choices=tuple(ROAD_SPECS)),
                "speed_kmh": Field(float, positive=True, hi=300.0), "duration_s": Field(float, positive=True, hi=3600.0)}
+# Scenario events on any vehicle road (docs/INTERFACES.md, "Scenario events and overrides").
+EVENT_SPECS = {
+    # payload step: mass_kg on the heave dof `dof` (x_m forward of it, on its pitch lever) from t0_s
+    "payload": {"mass_kg": Field(float, positive=True, hi=10000.0), "t0_s": Field(float, lo=0.0, hi=3600.0),
+                "dof": Field(str, required=False, default="body"),
+                "x_m": Field(float, required=False, default=0.0, lo=-20.0, hi=20.0)},
+    # bias step on every accelerometer (sensor unit m/s^2) from t0_s
+    "accel_bias": {"bias_mps2": Field(float, lo=-100.0, hi=100.0), "t0_s": Field(float, lo=0.0, hi=3600.0)},
+}
 CASE_SPEC = {"id": Field(str), "controller": Field(str),
              "plant": Field(str, required=False, default=None)}   # per-case plant file stem (device variants)
 
@@ -71,7 +84,19 @@ def load_scenario(path) -> Scenario:
         if r["type"] == "earthquake":
             common.pop("speed_kmh")
             common["duration_s"] = Field(float, positive=True, hi=3600.0)
+        else:
+            common.update({k: Field(dict, required=False, default=None) for k in EVENT_SPECS})
         road = check(path, f"roads[{i}]", r, {**common, **ROAD_SPECS[r["type"]]})
+        if road["type"] == "iso" and not road["n_min"] < road["n_max"]:
+            raise ConfigError(path, f"roads[{i}].n_min", road["n_min"], f"must be < n_max ({road['n_max']})")
+        for k, spec in EVENT_SPECS.items():
+            if k in road and road[k] is None:
+                del road[k]  # absent stays absent (the road's RUN_INFO is unchanged)
+            elif road.get(k) is not None:
+                road[k] = check(path, f"roads[{i}].{k}", road[k], spec)
+                t0 = road[k]["t0_s"]
+                if t0 >= road["duration_s"]:
+                    raise ConfigError(path, f"roads[{i}].{k}.t0_s", t0, f"must be < duration_s ({road['duration_s']})")
         if road["type"] == "earthquake":
             rec = (root() / road["record"]).resolve()
             if not rec.exists():
@@ -90,7 +115,33 @@ def load_scenario(path) -> Scenario:
                                                     "f_lo": Field(float, positive=True), "f_hi": Field(float, positive=True)})
         if fr["road"] not in [r["id"] for r in roads]:
             raise ConfigError(path, "frequency_response.road", fr["road"], "names no road of this scenario")
-    return Scenario(d["scenario"], path, d["plant"], d["rate_hz"], d["substeps"], d["mode"], roads, cases, fr)
+    scn = Scenario(d["scenario"], path, d["plant"], d["rate_hz"], d["substeps"], d["mode"], roads, cases, fr)
+    _check_events_against_plants(path, scn)
+    return scn
+
+
+def _check_events_against_plants(path, scn):
+    """Payload dofs and accelerometers against each case's plant file, where it exists yet
+    (`make gains` writes them; the simulator checks again and names the option)."""
+    import json
+    for case in scn.cases:
+        pf = scn.case_plant_file(case)
+        if not pf.exists():
+            continue
+        plant = json.loads(pf.read_text())
+        for i, road in enumerate(scn.roads):
+            p = road.get("payload")
+            if p is not None:
+                if p["dof"] not in plant["dof"] or p["dof"].endswith(".pitch"):
+                    heave = [x for x in plant["dof"] if not x.endswith(".pitch")]
+                    raise ConfigError(path, f"roads[{i}].payload.dof", p["dof"],
+                                      f"no heave dof of plant {pf.stem} (has: {', '.join(heave)})")
+                if p["x_m"] != 0.0 and p["dof"] + ".pitch" not in plant["dof"]:
+                    raise ConfigError(path, f"roads[{i}].payload.x_m", p["x_m"],
+                                      f"plant {pf.stem} has no dof {p['dof']}.pitch for a lever arm")
+            if road.get("accel_bias") is not None and not any(s.get("unit") == "m/s^2" for s in plant["sensors"]):
+                raise ConfigError(path, f"roads[{i}].accel_bias", road["accel_bias"],
+                                  f"plant {pf.stem} has no accelerometer (sensor in m/s^2)")
 
 
 def sim_road_args(road) -> list:
@@ -105,6 +156,19 @@ def sim_road_args(road) -> list:
               "--hump-start", repr(road["start_s"])]
     elif road["type"] == "sine":
         a += ["--sine-amplitude", repr(road["amplitude_m"]), "--sine-frequency", repr(road["frequency_hz"])]
-    else:
+    elif road["type"] == "iso":
         a += ["--iso-class", road["class"], "--seed", str(road["seed"]), "--iso-fade-in", repr(road["fade_in_m"])]
+        # the band only when it is not the simulator's default (so older runs' arguments stay as they were)
+        if road.get("n_min", 0.01) != 0.01:
+            a += ["--iso-n-min", repr(road["n_min"])]
+        if road.get("n_max", 10.0) != 10.0:
+            a += ["--iso-n-max", repr(road["n_max"])]
+    p = road.get("payload")
+    if p is not None:
+        a += ["--payload-mass", repr(p["mass_kg"]), "--payload-time", repr(p["t0_s"]), "--payload-dof", p["dof"]]
+        if p["x_m"] != 0.0:
+            a += ["--payload-x", repr(p["x_m"])]
+    b = road.get("accel_bias")
+    if b is not None:
+        a += ["--accel-bias", repr(b["bias_mps2"]), "--accel-bias-time", repr(b["t0_s"])]
     return a
