@@ -8,7 +8,9 @@ import subprocess
 import numpy as np
 import pytest
 import scipy.signal
+import yaml
 
+from damperctl.codegen.variants import plant_variant
 from damperctl.config.root import root
 from damperctl.models.comfort import wk_filter, wk_transfer
 from damperctl.sil import lcmio
@@ -96,17 +98,17 @@ def test_bad_jobs_are_rows_and_the_rest_runs(tmp_path):
     assert res[5]["steps"] == 2000
 
 
-def test_inline_plant_with_overrides_and_payload_sag(tmp_path):
-    """+100 kg on the passive quarter car (inline plant, softer spring written into K): the final
-    suspension travel is -dm g / k of the spring the job gave."""
-    plant = json.loads(open(plant_path("quarter_car")).read())
-    dk = -0.1 * 18615.0  # spring 10 % softer: K += dk [[1, -1], [-1, 1]] (dof body, wheel)
-    K = np.array(plant["K"]) + dk * np.array([[1.0, -1.0], [-1.0, 1.0]])
-    plant["K"] = K.tolist()
-    k = 18615.0 + dk
-    args = ["--road", "hump", "--speed-kmh", "0", "--duration", "15", "--payload-mass", "100",
+def test_inline_plant_variant_and_payload_sag(tmp_path):
+    """+100 kg on the passive quarter car whose spring the job made 10 % softer (a plant variant
+    from the parameter file, inline in the job): the final suspension travel is -dm g / k of that
+    spring; the same job on the file's plant gives the file's k."""
+    k0 = float(yaml.safe_load((root() / "params" / "quarter_car.yaml").read_text())["parameters"]["k"])
+    k = 0.9 * k0
+    plant = plant_variant(root() / "params" / "quarter_car.yaml", {"k": k})
+    args = ["--road", "flat", "--speed-kmh", "72", "--duration", "15", "--payload-mass", "100",
             "--payload-time", "1", "--controller", "passive"]
-    res = run_batch(tmp_path, [{"id": 0, "args": args, "plant": plant}])
-    assert res[0]["status"] == "ok", res[0]["message"]
-    travel = res[0]["outputs"]["susp_travel"]["final"]
-    assert travel == pytest.approx(-100.0 * G / k, rel=0.01)
+    res = run_batch(tmp_path, [{"id": "soft", "args": args, "plant": plant},
+                               {"id": "file", "args": args + ["--plant", plant_path("quarter_car")]}])
+    assert [r["status"] for r in res] == ["ok", "ok"], [r["message"] for r in res]
+    assert res[0]["outputs"]["susp_travel"]["final"] == pytest.approx(-100.0 * G / k, rel=0.01)
+    assert res[1]["outputs"]["susp_travel"]["final"] == pytest.approx(-100.0 * G / k0, rel=0.01)
