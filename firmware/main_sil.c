@@ -21,8 +21,11 @@
 #define DEFAULT_STATUS_EVERY 1000
 #define STARTUP_STATUS_PERIOD_NS (50LL * 1000000LL) /* [ns] INIT heartbeat, see INTERFACES.md */
 
+#define DEFAULT_PEER_TIMEOUT_MS 1000
+
 #define EXIT_USAGE 2
 #define EXIT_LCM 3
+#define EXIT_PEER_DEAD 4 /* lockstep: no sample for --peer-timeout-ms (simulator dead) */
 
 typedef enum { MODE_LOCKSTEP, MODE_REALTIME } run_mode_t;
 
@@ -31,6 +34,7 @@ typedef struct {
     const char *controller;
     run_mode_t mode;
     long status_every;   /* 0: only at start-up, on transitions and at exit */
+    long peer_timeout_ms; /* lockstep: no sample for this long after the first -> exit 4; 0: never */
     bool list;
 } options_t;
 
@@ -38,6 +42,7 @@ typedef struct {
     fw_app_t *app;
     hal_t hal;
     long status_every;
+    int64_t peer_timeout_ns;
     int64_t status_seq;
     long send_failures;
 } loop_t;
@@ -64,16 +69,21 @@ static void usage(FILE *out)
 {
     fprintf(out,
             "usage: damperctl-fw --controller NAME|passive [--lcm-url URL]\n"
-            "                    [--mode lockstep|realtime] [--status-every N] [--list] [--help]\n"
+            "                    [--mode lockstep|realtime] [--status-every N]\n"
+            "                    [--peer-timeout-ms MS] [--list] [--help]\n"
             "  --controller NAME  design from fw_designs[] (see --list), or passive (0 N, 0 V)\n"
             "  --lcm-url URL      LCM provider URL (default %s)\n"
             "  --mode MODE        lockstep: one step per SENSORS sample (default);\n"
             "                     realtime: own %d Hz clock, steps on the latest sample\n"
             "  --status-every N   CONTROLLER_STATUS every N steps (default %d; 0: only at start,\n"
             "                     on state transitions and at exit)\n"
+            "  --peer-timeout-ms MS  lockstep: after the first sample, no sample for MS ms means the\n"
+            "                     simulator is dead: command passive, publish the status, exit 4\n"
+            "                     (default %d; 0: wait for ever)\n"
             "  --list             print the compiled-in designs and exit\n"
-            "exit: 0 ok, 1 invalid design gains / runtime error, 2 bad command line, 3 LCM unavailable\n",
-            DEFAULT_LCM_URL, FW_RATE_HZ, DEFAULT_STATUS_EVERY);
+            "exit: 0 ok, 1 invalid design gains / runtime error, 2 bad command line, 3 LCM unavailable,\n"
+            "      4 simulator dead (lockstep: no sample for the peer timeout)\n",
+            DEFAULT_LCM_URL, FW_RATE_HZ, DEFAULT_STATUS_EVERY, DEFAULT_PEER_TIMEOUT_MS);
 }
 
 static int usage_error(const char *option, const char *value, const char *why)
@@ -95,6 +105,7 @@ static int parse_options(int argc, char **argv, options_t *opt)
     opt->controller = NULL;
     opt->mode = MODE_LOCKSTEP;
     opt->status_every = DEFAULT_STATUS_EVERY;
+    opt->peer_timeout_ms = DEFAULT_PEER_TIMEOUT_MS;
     opt->list = false;
 
     for (i = 1; i < argc; i++) {
@@ -112,7 +123,8 @@ static int parse_options(int argc, char **argv, options_t *opt)
         name[name_len] = '\0';
 
         takes_value = strcmp(name, "--lcm-url") == 0 || strcmp(name, "--controller") == 0 ||
-                      strcmp(name, "--mode") == 0 || strcmp(name, "--status-every") == 0;
+                      strcmp(name, "--mode") == 0 || strcmp(name, "--status-every") == 0 ||
+                      strcmp(name, "--peer-timeout-ms") == 0;
         if (!takes_value) {
             if (eq != NULL) {
                 return usage_error(name, eq + 1, "option takes no value");
@@ -150,7 +162,7 @@ static int parse_options(int argc, char **argv, options_t *opt)
             } else {
                 return usage_error(name, value, "expected lockstep or realtime");
             }
-        } else { /* --status-every */
+        } else { /* --status-every, --peer-timeout-ms */
             char *end = NULL;
             long n;
             errno = 0;
@@ -158,7 +170,11 @@ static int parse_options(int argc, char **argv, options_t *opt)
             if (value[0] == '\0' || *end != '\0' || errno != 0 || n < 0 || n > INT32_MAX) {
                 return usage_error(name, value, "expected an integer >= 0");
             }
-            opt->status_every = n;
+            if (strcmp(name, "--status-every") == 0) {
+                opt->status_every = n;
+            } else {
+                opt->peer_timeout_ms = n;
+            }
         }
     }
     return -1;
@@ -207,24 +223,43 @@ static void maybe_publish_status(loop_t *loop, int64_t count)
     }
 }
 
-/* Lockstep: answer each sample as fast as possible; the sim waits for the command. */
+/* Lockstep: answer each sample as fast as possible; the sim waits for the command.
+ * A sample that repeats the last seq is the simulator asking again (its sample or our command
+ * was lost): answer it with the same command, without stepping, and publish the status (the
+ * simulator asks for the end-of-run status that way). Older samples are late duplicates:
+ * dropped (counted by the core). No sample for peer_timeout_ns once running: the simulator is
+ * dead, command passive, exit EXIT_PEER_DEAD (the caller publishes the final status). */
 static int run_lockstep(loop_t *loop)
 {
     int64_t next_startup_status = loop->hal.now_ns(loop->hal.ctx);
+    int64_t last_rx = 0;
 
     while (!stop_requested) {
         fw_sample_t sample;
         fw_command_t cmd;
         int64_t timeout_ns = -1; /* after start-up: wait for samples or a signal */
         hal_rx_t rx;
+        const int64_t now = loop->hal.now_ns(loop->hal.ctx);
 
         if (fw_app_state(loop->app) == FW_STATE_INIT) {
-            const int64_t now = loop->hal.now_ns(loop->hal.ctx);
             if (now >= next_startup_status) {
                 publish_status(loop);
                 next_startup_status = now + STARTUP_STATUS_PERIOD_NS;
             }
             timeout_ns = next_startup_status - now;
+        } else if (loop->peer_timeout_ns > 0) {
+            timeout_ns = last_rx + loop->peer_timeout_ns - now;
+            if (timeout_ns <= 0) {
+                fw_app_on_peer_lost(loop->app, wall_time_us(), &cmd);
+                send_command(loop, &cmd);
+                (void)fw_app_take_transition(loop->app);
+                fprintf(stderr,
+                        "damperctl-fw: simulator dead (no SENSORS for %lld ms after sample %lld): "
+                        "passive, exit %d\n",
+                        (long long)(loop->peer_timeout_ns / 1000000LL),
+                        (long long)loop->app->last_sample_seq, EXIT_PEER_DEAD);
+                return EXIT_PEER_DEAD;
+            }
         }
         rx = loop->hal.receive(loop->hal.ctx, &sample, timeout_ns);
         if (rx == HAL_RX_ERROR) {
@@ -233,9 +268,13 @@ static int run_lockstep(loop_t *loop)
         }
         if (rx == HAL_RX_SAMPLE) {
             const int64_t t0 = loop->hal.now_ns(loop->hal.ctx);
-            const bool accepted = fw_app_on_sample(loop->app, &sample, &cmd);
-            const int64_t t1 = loop->hal.now_ns(loop->hal.ctx);
-            if (accepted) {
+            last_rx = t0;
+            if (fw_app_resend(loop->app, &sample, &cmd)) {
+                /* asked again: a protocol request, not a duplicate (rx_duplicate stays) */
+                send_command(loop, &cmd);
+                publish_status(loop);
+            } else if (fw_app_on_sample(loop->app, &sample, &cmd)) {
+                const int64_t t1 = loop->hal.now_ns(loop->hal.ctx);
                 send_command(loop, &cmd); /* first: the sim is blocked on it */
                 fw_app_note_step_time(loop->app, clamp_ns(t1 - t0));
                 maybe_publish_status(loop, loop->app->steps);
@@ -361,6 +400,7 @@ int main(int argc, char **argv)
     loop.app = &app;
     loop.hal = hal_lcm_hal(&hal_lcm);
     loop.status_every = opt.status_every;
+    loop.peer_timeout_ns = (int64_t)opt.peer_timeout_ms * 1000000LL;
     loop.status_seq = 0;
     loop.send_failures = 0;
 
@@ -369,6 +409,9 @@ int main(int argc, char **argv)
     rc = (opt.mode == MODE_LOCKSTEP) ? run_lockstep(&loop) : run_realtime(&loop);
 
     publish_status(&loop); /* final status, also after SIGTERM */
+    if (app.resent > 0) {
+        fprintf(stderr, "damperctl-fw: %ld commands sent again for repeated samples\n", (long)app.resent);
+    }
     if (loop.send_failures > 0) {
         fprintf(stderr, "damperctl-fw: %ld LCM publish failures\n", loop.send_failures);
     }

@@ -20,8 +20,9 @@ target_link_libraries(damperctl_sim
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(damperctl_sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
-add_executable(damperctl-sim main.cpp)
-target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared)
+find_package(Threads REQUIRED)
+add_executable(damperctl-sim main.cpp log_writer.cpp)
+target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared Threads::Threads)
 target_compile_options(damperctl-sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 # MR damper characterisation (the device alone under an imposed stroke): CSV for plots.

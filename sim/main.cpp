@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "lcm_util.hpp"
+#include "log_writer.hpp"
 #include "plant_file.hpp"
 #include "sim_app.hpp"
 
 extern "C" {
 #include "damperctl_msgs_controller_status_t.h"
+#include "damperctl_msgs_run_info_t.h"
 }
 
 using namespace damperctl::sim;
@@ -23,7 +25,7 @@ using namespace damperctl::sim;
 namespace {
 
 constexpr const char* kProgram = "damperctl-sim";
-constexpr int kMaxConsecutiveTimeouts = 3;
+constexpr double kResendMaxS = 0.1;  // [s] the re-send interval doubles up to this
 
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -36,24 +38,6 @@ struct CommandInbox {
   damperctl_msgs_actuator_command_t latest{};
   std::int64_t undecodable = 0;
 };
-
-void on_command(const lcm_recv_buf_t* rbuf, const char*, void* user) {
-  auto* in = static_cast<CommandInbox*>(user);
-  damperctl_msgs_actuator_command_t msg;
-  if (damperctl_msgs_actuator_command_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &msg) < 0) {
-    ++in->undecodable;
-    return;
-  }
-  if (in->realtime) {
-    in->latest = msg;
-    in->fresh = true;
-  } else if (!in->matched && msg.sample_seq == in->wanted_seq) {
-    in->latest = msg;
-    in->matched = true;
-  }
-}
-
-void on_status(const lcm_recv_buf_t*, const char*, void* user) { *static_cast<bool*>(user) = true; }
 
 std::int64_t wall_utime() {
   timespec ts;
@@ -71,13 +55,20 @@ void usage() {
       "  --mode lockstep|realtime  (default lockstep)\n"
       "  --wait-ready-ms MS        wait for CONTROLLER_STATUS before the first sample (default 10000,\n"
       "                            0 = do not wait)\n"
-      "  --command-timeout-ms MS   lockstep: wait per command (default 2000)\n"
+      "  --command-timeout-ms MS   lockstep: no command for a sample within MS (re-sends included)\n"
+      "                            means the firmware is dead: exit 4 (default 1000)\n"
+      "  --resend-ms MS            lockstep: publish a sample again when its command is MS late;\n"
+      "                            the interval doubles up to 100 ms (default 2)\n"
+      "  --log FILE                lockstep: write the run's log (LCM log format, event times in\n"
+      "                            simulated time): RUN_INFO, TRUTH, SENSORS, the command that\n"
+      "                            answered each sample, every CONTROLLER_STATUS heard\n"
+      "  --run-info FILE           with --log: an encoded run_info_t, the log's first event\n"
       "  --max-speed F             lockstep at most F x real time (0 = unlimited; a logger must keep up)\n"
       "  --cpu N                   pin to CPU N. Start the firmware (and lcm-logger) on the same CPU\n"
       "                            (e.g. taskset -c N): on a VM, cross-CPU wake-ups dominate the\n"
       "                            LCM round trip\n\n"
       "exit: 0 done, 2 bad option or plant file, 3 LCM unusable or firmware not ready,\n"
-      "      4 firmware stopped answering (3 consecutive timeouts), 130 interrupted\n",
+      "      4 firmware dead (lockstep: no command within --command-timeout-ms), 130 interrupted\n",
       kProgram, kProgram, sim_options_help().c_str(), kDefaultLcmUrl);
 }
 
@@ -94,36 +85,93 @@ struct Outbox {
 
 class LcmRun {
  public:
-  LcmRun(const SimOptions& opt, SimSession& session, lcm_t* lcm)
-      : opt_(opt), session_(session), lcm_(lcm), fd_(lcm_get_fileno(lcm)) {
+  LcmRun(const SimOptions& opt, SimSession& session, lcm_t* lcm, LogWriter* log)
+      : opt_(opt), session_(session), lcm_(lcm), fd_(lcm_get_fileno(lcm)), log_(log) {
     inbox_.realtime = opt.mode == RunMode::realtime;
   }
 
   // Returns an exit code.
-  int run(RunSummary& summary) {
+  int run(RunSummary& summary, const std::vector<unsigned char>& run_info) {
+    if (log_ && !run_info.empty()) log_->write(0, "RUN_INFO", run_info.data(), run_info.size());
+    // Statuses: the readiness signal, logged (lockstep --log), and the end-of-run handshake.
+    lcm_subscription_t* status_sub = lcm_subscribe(lcm_, "CONTROLLER_STATUS", on_status, this);
+    lcm_subscription_set_queue_capacity(status_sub, 0);  // unbounded: every status is logged
     if (opt_.wait_ready_ms > 0 && !wait_ready()) {
       std::fprintf(stderr, "%s: firmware not ready on %s (no CONTROLLER_STATUS within %d ms)\n", kProgram,
                    opt_.lcm_url.c_str(), opt_.wait_ready_ms);
+      lcm_unsubscribe(lcm_, status_sub);
       return kExitLcm;
     }
-    lcm_subscription_t* sub = lcm_subscribe(lcm_, "COMMANDS", on_command, &inbox_);
+    lcm_subscription_t* sub = lcm_subscribe(lcm_, "COMMANDS", on_command, this);
     const double wall0 = monotonic_s();
     const int rc = opt_.mode == RunMode::lockstep ? lockstep(summary) : realtime(summary);
     summary.wall_s = monotonic_s() - wall0;
     summary.sim_s = static_cast<double>(summary.steps) * session_.period_s();
     summary.commands_invalid += inbox_.undecodable;
+    summary.samples_resent = resent_;
     lcm_unsubscribe(lcm_, sub);
+    lcm_unsubscribe(lcm_, status_sub);
     return rc;
   }
 
  private:
+  static void on_command(const lcm_recv_buf_t* rbuf, const char*, void* user) {
+    auto* self = static_cast<LcmRun*>(user);
+    CommandInbox* in = &self->inbox_;
+    damperctl_msgs_actuator_command_t msg;
+    if (damperctl_msgs_actuator_command_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &msg) < 0) {
+      ++in->undecodable;
+      return;
+    }
+    if (in->realtime) {
+      in->latest = msg;
+      in->fresh = true;
+    } else if (!in->matched && msg.sample_seq == in->wanted_seq) {
+      // the first answer to the sample being waited for; later copies (answers to re-sent
+      // samples) and answers to older samples are dropped by sample_seq
+      in->latest = msg;
+      in->matched = true;
+      if (self->log_) self->log_->write(self->log_ts_, "COMMANDS", rbuf->data, rbuf->data_size);
+    }
+  }
+
+  static void on_status(const lcm_recv_buf_t* rbuf, const char*, void* user) {
+    auto* self = static_cast<LcmRun*>(user);
+    self->ready_ = true;
+    if (self->log_) self->log_->write(self->log_ts_, "CONTROLLER_STATUS", rbuf->data, rbuf->data_size);
+    damperctl_msgs_controller_status_t st;
+    if (damperctl_msgs_controller_status_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &st) < 0) return;
+    if (st.last_sample_seq == self->final_seq_) self->final_status_ = true;
+    damperctl_msgs_controller_status_t_decode_cleanup(&st);
+  }
+
   bool wait_ready() {
-    bool ready = false;
-    lcm_subscription_t* sub = lcm_subscribe(lcm_, "CONTROLLER_STATUS", on_status, &ready);
     const double deadline = monotonic_s() + 1e-3 * opt_.wait_ready_ms;
-    while (!ready && !g_stop && monotonic_s() < deadline) handle_one_until(lcm_, fd_, deadline);
-    lcm_unsubscribe(lcm_, sub);  // later statuses are dropped by LCM, never decoded here
-    return ready;
+    while (!ready_ && !g_stop && monotonic_s() < deadline) handle_one_until(lcm_, fd_, deadline);
+    return ready_;
+  }
+
+  // Lockstep: waits for `*done` (set by a handler), publishing the SENSORS of sample k again
+  // (the same bytes) each time the answer is late: after --resend-ms, then twice as long each
+  // time, up to kResendMaxS; gives up after --command-timeout-ms. Returns false on timeout.
+  bool await(const bool* done) {
+    const double t0 = monotonic_s();
+    const double dead_at = t0 + 1e-3 * opt_.command_timeout_ms;
+    double interval = 1e-3 * resend_ms_;
+    double next = t0 + interval;
+    while (!*done && !g_stop) {
+      handle_one_until(lcm_, fd_, next < dead_at ? next : dead_at);
+      if (*done || g_stop) break;
+      const double now = monotonic_s();
+      if (now >= dead_at) return false;
+      if (now >= next) {
+        if (lcm_publish(lcm_, "SENSORS", out_.sensors.data(), static_cast<unsigned>(sensors_len_)) != 0) return false;
+        ++resent_;
+        interval = interval * 2.0 < kResendMaxS ? interval * 2.0 : kResendMaxS;
+        next = now + interval;
+      }
+    }
+    return *done;
   }
 
   // Truth then sensors at t_k. Returns false if LCM refused to publish.
@@ -137,7 +185,12 @@ class LcmRun {
     const int ns = damperctl_msgs_sensor_sample_t_encode(out_.sensors.data(), 0,
                                                          static_cast<int>(out_.sensors.size()), &out_.sensor_msg);
     if (nt < 0 || ns < 0) return false;
+    sensors_len_ = ns;
     compute_s_ += monotonic_s() - c0;
+    if (log_) {
+      log_->write(log_ts_, "TRUTH", out_.truth.data(), static_cast<std::size_t>(nt));
+      log_->write(log_ts_, "SENSORS", out_.sensors.data(), static_cast<std::size_t>(ns));
+    }
     return lcm_publish(lcm_, "TRUTH", out_.truth.data(), static_cast<unsigned>(nt)) == 0 &&
            lcm_publish(lcm_, "SENSORS", out_.sensors.data(), static_cast<unsigned>(ns)) == 0;
   }
@@ -151,33 +204,27 @@ class LcmRun {
                  session_.duration_s(), static_cast<long long>(s.commands_missing), t / (monotonic_s() - wall0));
   }
 
+  // docs/INTERFACES.md, "Lockstep protocol": every sample gets its command (re-sent while
+  // late), so a lost datagram costs time, never a step with the wrong force.
   int lockstep(RunSummary& s) {
     const std::int64_t n = session_.steps();
-    const double timeout_s = 1e-3 * opt_.command_timeout_ms;
     const double wall0 = monotonic_s();
-    int consecutive_timeouts = 0;
     for (std::int64_t k = 0; k < n; ++k) {
       if (g_stop) return kExitInterrupted;
       inbox_.wanted_seq = k;
       inbox_.matched = false;
+      log_ts_ = session_.utime_of(k);
       if (!publish(k, session_.utime_of(k))) return publish_failed();
-      const double deadline = monotonic_s();
-      while (!inbox_.matched && !g_stop && handle_one_until(lcm_, fd_, deadline + timeout_s)) {
+      if (!await(&inbox_.matched)) {
+        if (g_stop) return kExitInterrupted;
+        std::fprintf(stderr,
+                     "%s: firmware dead (no COMMANDS for sample %lld within %d ms, %lld samples re-sent in the run)\n",
+                     kProgram, static_cast<long long>(k), opt_.command_timeout_ms, static_cast<long long>(resent_));
+        s.steps = k;
+        s.sim_step_us = k > 0 ? 1e6 * compute_s_ / static_cast<double>(k) : -1.0;
+        return kExitFirmwareStopped;
       }
-      if (inbox_.matched) {
-        consecutive_timeouts = 0;
-        if (!session_.hold(inbox_.latest)) ++s.commands_invalid;  // keeps the last force
-      } else if (!g_stop) {
-        ++s.commands_missing;
-        if (++consecutive_timeouts >= kMaxConsecutiveTimeouts) {
-          std::fprintf(stderr, "%s: firmware stopped answering (no COMMANDS for samples %lld..%lld within %d ms)\n",
-                       kProgram, static_cast<long long>(k - kMaxConsecutiveTimeouts + 1),
-                       static_cast<long long>(k), opt_.command_timeout_ms);
-          s.steps = k + 1;
-          s.sim_step_us = 1e6 * compute_s_ / static_cast<double>(k + 1);
-          return kExitFirmwareStopped;
-        }
-      }
+      if (!session_.hold(inbox_.latest)) ++s.commands_invalid;  // keeps the last force
       const double c1 = monotonic_s();
       session_.advance(k);
       compute_s_ += monotonic_s() - c1;
@@ -186,6 +233,20 @@ class LcmRun {
       pace(k + 1, wall0);
     }
     s.sim_step_us = 1e6 * compute_s_ / static_cast<double>(n);
+    if (log_) {
+      // End of run: the firmware's status after the last sample belongs in the log. Asked for
+      // by publishing the last sample again (the firmware answers a repeated sample with the
+      // same command, ignored here, and a status).
+      inbox_.wanted_seq = -2;  // nothing more is held
+      log_ts_ = session_.utime_of(n);
+      final_seq_ = n - 1;
+      if (!final_status_ && !await(&final_status_)) {
+        if (g_stop) return kExitInterrupted;
+        std::fprintf(stderr, "%s: firmware dead (no CONTROLLER_STATUS after the last sample %lld within %d ms)\n",
+                     kProgram, static_cast<long long>(n - 1), opt_.command_timeout_ms);
+        return kExitFirmwareStopped;
+      }
+    }
     return kExitOk;
   }
 
@@ -234,6 +295,7 @@ class LcmRun {
 
  public:
   double max_speed_ = 0.0;
+  int resend_ms_ = 2;
 
  private:
   int publish_failed() {
@@ -247,6 +309,13 @@ class LcmRun {
   lcm_t* lcm_;
   int fd_;
   double compute_s_ = 0.0;  // [s] plant, sensors and encoding, without LCM calls
+  LogWriter* log_;
+  std::int64_t log_ts_ = 0;      // [us] simulated time: the timestamp of the events logged now
+  int sensors_len_ = 0;          // encoded length of the current SENSORS (re-sent as is)
+  std::int64_t resent_ = 0;
+  bool ready_ = false;           // a CONTROLLER_STATUS was heard
+  std::int64_t final_seq_ = -3;  // end of run: a status with this last_sample_seq ends it
+  bool final_status_ = false;
   CommandInbox inbox_;
   Outbox out_;
   PlantSample sample_;
@@ -259,11 +328,26 @@ int main(int argc, char** argv) {
   SimOptions opt;
   long long cpu = -1;
   double max_speed = 0.0;
+  long long resend_ms = 2;
+  std::string log_path, run_info_path;
   try {
     parse_sim_options(argc, argv, opt, [&](const std::string& o, ArgCursor& args) {
       if (o == "--max-speed") {
         max_speed = parse_number(o, args.value(o));
         if (!(max_speed >= 0.0)) throw UsageError("option --max-speed: must be >= 0 (0 = unlimited)");
+        return true;
+      }
+      if (o == "--resend-ms") {
+        resend_ms = parse_integer(o, args.value(o));
+        if (resend_ms < 1 || resend_ms > 60000) throw UsageError("option --resend-ms: must be 1..60000");
+        return true;
+      }
+      if (o == "--log") {
+        log_path = args.value(o);
+        return true;
+      }
+      if (o == "--run-info") {
+        run_info_path = args.value(o);
         return true;
       }
       if (o != "--cpu") return false;
@@ -278,6 +362,32 @@ int main(int argc, char** argv) {
   if (opt.help) {
     usage();
     return kExitOk;
+  }
+  std::vector<unsigned char> run_info;
+  try {
+    if (!log_path.empty() && opt.mode != RunMode::lockstep)
+      throw UsageError("option --log: lockstep only (real-time runs are recorded from the bus: damperctl-logger)");
+    if (!run_info_path.empty()) {
+      if (log_path.empty()) throw UsageError("option --run-info: only with --log");
+      FILE* f = std::fopen(run_info_path.c_str(), "rb");
+      if (!f) throw UsageError("option --run-info: cannot read '" + run_info_path + "'");
+      unsigned char buf[65536];
+      std::size_t got;
+      while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) {
+        run_info.insert(run_info.end(), buf, buf + got);
+        if (run_info.size() > (64u << 20)) break;
+      }
+      std::fclose(f);
+      damperctl_msgs_run_info_t ri;
+      if (run_info.size() > (64u << 20) ||
+          damperctl_msgs_run_info_t_decode(run_info.data(), 0, static_cast<int>(run_info.size()), &ri) !=
+              static_cast<int>(run_info.size()))
+        throw UsageError("option --run-info: '" + run_info_path + "' is not one encoded run_info_t");
+      damperctl_msgs_run_info_t_decode_cleanup(&ri);
+    }
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return kExitUsage;
   }
 
   std::unique_ptr<SimSession> session;
@@ -311,6 +421,16 @@ int main(int argc, char** argv) {
   }
   lcm_t* lcm = open_lcm_or_explain(kProgram, opt.lcm_url.c_str());
   if (!lcm) return kExitLcm;
+  std::unique_ptr<LogWriter> log;
+  if (!log_path.empty()) {
+    try {
+      log = std::make_unique<LogWriter>(log_path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+      lcm_destroy(lcm);
+      return kExitRuntime;
+    }
+  }
 
   struct sigaction sa;
   std::memset(&sa, 0, sizeof sa);
@@ -321,11 +441,16 @@ int main(int argc, char** argv) {
   RunSummary summary;
   int rc;
   {
-    LcmRun run(opt, *session, lcm);
+    LcmRun run(opt, *session, lcm, log.get());
     run.max_speed_ = max_speed;
-    rc = run.run(summary);
+    run.resend_ms_ = static_cast<int>(resend_ms);
+    rc = run.run(summary, run_info);
   }
   lcm_destroy(lcm);
+  if (log && !log->close()) {
+    std::fprintf(stderr, "%s: --log: error writing '%s'\n", kProgram, log_path.c_str());
+    if (rc == kExitOk) rc = kExitRuntime;
+  }
   if (rc == kExitLcm && summary.steps == 0 && summary.wall_s == 0.0) return rc;
   print_summary(kProgram, summary);
   if (!opt.summary_json_path.empty()) {

@@ -64,7 +64,8 @@ std::string sim_options_help() {
       "  --sensor-noise SIGMA...   Gaussian noise, one sigma for all sensors or one per sensor\n"
       "                            (plant file units; values or a comma list; default 0)\n"
       "  --dump-road FILE          write t,x_m,r0,rd0,... per sub-step for the duration and exit\n"
-      "  --summary-json FILE       write {steps, commands_missing, wall_s, sim_s, realtime_factor}\n"
+      "  --summary-json FILE       write {steps, commands_missing, samples_resent, wall_s, sim_s,\n"
+      "                            realtime_factor}\n"
       "  --progress                progress on stderr once per 10 s simulated\n"
       "  --help                    this text\n";
 }
@@ -327,6 +328,7 @@ void print_summary(const char* program, const RunSummary& s) {
                "realtime factor %.1f",
                program, static_cast<long long>(s.steps), static_cast<long long>(s.commands_missing),
                static_cast<long long>(s.commands_invalid), s.wall_s, s.sim_s, s.realtime_factor());
+  if (s.samples_resent > 0) std::fprintf(stderr, ", samples resent %lld", static_cast<long long>(s.samples_resent));
   if (s.sim_step_us >= 0.0) std::fprintf(stderr, ", plant %.2f us/step", s.sim_step_us);
   if (s.deadline_overruns >= 0) std::fprintf(stderr, ", overruns %lld", static_cast<long long>(s.deadline_overruns));
   std::fprintf(stderr, "\n");
@@ -337,9 +339,10 @@ void write_summary_json(const std::string& path, const RunSummary& s) {
   if (!f) throw std::runtime_error("--summary-json: cannot write '" + path + "'");
   std::fprintf(f,
                "{\"steps\": %lld, \"commands_missing\": %lld, \"commands_invalid\": %lld, "
-               "\"wall_s\": %.6f, \"sim_s\": %.6f, \"realtime_factor\": %.3f",
+               "\"samples_resent\": %lld, \"wall_s\": %.6f, \"sim_s\": %.6f, \"realtime_factor\": %.3f",
                static_cast<long long>(s.steps), static_cast<long long>(s.commands_missing),
-               static_cast<long long>(s.commands_invalid), s.wall_s, s.sim_s, s.realtime_factor());
+               static_cast<long long>(s.commands_invalid), static_cast<long long>(s.samples_resent), s.wall_s,
+               s.sim_s, s.realtime_factor());
   if (s.sim_step_us >= 0.0) std::fprintf(f, ", \"sim_step_us\": %.4f", s.sim_step_us);
   if (s.deadline_overruns >= 0)
     std::fprintf(f, ", \"deadline_overruns\": %lld", static_cast<long long>(s.deadline_overruns));

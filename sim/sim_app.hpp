@@ -28,7 +28,7 @@ enum ExitCode : int {
   kExitRuntime = 1,          // unexpected failure (I/O, ...)
   kExitUsage = 2,            // bad option or plant file
   kExitLcm = 3,              // LCM not usable, or firmware not ready
-  kExitFirmwareStopped = 4,  // 3 consecutive command timeouts
+  kExitFirmwareStopped = 4,  // lockstep: firmware dead (no command within --command-timeout-ms)
   kExitInterrupted = 130,    // SIGINT / SIGTERM
 };
 
@@ -54,7 +54,7 @@ struct SimOptions {
   std::string dump_road_path;
   std::vector<double> sensor_noise;  // [SI] one sigma for all sensors, or one per sensor
   int wait_ready_ms = 10000;
-  int command_timeout_ms = 2000;
+  int command_timeout_ms = 1000;  // lockstep: no command (after re-sends) this long -> firmware dead
   bool progress = false;
   std::string summary_json_path;
   bool help = false;
@@ -138,6 +138,7 @@ struct RunSummary {
   std::int64_t steps = 0;
   std::int64_t commands_missing = 0;
   std::int64_t commands_invalid = 0;  // undecodable, or non-finite force
+  std::int64_t samples_resent = 0;    // lockstep: samples published again (command late or lost)
   double wall_s = 0.0;
   double sim_s = 0.0;
   double sim_step_us = -1.0;   // [us] plant compute per step (< 0: not measured)

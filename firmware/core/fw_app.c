@@ -1,6 +1,7 @@
 #include "fw_app.h"
 
 #include <stddef.h>
+#include <string.h>
 
 static int32_t saturating_inc(int32_t v)
 {
@@ -27,6 +28,9 @@ bool fw_app_init(fw_app_t *self, const fw_gains_t *gains)
     self->deadline_overruns = 0;
     self->step_time_max_ns = 0;
     self->transition_pending = false;
+    self->has_command = false;
+    memset(&self->last_command, 0, sizeof(self->last_command));
+    self->resent = 0;
     return valid;
 }
 
@@ -61,6 +65,8 @@ static void fill_command(fw_app_t *self, int64_t utime, fw_mode_t mode,
         cmd->force[i] = out->force[i];
         cmd->voltage[i] = out->voltage[i];
     }
+    self->last_command = *cmd;
+    self->has_command = true;
 }
 
 /* Output of the configured design for one good or bad sample (gains != NULL). */
@@ -117,6 +123,35 @@ bool fw_app_on_sample(fw_app_t *self, const fw_sample_t *sample, fw_command_t *c
         self->transition_pending = true;
     }
     return true;
+}
+
+bool fw_app_resend(fw_app_t *self, const fw_sample_t *sample, fw_command_t *cmd)
+{
+    if (!self->has_sample || !self->has_command || sample->seq != self->last_sample_seq ||
+        self->last_command.sample_seq != sample->seq) {
+        return false;
+    }
+    *cmd = self->last_command;
+    self->resent = saturating_inc(self->resent);
+    return true;
+}
+
+void fw_app_on_peer_lost(fw_app_t *self, int64_t now_us, fw_command_t *cmd)
+{
+    const fw_state_t before = fw_app_state(self);
+    controller_output_t out;
+    fw_mode_t mode = FW_MODE_PASSIVE;
+    if (self->gains != NULL) {
+        supervisor_on_peer_lost(&self->supervisor);
+        controller_passive_output(self->gains->nu, &out);
+        mode = FW_MODE_FAILSAFE;
+    } else {
+        controller_passive_output(0, &out);
+    }
+    fill_command(self, now_us, mode, &out, cmd);
+    if (fw_app_state(self) != before) {
+        self->transition_pending = true;
+    }
 }
 
 bool fw_app_on_missed_period(fw_app_t *self, int64_t now_us, fw_command_t *cmd)

@@ -34,6 +34,9 @@ typedef struct fw_app {
     int32_t deadline_overruns;
     int32_t step_time_max_ns;
     bool transition_pending;      /* state changed since the last fw_app_take_transition() */
+    bool has_command;             /* last_command holds the answer to last_sample_seq */
+    fw_command_t last_command;    /* lockstep: re-sent when the same sample comes again */
+    int32_t resent;               /* commands re-sent for repeated samples */
 } fw_app_t;
 
 /* gains == NULL selects the passive controller (zero force, 0 V).
@@ -49,6 +52,19 @@ const char *fw_app_check_gains(const fw_gains_t *gains);
  * the sample is accepted (every accepted sample gets exactly one command);
  * returns false for a duplicate or out-of-order sample (counted, ignored). */
 bool fw_app_on_sample(fw_app_t *self, const fw_sample_t *sample, fw_command_t *cmd);
+
+/* Lockstep recovery (docs/INTERFACES.md, "Lockstep protocol"): when `sample` repeats the
+ * last accepted seq (the simulator re-sends a sample whose command it did not get), fills
+ * *cmd with the command already sent for it, byte for byte the same (same seq), and returns
+ * true; the controller is not stepped. Returns false otherwise (*cmd untouched). A lockstep
+ * loop calls it before fw_app_on_sample(), so a repeat it answers is not counted in
+ * rx_duplicate (it is counted in `resent`). */
+bool fw_app_resend(fw_app_t *self, const fw_sample_t *sample, fw_command_t *cmd);
+
+/* Lockstep: the simulator is gone (no sample for the peer timeout). Trips FAULT_STALE and
+ * fills *cmd with the passive command (utime = now_us; for a passive configuration the
+ * passive command it always sends), which the caller sends before it stops. */
+void fw_app_on_peer_lost(fw_app_t *self, int64_t now_us, fw_command_t *cmd);
 
 /* Called by a real-time HAL loop when no new sample arrived for a whole period.
  * The controller does not step (there is no new information; the actuator keeps

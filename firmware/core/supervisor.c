@@ -79,3 +79,8 @@ bool supervisor_on_missed_period(supervisor_t *self)
     }
     return false;
 }
+
+void supervisor_on_peer_lost(supervisor_t *self)
+{
+    trip(self, FW_FAULT_STALE);
+}

@@ -47,6 +47,10 @@ void supervisor_on_output_fault(supervisor_t *self);
  * (RUN -> FAILSAFE now). */
 bool supervisor_on_missed_period(supervisor_t *self);
 
+/* The peer that sends the samples is gone (lockstep: no sample for the peer timeout):
+ * trips FAULT_STALE at once, whatever the state. */
+void supervisor_on_peer_lost(supervisor_t *self);
+
 #ifdef __cplusplus
 }
 #endif

@@ -198,6 +198,72 @@ static void test_clipped_command(void **state)
     assert_true(cmd.voltage[0] == 0.0f);
 }
 
+static void assert_command_equal(const fw_command_t *a, const fw_command_t *b)
+{
+    unsigned i;
+    assert_int_equal(a->utime, b->utime);
+    assert_int_equal(a->seq, b->seq);
+    assert_int_equal(a->sample_seq, b->sample_seq);
+    assert_int_equal(a->mode, b->mode);
+    assert_int_equal(a->n_u, b->n_u);
+    for (i = 0; i < FW_MAX_NU; i++) {
+        assert_memory_equal(&a->force[i], &b->force[i], sizeof(float));
+        assert_memory_equal(&a->voltage[i], &b->voltage[i], sizeof(float));
+    }
+}
+
+/* Lockstep recovery: a repeated sample gets the command already sent, byte for byte, and the
+ * controller does not step again (its state, the step count and the command seq stay). */
+static void test_resend_repeats_the_last_command(void **state)
+{
+    fw_command_t first, again, next, ref;
+    fw_sample_t s0 = make_sample(0, 2, 1.0f, 0.0f);
+    fw_sample_t s1 = make_sample(1, 2, 0.5f, 0.0f);
+    fw_app_t twin;
+    (void)state;
+    assert_false(fw_app_resend(&app, &s0, &again)); /* nothing sent yet */
+    assert_true(fw_app_on_sample(&app, &s0, &first));
+    assert_false(fw_app_on_sample(&app, &s0, &again)); /* the core refuses the repeat ... */
+    assert_true(fw_app_resend(&app, &s0, &again));     /* ... the lockstep loop answers it */
+    assert_command_equal(&first, &again);
+    assert_true(fw_app_resend(&app, &s0, &again));
+    assert_command_equal(&first, &again);
+    assert_int_equal(app.steps, 1);
+    assert_int_equal(app.resent, 2);
+    /* the next sample's command is what it would be without the repeats */
+    assert_true(fw_app_on_sample(&app, &s1, &next));
+    assert_true(fw_app_init(&twin, &fixture_force_gains));
+    assert_true(fw_app_on_sample(&twin, &s0, &ref));
+    assert_true(fw_app_on_sample(&twin, &s1, &ref));
+    assert_command_equal(&next, &ref);
+    assert_int_equal(next.seq, 1);
+    /* an older sample is a late duplicate: no answer */
+    assert_false(fw_app_resend(&app, &s0, &again));
+}
+
+/* Lockstep dead peer: FAULT_STALE at once, passive command, a transition to publish. */
+static void test_peer_lost_goes_passive(void **state)
+{
+    fw_command_t cmd;
+    fw_sample_t s = make_sample(0, 2, 1.0f, 0.0f);
+    (void)state;
+    assert_true(fw_app_on_sample(&app, &s, &cmd));
+    (void)fw_app_take_transition(&app);
+    fw_app_on_peer_lost(&app, 777, &cmd);
+    assert_int_equal(cmd.mode, FW_MODE_FAILSAFE);
+    assert_int_equal(cmd.utime, 777);
+    assert_true(cmd.force[0] == 0.0f && cmd.voltage[0] == 0.0f);
+    assert_int_equal(fw_app_state(&app), FW_STATE_FAILSAFE);
+    assert_int_equal(status_now().fault_reason, FW_FAULT_STALE);
+    assert_true(fw_app_take_transition(&app));
+    /* configured passive: the passive command, state stays PASSIVE */
+    assert_true(fw_app_init(&app, NULL));
+    assert_true(fw_app_on_sample(&app, &s, &cmd));
+    fw_app_on_peer_lost(&app, 5, &cmd);
+    assert_int_equal(cmd.mode, FW_MODE_PASSIVE);
+    assert_int_equal(fw_app_state(&app), FW_STATE_PASSIVE);
+}
+
 #define T(f) cmocka_unit_test_setup(f, setup_app)
 int main(void)
 {
@@ -205,6 +271,7 @@ int main(void)
         T(test_initial_status), T(test_first_sample_any_seq_and_echo), T(test_negative_first_seq),
         T(test_duplicate_out_of_order_gap), T(test_messy_stream), T(test_counters),
         T(test_init_rejects_bad_gains), T(test_clipped_command),
+        T(test_resend_repeats_the_last_command), T(test_peer_lost_goes_passive),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

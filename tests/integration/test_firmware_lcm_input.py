@@ -1,5 +1,7 @@
-"""Malformed, oversized, duplicated and out-of-order messages at the firmware over LCM: counted,
-ignored, and the loop goes on (every good sample still gets its command)."""
+"""Malformed, oversized, repeated and out-of-order messages at the firmware over LCM: counted,
+ignored (a repeat of the last sample is the lockstep simulator asking again: answered with the
+same command, docs/INTERFACES.md "Lockstep protocol"), and the loop goes on (every good sample
+still gets its command)."""
 import os
 import shutil
 import signal
@@ -45,7 +47,7 @@ def test_bad_messages_counted_and_ignored(firmware):
         return s.encode()
 
     good = sample(0)
-    sent = [sample(0), sample(1), sample(1),                # duplicate
+    sent = [sample(0), sample(1), sample(1),                # repeated: asked again
             sample(0),                                      # out of order
             b"\x00" * 8 + good[8:],                         # bad fingerprint
             good[:20],                                      # truncated
@@ -61,8 +63,10 @@ def test_bad_messages_counted_and_ignored(firmware):
         lc.handle_timeout(50)
     assert proc.wait(5) == 0
     final = statuses[-1]
-    assert sorted(c.sample_seq for c in commands) == [0, 1, 5, 6]
-    assert final.rx_duplicate == 1 and final.rx_out_of_order == 1
+    assert sorted(c.sample_seq for c in commands) == [0, 1, 1, 5, 6]
+    again = [c for c in commands if c.sample_seq == 1]
+    assert again[0].encode() == again[1].encode()            # the same command, not a second step
+    assert final.rx_duplicate == 0 and final.rx_out_of_order == 1
     assert final.rx_malformed == 2 and final.rx_oversized == 1
     assert final.steps == 4
 

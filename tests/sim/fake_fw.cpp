@@ -1,7 +1,8 @@
 // A stand-in firmware for testing and measuring damperctl-sim's lockstep protocol:
 // publishes CONTROLLER_STATUS every 50 ms until the first sample, then answers every SENSORS
 // with one COMMANDS (constant force), and checks that each sample's TRUTH came first.
-//   --lcm-url URL  --force N  --voltage V  --drop-seq K (never answer sample K)  --stop-after N (answer only
+//   --lcm-url URL  --force N  --voltage V  --drop-seq K (ignore the first copy of sample K:
+//   a lost datagram; the simulator must send it again)  --stop-after N (answer only
 //   the first N samples)  --idle-exit-ms MS (exit after this long without a sample, default 3000)
 //   --check-truth 0|1 (subscribe TRUTH to check the order, default 1; 0 = like a real firmware)
 // Exit 0, or 1 if a sample arrived without its TRUTH before it.
@@ -33,6 +34,9 @@ struct Fake {
   lcm_t* lcm = nullptr;
   float force = 0.0f, voltage = 0.0f;
   long long drop_seq = -1, stop_after = -1;
+  bool dropped = false;
+  long long repeats = 0;  // samples whose seq came again (re-sent by the simulator)
+  long long last_seq = -1;
   long long samples = 0, answered = 0, order_errors = 0, last_truth_seq = -1;
   double last_sample_s = 0.0;
   unsigned char buf[256] = {};
@@ -52,7 +56,12 @@ void on_sensors(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   ++f->samples;
   f->last_sample_s = mono_now_s();
   if (f->last_truth_seq != -2 && f->last_truth_seq != s.seq) ++f->order_errors;
-  if (s.seq == f->drop_seq) return;
+  if (s.seq == f->last_seq) ++f->repeats;
+  f->last_seq = s.seq;
+  if (s.seq == f->drop_seq && !f->dropped) {
+    f->dropped = true;
+    return;
+  }
   if (f->stop_after >= 0 && f->answered >= f->stop_after) return;
   damperctl_msgs_actuator_command_t c{};
   c.utime = s.utime;
@@ -132,8 +141,8 @@ int main(int argc, char** argv) {
     }
   }
   publish_status(f, status_seq++);
-  std::fprintf(stderr, "sim_fake_fw: samples %lld, answered %lld, truth-order errors %lld\n", f.samples,
-               f.answered, f.order_errors);
+  std::fprintf(stderr, "sim_fake_fw: samples %lld (repeated %lld), answered %lld, truth-order errors %lld\n",
+               f.samples, f.repeats, f.answered, f.order_errors);
   lcm_destroy(f.lcm);
   return f.order_errors == 0 ? 0 : 1;
 }

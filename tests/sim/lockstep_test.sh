@@ -26,22 +26,31 @@ cat "$tmp/s1.json"
 grep -q '"steps": 2000,' "$tmp/s1.json" || fail "run 1: steps"
 grep -q '"commands_missing": 0,' "$tmp/s1.json" || fail "run 1: commands missing"
 
-# 2. One sample never answered: counted, the run goes on.
+# 2. One sample lost on its way to the firmware (the fake ignores its first copy): the simulator
+#    sends it again after --resend-ms, the run completes with every sample answered.
 url='udpm://239.255.76.67:7702?ttl=0'
-"$fw" --lcm-url "$url" --drop-seq 100 --idle-exit-ms 1000 & fw_pid=$!
-"$sim" $common --duration 0.5 --lcm-url "$url" --command-timeout-ms 50 --summary-json "$tmp/s2.json" \
-  || fail "run 2: exit $?"
+"$fw" --lcm-url "$url" --drop-seq 100 --idle-exit-ms 1000 2>"$tmp/fw2" & fw_pid=$!
+"$sim" $common --duration 0.5 --lcm-url "$url" --resend-ms 5 --command-timeout-ms 500 \
+  --summary-json "$tmp/s2.json" || fail "run 2: exit $?"
 wait "$fw_pid"; fw_pid=
-grep -q '"commands_missing": 1,' "$tmp/s2.json" || fail "run 2: $(cat "$tmp/s2.json")"
+cat "$tmp/s2.json"
+grep -q '"steps": 500,' "$tmp/s2.json" || fail "run 2: steps: $(cat "$tmp/s2.json")"
+grep -q '"commands_missing": 0,' "$tmp/s2.json" || fail "run 2: $(cat "$tmp/s2.json")"
+grep -Eq '"samples_resent": [1-9]' "$tmp/s2.json" || fail "run 2: nothing re-sent: $(cat "$tmp/s2.json")"
+grep -Eq 'repeated [1-9]' "$tmp/fw2" || fail "run 2: the firmware saw no repeated sample: $(cat "$tmp/fw2")"
 
-# 3. Firmware goes silent: 3 consecutive timeouts -> exit 4.
+# 3. Firmware goes silent after 100 samples: re-sent for --command-timeout-ms, then exit 4.
 url='udpm://239.255.76.67:7703?ttl=0'
 "$fw" --lcm-url "$url" --stop-after 100 --idle-exit-ms 1000 & fw_pid=$!
-"$sim" $common --duration 1 --lcm-url "$url" --command-timeout-ms 50 2>"$tmp/err3"
+t0=$(date +%s%N)
+"$sim" $common --duration 1 --lcm-url "$url" --command-timeout-ms 300 --summary-json "$tmp/s3.json" 2>"$tmp/err3"
 rc=$?
+t1=$(date +%s%N)
 wait "$fw_pid"; fw_pid=
 [ $rc -eq 4 ] || fail "run 3: exit $rc, expected 4"
-grep -q 'firmware stopped answering' "$tmp/err3" || fail "run 3: $(cat "$tmp/err3")"
+grep -q 'firmware dead (no COMMANDS for sample 100 within 300 ms' "$tmp/err3" || fail "run 3: $(cat "$tmp/err3")"
+grep -q '"steps": 100,' "$tmp/s3.json" || fail "run 3: steps: $(cat "$tmp/s3.json")"
+[ $(( (t1 - t0) / 1000000 )) -lt 5000 ] || fail "run 3: took $(( (t1 - t0) / 1000000 )) ms"
 
 # 4. No firmware at all: exit 3.
 url='udpm://239.255.76.67:7704?ttl=0'
