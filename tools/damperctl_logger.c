@@ -9,6 +9,10 @@
  * writeback (100 ms and more here) must not stop the LCM thread from taking messages, or the
  * socket overflows (measured: a burst of ~3000 lost messages in a 60 s run before this).
  * The file is created only after the subscription exists, so its existence means "listening".
+ * Lockstep runs are recorded by the simulator itself (damperctl-sim --log: it sees every message);
+ * this logger records real-time runs from the bus and counts what it did not get: gaps in the seq
+ * of SENSORS, TRUTH, COMMANDS and CONTROLLER_STATUS (int64 seq after fingerprint and utime),
+ * printed at exit.
  *
  * usage: damperctl-logger --lcm-url URL FILE   (SIGINT/SIGTERM: flush, close, print count)
  */
@@ -34,8 +38,19 @@ typedef struct queued {
     char bytes[];  /* channel '\0' data */
 } queued_t;
 
+/* Channels whose messages carry int64 seq at byte 16 (docs/INTERFACES.md). */
+static const char *const seq_channels[] = {"SENSORS", "TRUTH", "COMMANDS", "CONTROLLER_STATUS"};
+#define N_SEQ_CHANNELS 4
+
+typedef struct {
+    int seen;
+    int64_t last;
+    long long lost;
+} seq_track_t;
+
 typedef struct {
     lcm_eventlog_t *log;
+    seq_track_t seq[N_SEQ_CHANNELS];
     pthread_mutex_t lock;
     pthread_cond_t ready;
     queued_t *head, *tail;
@@ -44,9 +59,26 @@ typedef struct {
     int write_failed;
 } logger_t;
 
+static void track_seq(logger_t *lg, const char *channel, const uint8_t *data, size_t len)
+{
+    int i, b;
+    for (i = 0; i < N_SEQ_CHANNELS; i++) {
+        if (strcmp(channel, seq_channels[i]) == 0) break;
+    }
+    if (i == N_SEQ_CHANNELS || len < 24) return;
+    uint64_t u = 0;
+    for (b = 16; b < 24; b++) u = (u << 8) | data[b];
+    const int64_t seq = (int64_t)u;
+    seq_track_t *t = &lg->seq[i];
+    if (t->seen && seq > t->last + 1) t->lost += (long long)(seq - t->last - 1);
+    if (!t->seen || seq > t->last) t->last = seq;
+    t->seen = 1;
+}
+
 static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     logger_t *lg = (logger_t *)user;
+    track_seq(lg, channel, (const uint8_t *)rbuf->data, rbuf->data_size);
     const size_t clen = strlen(channel);
     queued_t *q = malloc(sizeof *q + clen + 1 + rbuf->data_size);
     if (!q) { lg->write_failed = 1; return; }
@@ -153,6 +185,10 @@ int main(int argc, char **argv)
     lcm_eventlog_destroy(lg.log);
     lcm_unsubscribe(lcm, sub);
     lcm_destroy(lcm);
-    fprintf(stderr, "damperctl-logger: %lld events -> %s\n", lg.events, path);
+    fprintf(stderr, "damperctl-logger: %lld events -> %s; lost (seq gaps):", lg.events, path);
+    for (int i = 0; i < N_SEQ_CHANNELS; i++) {
+        fprintf(stderr, " %s %lld", seq_channels[i], lg.seq[i].lost);
+    }
+    fprintf(stderr, "\n");
     return lg.write_failed ? 1 : 0;
 }

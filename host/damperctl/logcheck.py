@@ -7,7 +7,8 @@ bytes; fixed-size types are checked for fingerprint and exact length (every vali
 the same length), the others (CONTROLLER_STATUS, RUN_INFO) are fully decoded.
 
 Fails (``ok`` false) on: undecodable messages, gaps / duplicates / out-of-order seq in SENSORS,
-TRUTH, COMMANDS, CONTROLLER_STATUS (COMMANDS also by sample_seq), a log event number sequence
+TRUTH, COMMANDS (also by sample_seq), duplicates / out-of-order CONTROLLER_STATUS (its gaps are
+warnings: statuses are telemetry, not re-sent), a log event number sequence
 with holes, a missing RUN_INFO (unless allowed) or more than one, RUN_INFO after the first
 sample, fewer/more samples than RUN_INFO's expected_samples, samples without their TRUTH or
 their command, commands for unknown samples, a firmware that counted duplicate / out-of-order /
@@ -142,12 +143,16 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
         if c["bad"]:
             problems.append(f"{name}: {c['bad']} undecodable messages (bad fingerprint or length)")
         if name in SEQ_CHANNELS:
-            s = _seq_stats(c["seq"])
+            # CONTROLLER_STATUS is telemetry beside the lockstep exchange (docs/INTERFACES.md): the
+            # firmware announces itself before the run's recorder (the simulator) listens, and a
+            # status lost on the wire is not sent again, so its gaps are warnings
+            status = name == "CONTROLLER_STATUS"
+            s = _seq_stats(c["seq"], first_expected=None if status else 0)
             r["seq"] = s
             for key, what in (("missing", "missing (gaps)"), ("duplicates", "duplicated"), ("out_of_order", "out of order")):
                 if s[key]:
                     extra = f", first gaps {s['gap_ranges'][:3]}" if key == "missing" else ""
-                    problems.append(f"{name}: {s[key]} seq {what}{extra}")
+                    (warnings if status and key == "missing" else problems).append(f"{name}: {s[key]} seq {what}{extra}")
             if name in ("SENSORS", "TRUTH", "COMMANDS") and len(c["utime"]) > 1:
                 u = np.diff(np.asarray(c["utime"], dtype=np.int64))
                 r["utime_step_us"] = {"min": int(u.min()), "max": int(u.max())}

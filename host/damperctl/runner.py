@@ -64,9 +64,13 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     final = outdir / f"{stem}.lcmlog"
     summary = outdir / f".{stem}.summary.json"
     log_p = fw = None
+    # Lockstep: the simulator sees every message of the run and writes the log itself (sim
+    # --log, event times in simulated time; docs/INTERFACES.md). Real time: damperctl-logger on the bus.
+    sim_logs = logger and scn.mode == "lockstep"
+    run_info_file = outdir / f".{stem}.run_info"
     try:
-        if logger:
-            part.unlink(missing_ok=True)
+        part.unlink(missing_ok=True)
+        if logger and not sim_logs:
             # damperctl-logger: lcm-logger's file format with an unbounded subscription queue
             # (tools/damperctl_logger.c says why), and a larger socket receive buffer
             log_url = url + "&recv_buf_size=" + str(LOGGER_RECV_BUF)
@@ -78,8 +82,13 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
                 if log_p.poll() is not None or time.monotonic() - t0 > 10:
                     raise DamperctlError(f"logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
                 time.sleep(0.02)
-        from .runinfo import publish_run_info  # RUN_INFO: the log's first event says what the run is
-        publish_run_info(url, scn, road, case, extra_sim_args)
+        from . import runinfo  # RUN_INFO: the log's first event says what the run is
+        info = runinfo.build(scn, road, case, extra_sim_args)
+        runinfo.publish(url, info)  # on the bus too (lcm-spy, a logger beside the run)
+        log_args = []
+        if sim_logs:
+            run_info_file.write_bytes(info.encode())
+            log_args = ["--log", str(part), "--run-info", str(run_info_file)]
         fw_argv = firmware_cmd(url, case, scn) if firmware_cmd else [
             lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode]
         fw = subprocess.Popen([*_pin(LOOP_CPU), *fw_argv], env=env, start_new_session=True,
@@ -87,7 +96,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
         sim_cmd = [*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.case_plant_file(case)),
                    *sim_road_args(road),
                    "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps), "--lcm-url", url,
-                   "--mode", scn.mode, "--summary-json", str(summary), *extra_sim_args]
+                   "--mode", scn.mode, "--summary-json", str(summary), *log_args, *extra_sim_args]
         sim = subprocess.run(sim_cmd, env=env, capture_output=True, text=True,
                              timeout=60 + 20 * road.get("duration_s", 60.0))
         if sim.returncode != 0:
@@ -104,6 +113,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
             _stop(log_p, signal.SIGINT)
             if log_p.returncode != 0:
                 raise DamperctlError(f"logger failed on {stem}: {log_p.stderr.read().decode()[-400:]}")
+        if logger:
             part.replace(final)
         result = json.loads(summary.read_text())
         summary.unlink()
@@ -111,6 +121,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     finally:
         _stop(fw)
         _stop(log_p, signal.SIGINT)
+        run_info_file.unlink(missing_ok=True)
 
 
 def write_json_atomic(path: Path, data):

@@ -120,9 +120,12 @@ static bool lockstep_once(fw_can_loop_t *self)
     }
     if (rx == HAL_RX_SAMPLE) {
         const int64_t t0 = self->hal.now_ns(self->hal.ctx);
-        const bool accepted = fw_app_on_sample(self->app, &sample, &cmd);
-        const int64_t t1 = self->hal.now_ns(self->hal.ctx);
-        if (accepted) {
+        if (fw_app_resend(self->app, &sample, &cmd)) {
+            /* the simulator asks again (docs/INTERFACES.md, "Lockstep protocol") */
+            send_command(self, &cmd);
+            fw_can_loop_publish_status(self);
+        } else if (fw_app_on_sample(self->app, &sample, &cmd)) {
+            const int64_t t1 = self->hal.now_ns(self->hal.ctx);
             send_command(self, &cmd); /* first: the simulator waits for it */
             fw_app_note_step_time(self->app, clamp_ns(t1 - t0));
             maybe_publish_status(self, self->app->steps);
