@@ -319,18 +319,73 @@ static int64_t ulp_distance(float a, float b)
 
 /* ---- reading the log ---- */
 
-static bytes_t copy_bytes(const void *p, int32_t n)
+static bool copy_bytes(bytes_t *b, const void *p, int32_t n)
 {
-    bytes_t b;
-    b.data = malloc(n > 0 ? (size_t)n : 1u);
-    if (b.data == NULL) {
+    b->data = malloc(n > 0 ? (size_t)n : 1u);
+    if (b->data == NULL) {
         fprintf(stderr, "damperctl-fw-replay: out of memory\n");
-        exit(EXIT_USAGE);
+        return false;
     }
-    memcpy(b.data, p, (size_t)n);
-    b.len = n;
-    return b;
+    if (n > 0) memcpy(b->data, p, (size_t)n);
+    b->len = n;
+    return true;
 }
+
+/* Grows *arr (elements of size `size`) to hold one more; false (and *arr untouched) when out of memory. */
+static bool grow(void **arr, long *cap, long n, size_t size)
+{
+    void *bigger;
+    long want;
+    if (n < *cap) return true;
+    want = *cap ? 2 * *cap : 4096;
+    bigger = realloc(*arr, (size_t)want * size);
+    if (bigger == NULL) {
+        fprintf(stderr, "damperctl-fw-replay: out of memory\n");
+        return false;
+    }
+    *arr = bigger;
+    *cap = want;
+    return true;
+}
+
+/* LCM 1.5's string decoder checks neither a negative length nor the terminating NUL (it
+ * over-reads the heap on a string without one), so a message with strings is walked first.
+ * layout: one letter per field after the 8-byte fingerprint, q/d 8 bytes, i 4, b 1, s a string
+ * (int32 big-endian length including the NUL, then the bytes, the last one NUL). Returns the
+ * encoded length the fields take, or -1 if a string is invalid or anything runs past len. */
+static int32_t walk_layout(const uint8_t *data, int32_t len, const char *layout)
+{
+    int32_t pos = 8;
+    const char *f;
+    if (data == NULL || len < 8) return -1;
+    for (f = layout; *f; f++) {
+        int32_t n;
+        switch (*f) {
+        case 'q': case 'd': n = 8; break;
+        case 'i': n = 4; break;
+        case 'b': n = 1; break;
+        case 's': {
+            uint32_t u;
+            if (len - pos < 4) return -1;
+            u = ((uint32_t)data[pos] << 24) | ((uint32_t)data[pos + 1] << 16) | ((uint32_t)data[pos + 2] << 8) |
+                (uint32_t)data[pos + 3];
+            pos += 4;
+            if (u < 1u || u > (uint32_t)(len - pos)) return -1;   /* negative, empty or oversized */
+            n = (int32_t)u;
+            if (data[pos + n - 1] != '\0') return -1;             /* no terminating NUL */
+            break;
+        }
+        default: return -1;
+        }
+        if (len - pos < n) return -1;
+        pos += n;
+    }
+    return pos;
+}
+
+/* Field layouts of the types with strings (lcmtypes/run_info_t.lcm, controller_status_t.lcm). */
+#define RUN_INFO_LAYOUT "qsssississssssssdiqss"
+#define STATUS_LAYOUT "qqbisqqiiiiiii"
 
 static void copy_str(char *dst, size_t n, const char *src)
 {
@@ -357,101 +412,119 @@ static logged_cmd_t *find_cmd(logged_cmd_t *cmds, long n, int64_t sample_seq)
     return NULL;
 }
 
-int main(int argc, char **argv)
-{
-    options_t opt;
-    run_info_t ri;
-    lcm_eventlog_t *log;
-    lcm_eventlog_event_t *ev;
-    bytes_t *sensors = NULL;
-    logged_cmd_t *cmds = NULL;
-    long n_sensors = 0, cap_sensors = 0, n_cmds = 0, cap_cmds = 0, n_status = 0, n_other = 0;
+/* What the replay takes from a log, event by event (collect_event: also the fuzz entry point,
+ * tests/fuzz/fuzz_fw_replay.c). */
+typedef struct {
+    bytes_t *sensors;
+    logged_cmd_t *cmds;
+    long n_sensors, cap_sensors, n_cmds, cap_cmds, n_status, n_other, undecodable;
     damperctl_msgs_controller_status_t last_status;
-    bool have_status = false;
+    bool have_status;
+    run_info_t ri;
+} collected_t;
+
+static void collect_init(collected_t *c)
+{
+    memset(c, 0, sizeof *c);
+}
+
+static void collect_free(collected_t *c)
+{
+    long i;
+    if (c->have_status) damperctl_msgs_controller_status_t_decode_cleanup(&c->last_status);
+    for (i = 0; i < c->n_sensors; i++) free(c->sensors[i].data);
+    for (i = 0; i < c->n_cmds; i++) free(c->cmds[i].raw.data);
+    free(c->sensors);
+    free(c->cmds);
+    collect_init(c);
+}
+
+/* One log event. Undecodable COMMANDS, RUN_INFO and CONTROLLER_STATUS are counted in
+ * c->undecodable (and named on stderr unless quiet). Returns false only when out of memory. */
+static bool collect_event(collected_t *c, const char *path, int64_t eventnum, const char *channel,
+                          const uint8_t *data, int32_t len, bool quiet)
+{
+    if (channel == NULL || data == NULL || len < 0) {
+        c->undecodable++;
+        return true;
+    }
+    if (strcmp(channel, "SENSORS") == 0) {
+        if (!grow((void **)&c->sensors, &c->cap_sensors, c->n_sensors, sizeof *c->sensors) ||
+            !copy_bytes(&c->sensors[c->n_sensors], data, len)) {
+            return false;
+        }
+        c->n_sensors++;
+    } else if (strcmp(channel, "COMMANDS") == 0) {
+        logged_cmd_t cmd;
+        memset(&cmd, 0, sizeof cmd);
+        if (damperctl_msgs_actuator_command_t_decode(data, 0, len, &cmd.msg) < 0) {
+            if (!quiet) {
+                fprintf(stderr, "damperctl-fw-replay: %s: undecodable COMMANDS event %" PRId64 "\n", path, eventnum);
+            }
+            c->undecodable++;
+            return true;
+        }
+        if (!grow((void **)&c->cmds, &c->cap_cmds, c->n_cmds, sizeof *c->cmds) ||
+            !copy_bytes(&cmd.raw, data, len)) {
+            return false;
+        }
+        cmd.index = c->n_cmds;
+        c->cmds[c->n_cmds++] = cmd;
+    } else if (strcmp(channel, "RUN_INFO") == 0) {
+        damperctl_msgs_run_info_t m;
+        const int32_t n = walk_layout(data, len, RUN_INFO_LAYOUT);
+        if (c->ri.present) return true;
+        if (n < 0 || damperctl_msgs_run_info_t_decode(data, 0, n, &m) != n) {
+            if (!quiet) fprintf(stderr, "damperctl-fw-replay: %s: undecodable RUN_INFO event %" PRId64 " (ignored)\n",
+                                path, eventnum);
+            c->undecodable++;
+            return true;
+        }
+        c->ri.present = true;
+        copy_str(c->ri.scenario, sizeof c->ri.scenario, m.scenario);
+        copy_str(c->ri.road_id, sizeof c->ri.road_id, m.road_id);
+        copy_str(c->ri.case_id, sizeof c->ri.case_id, m.case_id);
+        copy_str(c->ri.controller, sizeof c->ri.controller, m.controller);
+        copy_str(c->ri.mode, sizeof c->ri.mode, m.mode);
+        copy_str(c->ri.design_input_sha256, sizeof c->ri.design_input_sha256, m.design_input_sha256);
+        copy_str(c->ri.design_gains_digest, sizeof c->ri.design_gains_digest, m.design_gains_digest);
+        c->ri.expected_samples = m.expected_samples;
+        damperctl_msgs_run_info_t_decode_cleanup(&m);
+    } else if (strcmp(channel, "CONTROLLER_STATUS") == 0) {
+        damperctl_msgs_controller_status_t st;
+        const int32_t n = walk_layout(data, len, STATUS_LAYOUT);
+        c->n_status++;
+        if (n < 0 || damperctl_msgs_controller_status_t_decode(data, 0, n, &st) != n) {
+            c->undecodable++;
+            return true;
+        }
+        if (c->have_status) damperctl_msgs_controller_status_t_decode_cleanup(&c->last_status);
+        c->last_status = st;
+        c->have_status = true;
+    } else {
+        c->n_other++;
+    }
+    return true;
+}
+
+/* Replays the collected SENSORS through the core and compares with the collected COMMANDS.
+ * Returns the exit code. */
+static int replay(const options_t *optp, collected_t *c)
+{
+    const options_t opt = *optp;
+    run_info_t ri = c->ri;
+    bytes_t *sensors = c->sensors;
+    logged_cmd_t *cmds = c->cmds;
+    const long n_sensors = c->n_sensors, n_cmds = c->n_cmds;
+    const damperctl_msgs_controller_status_t last_status = c->last_status;
+    const bool have_status = c->have_status;
     const char *controller;
     const fw_gains_t *gains = NULL;
     char digest_now[17] = "";
-    long i, accepted = 0, compared = 0, bit_identical = 0, within_tol = 0, mismatches = 0;
+    long i, accepted = 0, compared = 0, bit_identical = 0, within_tol = 0, mismatches = c->undecodable;
     long undelivered = 0, not_logged = 0, not_replayed = 0, printed = 0;
     double max_df = 0.0, max_dv = 0.0;
     int64_t max_ulp = 0;
-    int rc = parse_options(argc, argv, &opt);
-
-    if (rc >= 0) return rc;
-    if (opt.list) {
-        unsigned k;
-        for (k = 0; k < fw_n_designs; k++) {
-            char d[17];
-            digest_hex(fw_designs[k], d);
-            printf("%s %s %s %u %u %u\n", fw_designs[k]->name,
-                   fw_designs[k]->input_hash ? fw_designs[k]->input_hash : "-", d,
-                   (unsigned)fw_designs[k]->nx, (unsigned)fw_designs[k]->ny, (unsigned)fw_designs[k]->nu);
-        }
-        return 0;
-    }
-
-    memset(&ri, 0, sizeof ri);
-    memset(&last_status, 0, sizeof last_status);
-    log = lcm_eventlog_create(opt.log_path, "r");
-    if (log == NULL) {
-        fprintf(stderr, "damperctl-fw-replay: cannot open log '%s': %s\n", opt.log_path, strerror(errno));
-        return EXIT_USAGE;
-    }
-    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
-        if (strcmp(ev->channel, "SENSORS") == 0) {
-            if (n_sensors == cap_sensors) {
-                cap_sensors = cap_sensors ? 2 * cap_sensors : 4096;
-                sensors = realloc(sensors, (size_t)cap_sensors * sizeof *sensors);
-                if (!sensors) { fprintf(stderr, "damperctl-fw-replay: out of memory\n"); return EXIT_USAGE; }
-            }
-            sensors[n_sensors++] = copy_bytes(ev->data, ev->datalen);
-        } else if (strcmp(ev->channel, "COMMANDS") == 0) {
-            logged_cmd_t c;
-            memset(&c, 0, sizeof c);
-            if (damperctl_msgs_actuator_command_t_decode(ev->data, 0, ev->datalen, &c.msg) < 0) {
-                fprintf(stderr, "damperctl-fw-replay: %s: undecodable COMMANDS event %" PRId64 "\n",
-                        opt.log_path, ev->eventnum);
-                mismatches++;
-            } else {
-                if (n_cmds == cap_cmds) {
-                    cap_cmds = cap_cmds ? 2 * cap_cmds : 4096;
-                    cmds = realloc(cmds, (size_t)cap_cmds * sizeof *cmds);
-                    if (!cmds) { fprintf(stderr, "damperctl-fw-replay: out of memory\n"); return EXIT_USAGE; }
-                }
-                c.raw = copy_bytes(ev->data, ev->datalen);
-                c.index = n_cmds;
-                cmds[n_cmds++] = c;
-            }
-        } else if (strcmp(ev->channel, "RUN_INFO") == 0 && !ri.present) {
-            damperctl_msgs_run_info_t m;
-            if (damperctl_msgs_run_info_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
-                ri.present = true;
-                copy_str(ri.scenario, sizeof ri.scenario, m.scenario);
-                copy_str(ri.road_id, sizeof ri.road_id, m.road_id);
-                copy_str(ri.case_id, sizeof ri.case_id, m.case_id);
-                copy_str(ri.controller, sizeof ri.controller, m.controller);
-                copy_str(ri.mode, sizeof ri.mode, m.mode);
-                copy_str(ri.design_input_sha256, sizeof ri.design_input_sha256, m.design_input_sha256);
-                copy_str(ri.design_gains_digest, sizeof ri.design_gains_digest, m.design_gains_digest);
-                ri.expected_samples = m.expected_samples;
-                damperctl_msgs_run_info_t_decode_cleanup(&m);
-            }
-        } else if (strcmp(ev->channel, "CONTROLLER_STATUS") == 0) {
-            damperctl_msgs_controller_status_t s;
-            n_status++;
-            if (damperctl_msgs_controller_status_t_decode(ev->data, 0, ev->datalen, &s) >= 0) {
-                if (have_status) damperctl_msgs_controller_status_t_decode_cleanup(&last_status);
-                last_status = s;
-                have_status = true;
-            }
-        } else {
-            n_other++;
-        }
-        lcm_eventlog_free_event(ev);
-    }
-    lcm_eventlog_destroy(log);
-    (void)n_other;
-
     /* which controller, and is the log about the gains this build has? */
     controller = opt.controller ? opt.controller : (ri.present ? ri.controller : NULL);
     if (controller == NULL || controller[0] == '\0') {
@@ -517,7 +590,7 @@ int main(int argc, char **argv)
     hal_lcm_init(&hal_lcm, &app);
     {
         hal_t hal = hal_lcm_hal(&hal_lcm);
-        qsort(cmds, (size_t)n_cmds, sizeof *cmds, cmp_cmd);
+        if (n_cmds > 0) qsort(cmds, (size_t)n_cmds, sizeof *cmds, cmp_cmd);
         for (i = 0; i < n_sensors; i++) {
             fw_sample_t s;
             fw_command_t cmd;
@@ -602,6 +675,7 @@ int main(int argc, char **argv)
             printf(" (%ld replayed commands not in the log, %ld logged commands not replayed, %ld samples the HAL "
                    "rejects)", not_logged, not_replayed, undelivered);
         }
+        if (c->undecodable) printf(" (%ld undecodable messages)", c->undecodable);
         printf("\n  max |d force| %.3g N, max |d voltage| %.3g V, max %" PRId64 " ulp; tolerance %ld ulp or %.3g "
                "absolute%s\n", max_df, max_dv, max_ulp, opt.tol_ulp, opt.tol_abs,
                opt.n_perturb ? "; gains PERTURBED (--perturb-gain)" : "");
@@ -612,11 +686,50 @@ int main(int argc, char **argv)
         }
         printf("%s\n", mismatches == 0 ? "PASS" : "FAIL");
     }
-    if (have_status) damperctl_msgs_controller_status_t_decode_cleanup(&last_status);
-    for (i = 0; i < n_sensors; i++) free(sensors[i].data);
-    for (i = 0; i < n_cmds; i++) free(cmds[i].raw.data);
-    free(sensors);
-    free(cmds);
-    (void)n_status;
     return mismatches == 0 ? 0 : EXIT_MISMATCH;
 }
+
+#ifndef DAMPERCTL_FW_REPLAY_NO_MAIN
+int main(int argc, char **argv)
+{
+    options_t opt;
+    collected_t col;
+    lcm_eventlog_t *log;
+    lcm_eventlog_event_t *ev;
+    int rc = parse_options(argc, argv, &opt);
+
+    if (rc >= 0) return rc;
+    if (opt.list) {
+        unsigned k;
+        for (k = 0; k < fw_n_designs; k++) {
+            char d[17];
+            digest_hex(fw_designs[k], d);
+            printf("%s %s %s %u %u %u\n", fw_designs[k]->name,
+                   fw_designs[k]->input_hash ? fw_designs[k]->input_hash : "-", d,
+                   (unsigned)fw_designs[k]->nx, (unsigned)fw_designs[k]->ny, (unsigned)fw_designs[k]->nu);
+        }
+        return 0;
+    }
+
+    collect_init(&col);
+    log = lcm_eventlog_create(opt.log_path, "r");
+    if (log == NULL) {
+        fprintf(stderr, "damperctl-fw-replay: cannot open log '%s': %s\n", opt.log_path, strerror(errno));
+        return EXIT_USAGE;
+    }
+    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+        const bool ok = collect_event(&col, opt.log_path, ev->eventnum, ev->channel, (const uint8_t *)ev->data,
+                                      ev->datalen, false);
+        lcm_eventlog_free_event(ev);
+        if (!ok) {
+            lcm_eventlog_destroy(log);
+            collect_free(&col);
+            return EXIT_USAGE;
+        }
+    }
+    lcm_eventlog_destroy(log);
+    rc = replay(&opt, &col);
+    collect_free(&col);
+    return rc;
+}
+#endif
