@@ -24,31 +24,48 @@ def slip_encode(b: bytes) -> bytes:
 
 
 class SlipDecoder:
+    """The firmware's SLIP receiver (firmware/hal/uart/slip.c), byte for byte: a frame is delivered
+    at its END only if it is exactly WIRE_SIZE bytes, with no invalid escape (ESC followed by
+    anything but ESC_END / ESC_ESC) and no escape left open; anything else is dropped and counted
+    once in ``bad`` (an empty frame, END END, is a separator). The buffer holds at most one frame
+    (compared with the C decoder: tests/flash/test_slip_differential.py)."""
+
     def __init__(self):
         self.buf = bytearray()
         self.esc = False
+        self.overflow = False  # too long or an invalid escape: drop at the END
         self.bad = 0
+
+    def _put(self, c):
+        if len(self.buf) < WIRE_SIZE:
+            self.buf.append(c)
+        else:
+            self.overflow = True
 
     def feed(self, data: bytes):
         """Complete frames (bytes) found in data."""
         out = []
         for c in data:
             if c == SLIP_END:
-                if len(self.buf) == WIRE_SIZE and not self.esc:
+                if len(self.buf) == WIRE_SIZE and not self.overflow and not self.esc:
                     out.append(bytes(self.buf))
-                elif self.buf or self.esc:
+                elif self.buf or self.overflow or self.esc:
                     self.bad += 1
                 self.buf.clear()
                 self.esc = False
+                self.overflow = False
             elif self.esc:
                 self.esc = False
-                self.buf.append(SLIP_END if c == SLIP_ESC_END else SLIP_ESC if c == SLIP_ESC_ESC else c)
-                if c not in (SLIP_ESC_END, SLIP_ESC_ESC):
-                    self.bad += 1
+                if c == SLIP_ESC_END:
+                    self._put(SLIP_END)
+                elif c == SLIP_ESC_ESC:
+                    self._put(SLIP_ESC)
+                else:
+                    self.overflow = True
             elif c == SLIP_ESC:
                 self.esc = True
             else:
-                self.buf.append(c)
+                self._put(c)
         return out
 
 
