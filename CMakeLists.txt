@@ -30,6 +30,18 @@ add_library(lcm_shared SHARED IMPORTED)
 set_target_properties(lcm_shared PROPERTIES IMPORTED_LOCATION ${LCM_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${LCM_INCLUDE_DIR})
 
+# Second build folder build/asan (make test, make fuzz): clang with ASan + UBSan on every host
+# target (the ctest suite runs again there) and the libFuzzer harnesses of tests/fuzz.
+option(DAMPERCTL_SANITIZE "ASan + UBSan on every host target, libFuzzer harnesses (clang)" OFF)
+if(DAMPERCTL_SANITIZE)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DAMPERCTL_SANITIZE needs clang (libFuzzer): CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
+                      -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 enable_testing()
 add_subdirectory(firmware)
 add_subdirectory(sim)
@@ -43,3 +55,4 @@ add_subdirectory(firmware/hal/uart)
 add_subdirectory(firmware/hal/socketcan)
 add_subdirectory(firmware/target)
 add_subdirectory(tests/flash)
+add_subdirectory(tests/fuzz)

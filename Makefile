@@ -10,7 +10,7 @@ LCMGEN_DIR := $(BUILD)/lcmgen
 JOBS ?= 2
 NETNS := scripts/netns-run
 
-.PHONY: all venv deps lcmgen gains build test run bench clean help
+.PHONY: all venv deps lcmgen gains build test run bench clean help asan fuzz
 all: build
 
 help:
@@ -18,6 +18,7 @@ help:
 	@echo "make test   - every test (host pytest, firmware CMocka, sim GoogleTest, closed loop over LCM)"
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
 	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json"
+	@echo "make fuzz   - every libFuzzer harness (tests/fuzz) for FUZZ_SECONDS (default 300) each, in build/asan"
 	@echo "make build  - firmware and simulator (CMake in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
@@ -60,9 +61,28 @@ $(CMAKE_BUILD)/.configured: CMakeLists.txt $(BUILD)/.deps-stamp $(LCMGEN_DIR)/.s
 build: $(CMAKE_BUILD)/.configured
 	cmake --build $(CMAKE_BUILD) -j $(JOBS)
 
-test: build
+test: build asan
 	cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
+	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_TEST_SECONDS) $(PY)
+	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
+
+# --- sanitizers and fuzzing (issue 11): clang, ASan + UBSan, libFuzzer in a second build folder -------
+ASAN_BUILD := $(BUILD)/asan
+FUZZ_SECONDS ?= 300
+FUZZ_TEST_SECONDS ?= 5
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# not under the sanitizers: the Cortex-M builds and QEMU (target code, not host code)
+ASAN_CTEST_EXCLUDE := fw_core_cortex_m4|fw_target_
+$(ASAN_BUILD)/.configured: CMakeLists.txt $(BUILD)/.deps-stamp $(LCMGEN_DIR)/.stamp firmware/gen/.stamp
+	CC=clang CXX=clang++ cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDAMPERCTL_SANITIZE=ON \
+	  -DLCM_INCLUDE_DIR=$(abspath $(SITE)/include) -DLCM_LIBRARY=$(abspath $(SITE)/lib/liblcm.so) \
+	  -DLCMGEN_DIR=$(abspath $(LCMGEN_DIR)) -DFW_GEN_DIR=$(abspath firmware/gen) >/dev/null
+	touch $@
+asan: $(ASAN_BUILD)/.configured
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+fuzz: asan
+	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_SECONDS) $(PY)
 
 run: build
 	$(NETNS) $(PY) -m damperctl run --default

@@ -127,7 +127,6 @@ class SimSession {
   std::int64_t steps_ = 0;
   double rate_hz_ = 0.0, period_s_ = 0.0;
   int substeps_ = 1;
-  bool first_period_ = true;
 };
 
 // Writes the road under every input (t,x_m,r0,rd0,...; earthquake: and ag), one row per
