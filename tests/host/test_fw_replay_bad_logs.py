@@ -7,7 +7,7 @@ import subprocess
 import lcm
 import pytest
 
-from damperctl import lcmio
+from damperctl.sil import lcmio
 
 from pathlib import Path
 

@@ -8,8 +8,8 @@ import time
 
 import lcm
 
-from damperctl import lcmio
-from damperctl.logcheck import check_log
+from damperctl.sil import lcmio
+from damperctl.logs.logcheck import check_log
 
 from .conftest import ROOT, unique_port
 

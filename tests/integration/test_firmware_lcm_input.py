@@ -11,7 +11,7 @@ import time
 import lcm
 import pytest
 
-from damperctl import lcmio
+from damperctl.sil import lcmio
 
 from .conftest import unique_port
 

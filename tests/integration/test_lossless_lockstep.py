@@ -12,9 +12,9 @@ import time
 import lcm
 import pytest
 
-from damperctl import lcmio
-from damperctl.logcheck import check_log
-from damperctl.metrics import run_metrics
+from damperctl.sil import lcmio
+from damperctl.logs.logcheck import check_log
+from damperctl.sil.metrics import run_metrics
 
 from .conftest import ROOT, unique_port
 
@@ -34,8 +34,8 @@ cases:
 RUN = """
 import json, sys
 from pathlib import Path
-from damperctl.runner import run_one
-from damperctl.scenario import load_scenario
+from damperctl.sil.runner import run_one
+from damperctl.sil.scenario import load_scenario
 scn = load_scenario(sys.argv[1])
 log, summ = run_one(scn, scn.roads[0], scn.cases[0], Path(sys.argv[2]), int(sys.argv[3]))
 print(json.dumps({"log": str(log), **summ}))
