@@ -28,7 +28,7 @@ enum ExitCode : int {
   kExitRuntime = 1,          // unexpected failure (I/O, ...)
   kExitUsage = 2,            // bad option or plant file
   kExitLcm = 3,              // LCM not usable, or firmware not ready
-  kExitFirmwareStopped = 4,  // 3 consecutive command timeouts
+  kExitFirmwareStopped = 4,  // lockstep: firmware dead (no command within --command-timeout-ms)
   kExitInterrupted = 130,    // SIGINT / SIGTERM
 };
 
@@ -67,7 +67,7 @@ struct SimOptions {
   double f_max = 0.0;                 // [N] > 0: every ideal_force actuator's limit
   double mr_force_scale = 1.0;        // [-] times every MR damper's force parameters
   int wait_ready_ms = 10000;
-  int command_timeout_ms = 2000;
+  int command_timeout_ms = 1000;  // lockstep: no command (after re-sends) this long -> firmware dead
   bool progress = false;
   std::string summary_json_path;
   bool help = false;
@@ -146,7 +146,6 @@ class SimSession {
   std::int64_t steps_ = 0;
   double rate_hz_ = 0.0, period_s_ = 0.0;
   int substeps_ = 1;
-  bool first_period_ = true;
   // payload step: the plant with the payload's mass and its weight as a generalized force
   std::int64_t payload_k_ = -1;
   bool payload_applied_ = false;
@@ -176,6 +175,7 @@ struct RunSummary {
   std::int64_t steps = 0;
   std::int64_t commands_missing = 0;
   std::int64_t commands_invalid = 0;  // undecodable, or non-finite force
+  std::int64_t samples_resent = 0;    // lockstep: samples published again (command late or lost)
   double wall_s = 0.0;
   double sim_s = 0.0;
   double sim_step_us = -1.0;   // [us] plant compute per step (< 0: not measured)
