@@ -1,11 +1,9 @@
 """Stock lcm-logplayer plays a run's log at real speed (issue 13): the log's event timestamps are
 the run's simulated time, so a 5 s hump log replays in 5 s +- 10 %.
 
-The log comes from the current run path (sil.runner.run_scenario: firmware + simulator over LCM).
-Until the simulator writes lockstep logs itself with simulated-time timestamps (the lossless
-branch), the logger stamps events with the wall clock of a 20-30x lockstep run and this test
-fails: it is marked xfail(strict=True), so it turns into a failure the moment it passes: then
-remove the marker."""
+The log comes from the current run path (sil.runner.run_scenario: firmware + simulator over LCM,
+the simulator writing the lockstep log with simulated-time event timestamps). With wall-clock
+timestamps of a 20-30x lockstep run it fails (5 s replayed in ~0.2 s, samples lost)."""
 import os
 import select
 import subprocess
@@ -54,8 +52,6 @@ def _replay_seconds(log: Path, port: int):
     return (times[-1] - times[0] if len(times) > 1 else 0.0), len(times)
 
 
-@pytest.mark.xfail(strict=True, reason="event timestamps are still the logger's wall clock (lossless branch: "
-                                       "sim-written logs in simulated time)")
 def test_logplayer_replays_a_5s_hump_log_in_5s(tmp_path):
     lcmio.check_multicast_route()
     (tmp_path / "logplayer_hump.yaml").write_text(SCENARIO)
