@@ -18,7 +18,7 @@ NETNS := scripts/netns-run
 # one progress line per step
 STEP := @printf '%-13s %s\n'
 
-.PHONY: all venv deps lcmgen gains build test run bench clean help
+.PHONY: all venv deps lcmgen gains build test run bench clean help asan fuzz
 all: build
 
 help:
@@ -26,6 +26,7 @@ help:
 	@echo "make test   - every test (host pytest, firmware CMocka, sim GoogleTest, closed loop over LCM)"
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
 	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json"
+	@echo "make fuzz   - every libFuzzer harness (tests/fuzz) for FUZZ_SECONDS (default 300) each, in build/asan"
 	@echo "make build  - firmware, simulator, SIL (cmake --preset dev in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
@@ -80,11 +81,37 @@ build: $(CMAKE_BUILD)/.configured $(LCMGEN_DIR)/.stamp
 	  { grep -E -B2 -A8 'error|Error [0-9]' $(BUILD)/build.log | head -120; echo "build failed: $(BUILD)/build.log"; exit 1; }
 	@grep -E 'warning:' $(BUILD)/build.log | sort -u || true
 
-test: build
+test: build asan
 	$(STEP) '[ctest]' 'firmware (CMocka), sim (GoogleTest), CLI, golden replay, flash, stand-alone CMake'
 	@cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(STEP) '[pytest]' 'tests/host tests/integration tests/flash'
 	@$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
+	$(STEP) '[fuzz]' 'every libFuzzer harness for $(FUZZ_TEST_SECONDS) s ($(ASAN_BUILD))'
+	@scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_TEST_SECONDS) $(PY)
+	$(STEP) '[ctest-asan]' 'the ctest suite again under ASan + UBSan ($(ASAN_BUILD))'
+	@cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
+
+# --- sanitizers and fuzzing (issue 11): clang, ASan + UBSan, libFuzzer in a second build folder -------
+ASAN_BUILD := $(BUILD)/asan
+FUZZ_SECONDS ?= 300
+FUZZ_TEST_SECONDS ?= 5
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# not under the sanitizers: the Cortex-M builds and QEMU (target code, not host code), and the
+# stand-alone CMake check (it configures its own gcc build)
+ASAN_CTEST_EXCLUDE := fw_core_cortex_m4|fw_target_|cmake_standalone
+$(ASAN_BUILD)/.configured: CMakeLists.txt CMakePresets.json $(BUILD)/.deps-stamp $(VENV)/.stamp $(LCMGEN_DIR)/.stamp firmware/gen/.stamp
+	$(STEP) '[configure]' 'clang, ASan + UBSan: cmake --preset $(CMAKE_PRESET) -B $(ASAN_BUILD) -DDAMPERCTL_SANITIZE=ON (log: $(BUILD)/configure-asan.log)'
+	@CC=clang CXX=clang++ cmake --preset $(CMAKE_PRESET) -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DDAMPERCTL_SANITIZE=ON -DCMAKE_PREFIX_PATH=$(LCM_PREFIX) -DDAMPERCTL_PYTHON=$(abspath $(PY)) \
+	  >$(BUILD)/configure-asan.log 2>&1 || { cat $(BUILD)/configure-asan.log; exit 1; }
+	@touch $@
+asan: $(ASAN_BUILD)/.configured
+	$(STEP) '[build-asan]' 'cmake --build $(ASAN_BUILD) -j $(JOBS) (log: $(BUILD)/build-asan.log)'
+	@cmake --build $(ASAN_BUILD) -j $(JOBS) >$(BUILD)/build-asan.log 2>&1 || \
+	  { grep -E -B2 -A8 'error|Error [0-9]' $(BUILD)/build-asan.log | head -120; echo "build failed: $(BUILD)/build-asan.log"; exit 1; }
+	@grep -E 'warning:' $(BUILD)/build-asan.log | sort -u || true
+fuzz: asan
+	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_SECONDS) $(PY)
 
 # CI (.ci/run): pip install . into a fresh venv (the dependencies pyproject.toml declares), then
 # damperctl --version and damperctl design from the project folder; and the full stand-alone CMake

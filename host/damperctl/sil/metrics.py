@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..models.comfort import wk_rms
+from ..models.comfort import shock_metrics, wk_rms
 
 
 def log_arrays(log, plant_file: dict):
@@ -37,6 +37,16 @@ def peak(x):
     return float(np.max(np.abs(x))) if x.size else float("nan")
 
 
+FINAL_S = 1.0  # [s] window of the *_final metrics
+
+
+def final_mean(x, rate_hz, window_s=FINAL_S):
+    """Mean of the last round(window_s * rate_hz) samples (the last second: a settled value)."""
+    x = np.asarray(x, dtype=float)
+    n = min(len(x), int(round(window_s * rate_hz)))
+    return float(np.mean(x[-n:])) if n > 0 else float("nan")
+
+
 def _named(z, prefix):
     return [n for n in z if n == prefix or n.startswith(prefix + "_")]
 
@@ -47,7 +57,9 @@ def _per(values, force_list=False):
 
 def vehicle_metrics(arr, rate_hz):
     """The vehicle metric set (SI). Per-wheel metrics (travel, tyre load) are lists [front, rear]
-    on the half car and scalars on the quarter car; passenger metrics are lists, one per seat."""
+    on the half car and scalars on the quarter car; passenger metrics are lists, one per seat.
+    ISO 2631-1 shock metrics of every run (W_k-weighted, models.comfort.shock_metrics):
+    *_vdv [m/s^1.75], *_mtvv [m/s^2] (largest 1 s running RMS), *_crest_factor [-]."""
     z = arr["z"]
     seqs = arr["sensor_seqs"]
     missing = sum(1 for s in set(seqs) if s not in arr["answered"])
@@ -60,15 +72,23 @@ def vehicle_metrics(arr, rate_hz):
         "susp_travel_peak": _per([peak(z[n]) for n in travel]),
         "tyre_load_rms_ratio": _per([rms(z[n]) / arr["static"][n] for n in tyres]),
         "force_rms": _per([rms(arr["force"][:, j]) for j in range(arr["force"].shape[1])] or [0.0]),
+        # signed means over the last second (payload sag, the steady force a sensor bias leaves)
+        "susp_travel_final": _per([final_mean(z[n], rate_hz) for n in travel]),
+        "force_final": _per([final_mean(arr["force"][:, j], rate_hz) for j in range(arr["force"].shape[1])] or [0.0]),
         "steps": len(set(seqs)),
         "commands_missing": missing,
     }
     if "pitch_acc" in z:
         m["pitch_acc_rms"] = rms(z["pitch_acc"])
+    shock = shock_metrics(z["body_acc"], rate_hz)
+    m.update({f"body_acc_{k}": v for k, v in shock.items()})
     seats = _named(z, "passenger_acc")
     if seats:
         m["passenger_acc_rms"] = [rms(z[n]) for n in seats]
         m["passenger_acc_wk_rms"] = [wk_rms(z[n], rate_hz, settle_s=0.0) for n in seats]
+        per_seat = [shock_metrics(z[n], rate_hz) for n in seats]
+        for k in ("vdv", "mtvv", "crest_factor"):
+            m[f"passenger_acc_{k}"] = [s[k] for s in per_seat]
     return m
 
 
