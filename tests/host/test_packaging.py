@@ -77,7 +77,7 @@ def test_pins_and_declarations_agree():
     extra = set(p) - set(d) - required_by(d)
     assert not extra, f"pinned in requirements.txt but neither declared in pyproject.toml nor needed by a declared package: {extra}"
     assert set(d) - set(p) == set(), f"declared in pyproject.toml but not pinned in requirements.txt: {set(d) - set(p)}"
-    bad = {n: (str(d[n].specifier), v) for n, v in p.items() if not d[n].specifier.contains(v, prereleases=True)}
+    bad = {n: (str(d[n].specifier), v) for n, v in p.items() if n in d and not d[n].specifier.contains(v, prereleases=True)}
     assert not bad, f"pins outside the declared ranges (range, pin): {bad}"
 
 
