@@ -13,7 +13,12 @@ sensor_ranges:
   susp_travel_rear: [-0.15, 0.15]
 scaling: {force: 1000.0, body_acc: 1.0, pitch_acc: 1.0, passenger_acc_1: 1.0, passenger_acc_2: 1.0,
           susp_travel_front: 100.0, susp_travel_rear: 100.0, tyre_defl_front: 100.0, tyre_defl_rear: 100.0}
-road_filter: {corner_hz: 0.5, gain: 1.0}
+road_filter: {corner_hz: 0.1, gain: 1.0}
+# Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
+# transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
+# washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
+body_force: {gain: 0.5, f_c: 0.3}
+accel_highpass: {f_c: 0.2}
 performance:
   - {signal: susp_travel_front, weight: W_zs}
   - {signal: susp_travel_rear, weight: W_zs}

@@ -16,7 +16,12 @@ sensor_ranges:
 # Signals scaled to order one before synthesis: force in kN, deflections in cm.
 scaling: {force: 1000.0, body_acc: 1.0, susp_travel: 100.0, tyre_defl: 100.0, body_pos: 100.0}
 # ISO roads are integrated white noise: r = gain / (s + 2 pi corner) w.
-road_filter: {corner_hz: 0.5, gain: 1.0}
+road_filter: {corner_hz: 0.1, gain: 1.0}
+# Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
+# transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
+# washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
+body_force: {gain: 0.5, f_c: 0.3}
+accel_highpass: {f_c: 0.2}
 # Weighted outputs z. The thesis weights body and wheel displacement; here the displacements are
 # taken relative (suspension stroke, tyre deflection) because those are what the travel and tyre
 # load constraints measure, and the absolute body position must follow the road below 1 Hz.

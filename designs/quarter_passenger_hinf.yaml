@@ -10,7 +10,12 @@ sensor_ranges:
   passenger_acc: [-50.0, 50.0]
   susp_travel: [-0.15, 0.15]
 scaling: {force: 1000.0, passenger_acc: 1.0, body_acc: 1.0, susp_travel: 100.0, tyre_defl: 100.0, body_pos: 100.0}
-road_filter: {corner_hz: 0.5, gain: 1.0}
+road_filter: {corner_hz: 0.1, gain: 1.0}
+# Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
+# transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
+# washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
+body_force: {gain: 0.5, f_c: 0.3}
+accel_highpass: {f_c: 0.2}
 performance:
   - {signal: susp_travel, weight: W_zs}
   - {signal: tyre_defl, weight: W_zu}

@@ -105,6 +105,9 @@ def cmd_run(args):
         mr = mr_characterization(out / "mr_characterization")
         print("MR damper, 2.5 Hz 1.5 cm: peak force " + ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()))
         building_case_plots(out / "building_el_centro")
+        from .synthesis.robustness import VEHICLE_DESIGNS, write_robustness
+        for name in VEHICLE_DESIGNS:   # before the family report, which tabulates them
+            print(write_robustness(root() / "designs" / f"{name}.yaml", out / "robustness")["verdict_line"])
         from .reports.family import family_report
         checks = family_report(out / "family")
         for sc, c in checks.items():
@@ -115,15 +118,47 @@ def cmd_run(args):
         print(f"-> {out / 'family' / 'report.html'}")
 
 
+def cmd_robustness(args):
+    """out/robustness/<design>.json (+ _box.csv): static stiffness, payload, bias, time constant,
+    disk margins, parameter box (synthesis.robustness)."""
+    from .synthesis.robustness import VEHICLE_DESIGNS, write_robustness
+    files = list(args.designs) or [root() / "designs" / f"{n}.yaml" for n in VEHICLE_DESIGNS]
+    out = _path(args.out, "out", "robustness")
+    for f in files:
+        r = write_robustness(f, out, n_random=args.points, seed=args.seed)
+        print(r["verdict_line"])
+
+
 def cmd_tune(args):
     import yaml
-    from .synthesis.tune import tune
-    limits = dict(kv.split("=") for kv in args.limit)
-    d, s, r = tune(args.file, args.comfort, {k: float(v) for k, v in limits.items()}, args.iso_class,
-                   args.speed_kmh, n_random=args.random, n_nm=args.iterations, seed=args.seed, spread=args.spread)
-    print(f"# score {s:.4f}; ratios closed loop / passive: " +
-          ", ".join(f"{k} {v}" for k, v in r.items() if k in set(args.comfort) | set(limits)))
-    print(yaml.safe_dump({"weights": d["weights"], "gamma_factor": d["gamma_factor"]}, sort_keys=True))
+    from .synthesis.tune import TUNED_KEYS, tune
+    limits = {}
+    for kv in args.limit:
+        k, sep, v = kv.partition("=")
+        try:
+            limits[k] = float(v)
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise DamperctlError(f"--limit {kv!r}: expected METRIC=MAX_RATIO, e.g. tyre_load_rms_ratio=1.08")
+    d, s, r = tune(args.file, args.comfort, limits, args.iso_class, args.speed_kmh, n_random=args.random,
+                   n_nm=args.iterations, seed=args.seed, spread=args.spread, robust=not args.no_robust)
+    shown = set(args.comfort) | set(limits)
+    print(f"# score {s:.4f}; ratios closed loop / passive (_lf: long-wave road): " +
+          ", ".join(f"{k} {_round(v)}" for k, v in r.items()
+                    if k.removesuffix("_lf") in shown or k in ("stiffness", "tau_s", "alpha_bound", "unstable_corners")))
+    print(yaml.safe_dump(_round({k: d[k] for k in TUNED_KEYS if d.get(k) is not None}), sort_keys=True))
+
+
+def _round(v, digits=4):
+    """Tuned values to ``digits`` significant digits (nested dicts and lists)."""
+    if isinstance(v, dict):
+        return {k: _round(x, digits) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_round(x, digits) for x in v]
+    if isinstance(v, float):
+        return float(f"{v:.{digits}g}")
+    return v
 
 
 def cmd_bench(args):
@@ -303,9 +338,19 @@ def main(argv=None):
     t.add_argument("--speed-kmh", type=float, default=72.0)
     t.add_argument("--random", type=int, default=60)
     t.add_argument("--iterations", type=int, default=250)
-    t.add_argument("--spread", type=float, default=1.0, help="decades of the random search around the file's values")
+    t.add_argument("--spread", type=float, default=1.0, help="step of the random walk from the best point so far [decades] (x 0.5, normal)")
     t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--no-robust", action="store_true", help="ignore the robustness limits (static stiffness, time "
+                   "constant, disk margin, accelerometer bias, parameter-box corners) while tuning")
     t.set_defaults(fn=cmd_tune)
+    rb = sub.add_parser("robustness", help="static stiffness, payload sag, accelerometer bias, slowest time constant, "
+                                           "disk margins and parameter box of vehicle designs -> out/robustness/",
+                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    rb.add_argument("designs", nargs="*", help="design files (default: the four vehicle H-infinity designs)")
+    rb.add_argument("--out", help="output folder (default: out/robustness)")
+    rb.add_argument("--points", type=int, default=200, help="seeded random points of the parameter box beside its 16 corners")
+    rb.add_argument("--seed", type=int, default=0, help="seed of the parameter box's random points")
+    rb.set_defaults(fn=cmd_robustness)
     b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
     b.add_argument("--out", help="output folder (default: out/bench)")
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")

@@ -158,7 +158,7 @@ def _fmt(v):
     return f"{v:.3g}"
 
 
-def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_metrics):
+def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_metrics, extra=()):
     md = ["# damperctl: the thesis's vehicle family, passive vs H-infinity", "",
           "Frequency responses are the host model's; time histories, SIL metrics and the frequency-response "
           "check come from the logs of runs through the firmware. The comfort table is the linear model of the "
@@ -186,6 +186,7 @@ def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_
         md.append(f"| {r['design']} | {r['class']} | {r['speed_kmh']:g} | {_fmt(p.get('passenger_acc_wk_rms', float('nan')))} | "
                   f"{_fmt(a.get('passenger_acc_wk_rms', float('nan')))} | {_fmt(p['body_acc_wk_rms'])} | "
                   f"{_fmt(a['body_acc_wk_rms'])} | {_fmt(q['susp_travel_rms'])} | {_fmt(q['tyre_load_rms_ratio'])} |")
+    md += list(extra)
     text = "\n".join(md) + "\n"
     (outdir / "report.md").write_text(text)
     (outdir / "report.html").write_text(markdown_to_html(text, "damperctl vehicle family"))
@@ -250,5 +251,7 @@ def family_report(outdir: Path | None = None):
     table = comfort_table(designs)
     (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
     (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
-    write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil)
+    from .robustness import robustness_section
+    extra = robustness_section(outdir, designs, root() / "out" / "robustness", root() / "out")
+    write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil, extra)
     return checks

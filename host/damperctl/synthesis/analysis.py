@@ -76,11 +76,12 @@ def road_delays(plant, speed_mps):
     return [r.offset_m / speed_mps for r in plant.model.roads]
 
 
-def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000, dt=None):
+def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000, dt=None, n_min=None):
     """Predicted vehicle metrics (names as ``metrics.vehicle_metrics``) on an ISO road from the
     linear model: the passive plant with K=None. Rear roads delayed by offset / V.
     With ``dt``, K is the discrete controller and the loop is the sampled one the firmware and
-    simulator run (``synthesis.discrete.discrete_closed_loop``)."""
+    simulator run (``synthesis.discrete.discrete_closed_loop``). ``n_min`` [cycles/m]: the road's
+    lowest spatial frequency (default: content from 0.05 Hz)."""
     outs = plant.default_outputs
     if dt is not None and K is not None:
         from .discrete import discrete_closed_loop
@@ -88,7 +89,8 @@ def linear_metrics(plant, K, sensors, road_class, speed_mps, nf=2000, dt=None):
     else:
         cl = closed_loop(plant, K, sensors, outs)
     weighted = [o for o in outs if o == "body_acc" or o.startswith("passenger_acc")]
-    r = iso_rms(cl, outs, road_class, speed_mps, weighted=weighted, nf=nf, n_roads=len(plant.model.roads),
+    r = iso_rms(cl, outs, road_class, speed_mps, weighted=weighted, nf=nf,
+                f_lo=0.05 if n_min is None else n_min * speed_mps, n_roads=len(plant.model.roads),
                 road_delays_s=road_delays(plant, speed_mps))
     per = lambda prefix: [o for o in outs if o == prefix or o.startswith(prefix + "_")]  # noqa: E731
     one = lambda v: v if len(v) > 1 else v[0]  # noqa: E731

@@ -36,7 +36,11 @@ COMMON_SPEC = {
 }
 METHOD_SPECS = {
     "hinf": {"scaling": Field(dict), "road_filter": Field(dict), "performance": Field(list),
-             "weights": Field(dict), "gamma_factor": Field(float, lo=1.0, hi=10.0)},
+             "weights": Field(dict), "gamma_factor": Field(float, lo=1.0, hi=10.0),
+             # robustness additions (synthesis/hinf.py): body-force disturbance weight and the
+             # accelerometer washout inside the design; optional so that a thesis-only design loads
+             "body_force": Field(dict, required=False, default=None),
+             "accel_highpass": Field(dict, required=False, default=None)},
     "lqg": {"known_input": Field((str, type(None)), required=False, default=None), "regulated": Field(dict),
             "control_weight": Field(float, positive=True), "ground_noise": Field(float, positive=True),
             "sensor_noise": Field(dict)},
@@ -95,7 +99,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
     path = Path(path)
     d = load_design_file(path)
     if overrides:
-        d = check(path, "", {**d, **overrides}, _spec(d))
+        d = check(path, "", {k: v for k, v in {**d, **overrides}.items() if v is not None}, _spec(d))
     plant_path = (root() / d["plant"]).resolve()
     if not plant_path.exists():
         raise ConfigError(path, "plant", d["plant"], "no such parameter file")
@@ -208,12 +212,20 @@ def _hinf(path, d, plant, meas):
             raise ConfigError(path, f"performance[{i}].signal", p["signal"], "plant has no such signal")
         perf.append((p["signal"], wts[p["weight"]]))
     rf = check(path, "road_filter", d["road_filter"], {"corner_hz": Field(float, positive=True), "gain": Field(float, positive=True)})
+    bf = None if d["body_force"] is None else check(
+        path, "body_force", d["body_force"], {"gain": Field(float, positive=True), "f_c": Field(float, positive=True)})
+    hp = None if d["accel_highpass"] is None else check(
+        path, "accel_highpass", d["accel_highpass"], {"f_c": Field(float, positive=True)})["f_c"]
+    if hp is not None and not hinf.accelerometers(plant, meas):
+        raise ConfigError(path, "accel_highpass", d["accel_highpass"], "the design measures no acceleration")
     n_gain = float(np.abs(wts["W_n"](0)))
-    P, _ = hinf.generalized_plant(plant, meas, perf, {"W_u": wts["W_u"]}, n_gain, scales,
-                                  2 * np.pi * rf["corner_hz"], rf["gain"])
+    P, _, _ = hinf.generalized_plant(plant, meas, perf, {"W_u": wts["W_u"]}, n_gain, scales,
+                                     2 * np.pi * rf["corner_hz"], rf["gain"], body_force=bf, accel_highpass_hz=hp)
     try:
         Ks, _, gamma, gopt, _ = hinf.synthesize(P, len(meas), len(plant.model.actuators), d["gamma_factor"])
     except hinf.SynthesisError as e:
         raise DamperctlError(f"{path}: {e}") from None
     K = hinf.scale_controller(Ks, [scales.get(m, 1.0) for m in meas], scales["force"])
+    if hp is not None:   # the firmware controller is K_core(s) HP(s): zero DC gain from accelerometers
+        K = control.series(hinf.measurement_washout(plant, meas, hp), K)
     return K, gamma, gopt

@@ -1,18 +1,31 @@
 """H-infinity mixed-sensitivity synthesis (thesis ch. 3-4) through slycot's SB10AD.
 
-Generalized plant (all signals scaled to order one, see ``Scaling``):
+Generalized plant P: [w; u] -> [z; y], all signals scaled to order one (``scales``):
 
-    w = [w_road, n_1 .. n_ny]          road shaping input and measurement noises
-    u = f / force_scale                actuator force(s) in kN by default
-    z = [W_zs x_body, W_zu d_tyre, W_zs2 a_body, (W_zs2 a_pitch), W_u u]
-    y = [y_1 + W_n n_1, ...]           the design's measurements, scaled
+    w = [w_road, w_F_1 .. w_F_na, n_1 .. n_ny]   road, body force per corner, measurement noise
+    u = f / force_scale                          actuator force(s), kN by default
+    z = [W_p(s) p for each performance signal p, W_u u_j for each actuator]
+    y = [HP(y_1) + W_n n_1, ...]                 measurements; accelerometers washed out
 
-The road displacement is white noise through r = a_r / (s + w_0) (ISO 8608 roads are integrated
-white noise in velocity, w_0 keeps the plant stabilisable); the tyre damper sees
-r_dot = -w_0 r + a_r w_road. SB10AD is run first with gamma bisection (job=1, bounded start) to
-estimate gamma_opt, then at ``gamma_factor`` x gamma_opt with job=4: a suboptimal, well
-conditioned controller that float32 firmware can carry (MODELS.md section 3).
-Closed loop convention: positive feedback, u = K y.
+Road: ISO 8608 roads are integrated white noise in velocity; the design road is
+r = a_r / (s + w_0) w_road with the corner w_0 at ISO 8608's lowest band (0.011 cycles/m, 0.1 Hz
+at 36 km/h), so the synthesis sees long-wave content that moves the body with the road
+(r_dot = -w_0 r + a_r w_road drives the tyre damper). Without it the low-frequency stroke is
+invisible to the design and a spring-cancelling controller looks optimal.
+
+Body force (payload, load transfer): W_F(s) = g_F w_F / (s + w_F) at the body point of each
+actuator. Its weighted stroke makes a controller that cancels the spring's static stiffness
+infinitely costly: a payload must sag about as on the passive car.
+
+Accelerometer washout ("high-pass on the acceleration channels inside the design"): every
+m/s^2 measurement passes HP(s) = s / (s + w_h) before the noise is added, so the synthesized
+controller sees the accelerometer only above w_h and cannot invert HP without amplifying
+noise at DC; the firmware controller is K_core(s) HP(s): zero DC gain from every
+accelerometer, hence no steady force from a bias or slow drift.
+
+SB10AD is run first with gamma bisection (job=4 at each trial, bounded start) to estimate
+gamma_opt, then at ``gamma_factor`` x gamma_opt: a suboptimal, well conditioned controller that
+float32 firmware can carry (MODELS.md section 3). Closed loop convention: positive feedback, u = K y.
 """
 from __future__ import annotations
 
@@ -24,6 +37,7 @@ import slycot
 
 from ..config.errors import DamperctlError
 from ..models.statespace import first_order, signal_rows
+from . import weights as W
 
 
 class SynthesisError(DamperctlError):
@@ -46,61 +60,90 @@ def _ss(tf):
     return control.tf2ss(tf) if isinstance(tf, control.TransferFunction) else tf
 
 
-def generalized_plant(plant, measurements, perf, weights, noise_gain, scales, road_w0, road_gain):
+def corner_forces(model):
+    """(n, n_a) generalized force of a unit upward force [N] at the body point of each actuator
+    (payload, load transfer): the body rows of the actuator input matrix."""
+    body = [i for i, d in enumerate(model.dof) if d == "body" or d.startswith("body.")]
+    F = np.zeros((model.n, len(model.actuators)))
+    F[body] = model.Bf[body]
+    return F
+
+
+def accelerometers(plant, measurements):
+    """Indices of the measurements in m/s^2."""
+    return [i for i, m in enumerate(measurements) if plant.signal(m).unit == "m/s^2"]
+
+
+def measurement_washout(plant, measurements, f_c):
+    """Diagonal pre-filter of the controller: s / (s + 2 pi f_c) on each accelerometer, 1 on the
+    other measurements (``f_c`` None: identity)."""
+    acc = accelerometers(plant, measurements) if f_c else []
+    blocks = [control.tf2ss(W.washout(f_c)) if i in acc else control.ss([], [], [], [[1.0]])
+              for i in range(len(measurements))]
+    return control.append(*blocks)
+
+
+def generalized_plant(plant, measurements, perf, weights, noise_gain, scales, road_w0, road_gain,
+                      body_force=None, accel_highpass_hz=None):
     """Build the generalized plant P: [w; u] -> [z; y] (see module docstring).
 
     ``perf``: list of (signal name, weight system) for the weighted performance outputs;
     ``weights['W_u']``: weight on the (scaled) control; ``scales``: signal name -> multiplier
-    (SI -> design units), ``scales['force']`` = N per design unit of u.
+    (SI -> design units), ``scales['force']`` = N per design unit of u and of w_F;
+    ``body_force``: {"gain": g_F [design force units], "f_c": [Hz]} or None;
+    ``accel_highpass_hz``: washout corner of the accelerometers [Hz] or None.
+    Returns (P, z_names, w_names).
     """
     model = plant.model
-    n_r, n_a = len(model.roads), len(model.actuators)
+    n_r, n_a, ny = len(model.roads), len(model.actuators), len(measurements)
     A, B = first_order(model)
     names = [s for s, _ in perf] + list(measurements)
     C, D = signal_rows(model, [plant.signal(s) for s in names])
+    Minv = np.linalg.inv(model.M)
+    Fc = corner_forces(model)
+    BF = np.vstack([np.zeros((model.n, n_a)), Minv @ Fc])
+    DF = np.array([plant.signal(s).a @ Minv @ Fc for s in names])   # accelerations feel F at once
     S = np.diag([scales.get(s, 1.0) for s in names])
-    C, D = S @ C, S @ D
-    n = A.shape[0]
-    # Road shaping state r_s (one road; every road input sees it, delays ignored in design).
-    Ar = np.array([[-road_w0]])
-    # plant inputs [r; r_dot; f]; r = r_s, r_dot = -w0 r_s + a_r w; f = force_scale u
-    Br_r = np.ones((n_r, 1))
-    Brd_r = -road_w0 * np.ones((n_r, 1))
-    Brd_w = road_gain * np.ones((n_r, 1))
-    Bmech_r, Bmech_rd, Bmech_f = B[:, :n_r], B[:, n_r:2 * n_r], B[:, 2 * n_r:]
-    Dr, Drd, Df = D[:, :n_r], D[:, n_r:2 * n_r], D[:, 2 * n_r:]
     fs = scales["force"]
-    A0 = np.block([[A, Bmech_r @ Br_r + Bmech_rd @ Brd_r], [np.zeros((1, n)), Ar]])
-    Bw0 = np.vstack([Bmech_rd @ Brd_w, [[road_gain]]])
-    Bu0 = np.vstack([Bmech_f * fs, np.zeros((1, n_a))])
-    C0 = np.hstack([C, Dr @ Br_r + Drd @ Brd_r])
-    Dw0 = Drd @ Brd_w
-    Du0 = Df * fs
-    base = control.ss(A0, np.hstack([Bw0, Bu0]), C0, np.hstack([Dw0, Du0]))
-    # Weights on the performance channels and on u.
-    npf, ny = len(perf), len(measurements)
-    Wz = control.append(*[_ss(w) for _, w in perf], *[_ss(weights["W_u"])] * n_a)
-    # Assemble with interconnect-free algebra: z_perf = Wz_perf(base_perf), z_u = W_u u.
-    # P inputs [w_road, noises(ny), u(n_a)], outputs [z(npf + n_a), y(ny)]
-    nw = 1 + ny
-    # Stack: base_ext outputs [perf(npf), u(n_a), y(ny)] from inputs [w_road, noise(ny), u]
-    Cb, Db = base.C, base.D
-    C_ext = np.vstack([Cb[:npf], np.zeros((n_a, Cb.shape[1])), Cb[npf:]])
-    D_ext = np.zeros((npf + n_a + ny, nw + n_a))
-    D_ext[:npf, 0] = Db[:npf, 0]
-    D_ext[:npf, nw:] = Db[:npf, 1:]
-    D_ext[npf:npf + n_a, nw:] = np.eye(n_a)
-    D_ext[npf + n_a:, 0] = Db[npf:, 0]
-    D_ext[npf + n_a:, 1:1 + ny] = noise_gain * np.eye(ny)
-    D_ext[npf + n_a:, nw:] = Db[npf:, 1:]
-    B_ext = np.zeros((base.A.shape[0], nw + n_a))
-    B_ext[:, 0] = base.B[:, 0]
-    B_ext[:, nw:] = base.B[:, 1:]
-    ext = control.ss(base.A, B_ext, C_ext, D_ext)
-    Wfull = control.append(Wz, control.ss(np.zeros((0, 0)), np.zeros((0, ny)), np.zeros((ny, 0)), np.eye(ny)))
-    P = control.series(ext, Wfull)
+    u_names = [f"u{j}" for j in range(n_a)]
+    F_names = [f"F{j}" for j in range(n_a)]
+    s_names = [f"s{i}" for i in range(len(names))]
+    nF = n_a if body_force else 0
+    G = control.ss(A, np.hstack([B[:, :2 * n_r], B[:, 2 * n_r:] * fs, BF[:, :nF] * fs]), S @ C,
+                   S @ np.hstack([D[:, :2 * n_r], D[:, 2 * n_r:] * fs, DF[:, :nF] * fs]),
+                   inputs=[f"r{j}" for j in range(n_r)] + [f"rd{j}" for j in range(n_r)] + u_names + F_names[:nF],
+                   outputs=s_names, name="G")
+    # road shaping state r_s: every road input sees it (wheelbase delays ignored in the design)
+    R = control.ss([[-road_w0]], [[road_gain]],
+                   np.vstack([np.ones((n_r, 1)), -road_w0 * np.ones((n_r, 1))]),
+                   np.vstack([np.zeros((n_r, 1)), road_gain * np.ones((n_r, 1))]),
+                   inputs=["w_road"], outputs=[f"r{j}" for j in range(n_r)] + [f"rd{j}" for j in range(n_r)], name="R")
+    blocks, w_names = [G, R], ["w_road"]
+    for j in range(nF):
+        wf = control.tf2ss(W.lowpass1(body_force["gain"], body_force["f_c"]))
+        blocks.append(control.ss(wf, inputs=[f"wF{j}"], outputs=[F_names[j]], name=f"WF{j}"))
+        w_names.append(f"wF{j}")
+    acc = accelerometers(plant, measurements) if accel_highpass_hz else []
+    npf = len(perf)
+    for i in range(ny):
+        meas_sig = s_names[npf + i]
+        if i in acc:
+            hp = control.tf2ss(W.washout(accel_highpass_hz))
+            blocks.append(control.ss(hp, inputs=[meas_sig], outputs=[f"h{i}"], name=f"HP{i}"))
+            meas_sig = f"h{i}"
+        blocks.append(control.ss([], [], [], [[1.0, noise_gain]], inputs=[meas_sig, f"n{i}"], outputs=[f"y{i}"],
+                                 name=f"Y{i}"))
+        w_names.append(f"n{i}")
+    for k, (_, wt) in enumerate(perf):
+        blocks.append(control.ss(_ss(wt), inputs=[s_names[k]], outputs=[f"z{k}"], name=f"Wz{k}"))
+    for j in range(n_a):
+        blocks.append(control.ss(_ss(weights["W_u"]), inputs=[u_names[j]], outputs=[f"zu{j}"], name=f"Wu{j}"))
+    z = [f"z{k}" for k in range(npf)] + [f"zu{j}" for j in range(n_a)]
+    P = control.interconnect(blocks, inplist=w_names + u_names, outlist=z + [f"y{i}" for i in range(ny)],
+                             check_unused=False)
+    P = control.ss(P.A, P.B, P.C, P.D)
     z_names = [f"W*{s}" for s, _ in perf] + [f"W_u*u{j}" for j in range(n_a)]
-    return P, z_names
+    return P, z_names, w_names
 
 
 def _sb10ad(P, nmeas, ncon, gamma):

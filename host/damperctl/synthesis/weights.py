@@ -37,6 +37,17 @@ def highpass1(gain, f_c, ratio=100.0):
     return control.tf([gain / w, gain], [1.0 / (ratio * w), 1.0])
 
 
+def lowpass1(gain, f_c):
+    """First-order low-pass, DC gain ``gain``, corner f_c: g w / (s + w)."""
+    w = TWO_PI * f_c
+    return control.tf([gain * w], [1.0, w])
+
+
+def washout(f_c):
+    """First-order high-pass (washout) with an exact zero at DC: s / (s + w)."""
+    return control.tf([1.0, 0.0], [1.0, TWO_PI * f_c])
+
+
 KINDS = {
     "constant": (constant, {"gain": Field(float, positive=True)}),
     "bandpass2": (bandpass2, {"gain": Field(float, positive=True), "f_lo": Field(float, positive=True),

@@ -1,0 +1,107 @@
+"""Robustness in the family report: a table of every figure of ``synthesis.robustness`` (passive
+beside controlled), the SIL runs that test the same things through the firmware (payload step,
+accelerometer bias step, long-wave road), and the Bode plot of each controller so that its DC
+behaviour is visible (zero gain from the accelerometers, no spring cancellation from the stroke)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..synthesis.robustness import LIMITS  # noqa: E402
+
+ROBUST_ROADS = ("payload_step", "accel_bias", "iso_C_72kmh_lf")
+
+
+def _v(x, scale=1.0, digits=3):
+    if x is None:
+        return "-"
+    if isinstance(x, list):
+        return " / ".join(_v(v, scale, digits) for v in x)
+    return f"{x * scale:.{digits}g}"
+
+
+def bode_figure(outdir: Path, design) -> Path:
+    """|K| and phase of every measurement -> force channel of the continuous controller, SI units."""
+    f = np.geomspace(1e-3, 200.0, 600)
+    H = design.K(2j * np.pi * f)
+    H = H.reshape(design.K.noutputs, design.K.ninputs, -1)
+    fig, (am, ph) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    for j in range(H.shape[0]):
+        for i, m in enumerate(design.measurements):
+            unit = design.plant.signal(m).unit
+            lab = f"{m} -> force{'' if H.shape[0] == 1 else ' ' + design.plant.model.actuators[j].name} [N/({unit})]"
+            am.loglog(f, np.abs(H[j, i]), label=lab)
+            ph.semilogx(f, np.degrees(np.unwrap(np.angle(H[j, i]))), label=lab)
+    am.set_ylabel("|K| [N per unit of the measurement]")
+    am.set_title(f"{design.name}: controller frequency response (DC at the left)")
+    am.grid(True, which="both", alpha=0.3)
+    am.legend(fontsize=7, loc="lower right")
+    ph.set_ylabel("phase [deg]")
+    ph.set_xlabel("frequency [Hz]")
+    ph.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = outdir / f"bode_{design.name}.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _sil_rows(sc, metrics_path: Path):
+    if not metrics_path.exists():
+        return [f"| {sc} | (no {metrics_path.name}: run make run) | | | | |"]
+    runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(metrics_path.read_text())["runs"]}
+    rows = []
+    for road in ROBUST_ROADS:
+        cases = [c for (rd, c) in runs if rd == road]
+        for c in sorted(cases, key=lambda c: c != "passive"):
+            m = runs[(road, c)]
+            rows.append(f"| {sc} | {road} | {c} | {_v(m.get('susp_travel_final'), 1e3)} | {_v(m.get('force_final'), 1, 4)} | "
+                        f"{_v(m.get('susp_travel_rms'), 1e3)} / {_v(m.get('tyre_load_rms_ratio'))} |")
+    return rows or [f"| {sc} | (no robustness roads in {metrics_path}) | | | | |"]
+
+
+def robustness_section(outdir: Path, designs, robust_dir: Path, out_root: Path):
+    """Markdown lines of the report's robustness part; Bode PNGs are written to ``outdir``."""
+    L = LIMITS
+    md = ["", "## Robustness (sampled loop, `damperctl robustness`)", "",
+          f"Limits: static stiffness >= {L['static_stiffness_ratio_min']} x passive per corner; slowest closed-loop "
+          f"time constant <= {L['slowest_time_constant_s_max']:g} s; disk margin at the actuators (all at once) at "
+          f"least [{L['disk_gain_lo_max']}, {L['disk_gain_hi_min']:g}] in gain and {L['disk_phase_deg_min']:g} deg; "
+          f"parameter box (sprung mass -10/+40 %, tyre +-20 %, spring +-10 %, damping +-30 %) stable at "
+          f">= {L['box_points_min']} points with W_k <= {L['box_worst_wk_ratio_max']} x the passive car of the same "
+          "parameters. Payload sag in mm (compression positive), bias response to 0.05 m/s^2 on every accelerometer.", "",
+          "| design | static stiffness ratio | payload sag [mm] ctrl / passive | bias force [N] | bias stroke [mm] | "
+          "slowest tau [s] ctrl / passive | disk gain | disk phase [deg] | per-actuator disk gain | box points | box all stable | box worst W_k ratio | verdict |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for d in designs:
+        p = robust_dir / f"{d.name}.json"
+        if not p.exists():
+            md.append(f"| {d.name} | not computed: `damperctl robustness designs/{d.name}.yaml` | | | | | | | | | | | |")
+            continue
+        r = json.loads(p.read_text())
+        dm, box = r["disk_margin"], r["parameter_box"]
+        per = "; ".join(f"[{x['gain'][0]:.2f}, {x['gain'][1]:.2f}]" for x in dm["per_loop"])
+        ok = all(r.get("verdict", {}).values())
+        md.append(f"| {d.name} | {_v(r['static_stiffness_ratio'])} (1) | {_v(r['payload']['sag_m'], 1e3)} / "
+                  f"{_v(r['payload']['passive_sag_m'], 1e3)} | {_v(r['accel_bias']['force_n'], 1, 2)} (0) | "
+                  f"{_v(r['accel_bias']['stroke_m'], 1e3, 2)} (0) | {r['slowest_time_constant_s']:.2f} / "
+                  f"{r['passive_slowest_time_constant_s']:.2f} | [{dm['gain'][0]:.2f}, {dm['gain'][1]:.2f}] | "
+                  f"{dm['phase_deg']:.1f} | {per} | {box['points']} | {box['all_stable']} | {box['worst_wk_ratio']:.3f} | "
+                  f"{'PASS' if ok else 'FAIL'} |")
+    md += ["", "### Through the firmware: payload step, accelerometer bias step, long-wave road", "",
+           "Final values are the mean over the last second of the run (signed; per corner).", "",
+           "| scenario | road | case | travel final [mm] | force final [N] | travel RMS [mm] / tyre load RMS ratio |",
+           "|---|---|---|---|---|---|"]
+    for d in designs:
+        md += _sil_rows(d.name, out_root / d.name / "metrics.json")
+    md += ["", "### Controller frequency responses (Bode)", ""]
+    for d in designs:
+        png = bode_figure(outdir, d)
+        md.append(f"![{png.stem}]({png.name})")
+    return md
