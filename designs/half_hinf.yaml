@@ -17,8 +17,8 @@ road_filter: {corner_hz: 0.1, gain: 1.0}
 # Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
 # transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
 # washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
-body_force: {gain: 0.5, f_c: 0.3}
-accel_highpass: {f_c: 0.2}
+body_force: {f_c: 0.06347, gain: 10.45}
+accel_highpass: {f_c: 0.1303}
 performance:
   - {signal: susp_travel_front, weight: W_zs}
   - {signal: susp_travel_rear, weight: W_zs}
@@ -27,10 +27,10 @@ performance:
   - {signal: body_acc, weight: W_zs2}
   - {signal: pitch_acc, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, gain: 0.79, f_c: 1.6}
-  W_zu: {type: bandpass2, gain: 0.93, f_lo: 8.0, f_hi: 14.0}
-  W_zs2: {type: bandpass2, gain: 4.0, f_lo: 1.23, f_hi: 3.7}
-  W_u: {type: highpass1, gain: 0.82, f_c: 54.0}
-  W_n: {type: constant, gain: 0.0215}
-gamma_factor: 2.34
+  W_zs: {type: lowpass2, f_c: 0.3039, gain: 1.763}
+  W_zu: {type: bandpass2, f_hi: 696.0, f_lo: 662.9, gain: 1.883}
+  W_zs2: {type: bandpass2, f_hi: 18.02, f_lo: 0.6676, gain: 39.87}
+  W_u: {type: highpass1, f_c: 123.9, gain: 7.442}
+  W_n: {type: constant, gain: 1.03}
+gamma_factor: 1.829
 discretization: {rate_hz: 1000.0, method: tustin}

@@ -20,8 +20,8 @@ road_filter: {corner_hz: 0.1, gain: 1.0}
 # Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
 # transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
 # washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
-body_force: {f_c: 0.4302, gain: 4.82}
-accel_highpass: {f_c: 0.7142}
+body_force: {f_c: 0.4286, gain: 4.899}
+accel_highpass: {f_c: 0.714}
 # Weighted outputs z. The thesis weights body and wheel displacement; here the displacements are
 # taken relative (suspension stroke, tyre deflection) because those are what the travel and tyre
 # load constraints measure, and the absolute body position must follow the road below 1 Hz.
@@ -30,12 +30,12 @@ performance:
   - {signal: tyre_defl, weight: W_zu}     # wheel hop band 8-14 Hz (road holding)
   - {signal: body_acc, weight: W_zs2}     # comfort
 weights:
-  W_zs: {type: lowpass2, f_c: 0.6387, gain: 0.2242}
-  W_zu: {type: bandpass2, f_hi: 7.54, f_lo: 7.181, gain: 2.846}
-  W_zs2: {type: bandpass2, f_hi: 1.65, f_lo: 0.1175, gain: 4.463}
-  W_u: {type: highpass1, f_c: 472.5, gain: 0.7916}
-  W_n: {type: constant, gain: 0.2044}
-gamma_factor: 3.436
+  W_zs: {type: lowpass2, f_c: 0.6381, gain: 0.2215}
+  W_zu: {type: bandpass2, f_hi: 7.347, f_lo: 7.197, gain: 2.835}
+  W_zs2: {type: bandpass2, f_hi: 1.65, f_lo: 0.119, gain: 4.774}
+  W_u: {type: highpass1, f_c: 466.3, gain: 0.7925}
+  W_n: {type: constant, gain: 0.2017}
+gamma_factor: 3.46
 discretization: {rate_hz: 1000.0, method: tustin}
 # Semi-active variant quarter_hinf_clipped (issue 4.6, "clipped H-infinity"): the same controller
 # on the MR-damper quarter car; it ignores the measured damper force (zero column), the

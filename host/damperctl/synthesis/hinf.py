@@ -18,7 +18,7 @@ actuator. Its weighted stroke makes a controller that cancels the spring's stati
 infinitely costly: a payload must sag about as on the passive car.
 
 Accelerometer washout ("high-pass on the acceleration channels inside the design"): every
-m/s^2 measurement passes HP(s) = s / (s + w_h) before the noise is added, so the synthesized
+measured acceleration (m/s^2, and rad/s^2 of the half car's pitch) passes HP(s) = s / (s + w_h) before the noise is added, so the synthesized
 controller sees the accelerometer only above w_h and cannot invert HP without amplifying
 noise at DC; the firmware controller is K_core(s) HP(s): zero DC gain from every
 accelerometer, hence no steady force from a bias or slow drift.
@@ -74,10 +74,16 @@ def accelerometers(plant, measurements):
     return [i for i, m in enumerate(measurements) if plant.signal(m).unit == "m/s^2"]
 
 
+def accelerations(plant, measurements):
+    """Indices of the measured accelerations, linear (m/s^2) and angular (rad/s^2): the channels
+    the washout acts on (an angular acceleration is a difference of accelerometers)."""
+    return [i for i, m in enumerate(measurements) if plant.signal(m).unit in ("m/s^2", "rad/s^2")]
+
+
 def measurement_washout(plant, measurements, f_c):
-    """Diagonal pre-filter of the controller: s / (s + 2 pi f_c) on each accelerometer, 1 on the
-    other measurements (``f_c`` None: identity)."""
-    acc = accelerometers(plant, measurements) if f_c else []
+    """Diagonal pre-filter of the controller: s / (s + 2 pi f_c) on each measured acceleration, 1 on
+    the other measurements (``f_c`` None: identity)."""
+    acc = accelerations(plant, measurements) if f_c else []
     blocks = [control.tf2ss(W.washout(f_c)) if i in acc else control.ss([], [], [], [[1.0]])
               for i in range(len(measurements))]
     return control.append(*blocks)
@@ -123,7 +129,7 @@ def generalized_plant(plant, measurements, perf, weights, noise_gain, scales, ro
         wf = control.tf2ss(W.lowpass1(body_force["gain"], body_force["f_c"]))
         blocks.append(control.ss(wf, inputs=[f"wF{j}"], outputs=[F_names[j]], name=f"WF{j}"))
         w_names.append(f"wF{j}")
-    acc = accelerometers(plant, measurements) if accel_highpass_hz else []
+    acc = accelerations(plant, measurements) if accel_highpass_hz else []
     npf = len(perf)
     for i in range(ny):
         meas_sig = s_names[npf + i]
