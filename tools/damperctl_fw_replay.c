@@ -137,8 +137,13 @@ static uint64_t gains_digest(const fw_gains_t *g)
     size_t i;
     h = fnv_u8(fnv_u8(fnv_u8(fnv_u8(h, g->nx), g->ny), g->nu), g->output_kind);
     h = fnv_floats(h, &g->dt, 1);
-    h = fnv_floats(h, g->A, nx * nx);
-    h = fnv_floats(h, g->B, nx * ny);
+    h = fnv_u8(h, g->anti_windup);
+    h = fnv_u8(h, g->n_groups);
+    for (i = 0; g->groups != NULL && i < g->n_groups; i++) {
+        h = fnv_u8(fnv_u8(fnv_u8(h, g->groups[i].rows), g->groups[i].col0), g->groups[i].ncol);
+    }
+    h = fnv_floats(h, g->A, g->nx ? ss_controller_a_len(g) : 0u);
+    h = fnv_floats(h, g->B, nx * ss_controller_nw(g));
     h = fnv_floats(h, g->C, nu * nx);
     h = fnv_floats(h, g->D, nu * ny);
     h = fnv_floats(h, g->u_min, nu);
@@ -164,15 +169,16 @@ static void digest_hex(const fw_gains_t *g, char out[17])
 /* ---- perturbed copy of a design ---- */
 
 static fw_gains_t perturbed;
-static float pA[FW_MAX_NX * FW_MAX_NX], pB[FW_MAX_NX * FW_MAX_NY], pC[FW_MAX_NU * FW_MAX_NX],
+static float pA[FW_MAX_NX * FW_MAX_NX], pB[FW_MAX_NX * (FW_MAX_NY + FW_MAX_NU)], pC[FW_MAX_NU * FW_MAX_NX],
     pD[FW_MAX_NU * FW_MAX_NY];
 
 static const fw_gains_t *perturb_gains(const fw_gains_t *g, const options_t *opt)
 {
     int k;
+    const unsigned a_len = ss_controller_a_len(g), nw = ss_controller_nw(g);
     perturbed = *g;
-    if (g->A) { memcpy(pA, g->A, sizeof(float) * g->nx * g->nx); perturbed.A = pA; }
-    if (g->B) { memcpy(pB, g->B, sizeof(float) * g->nx * g->ny); perturbed.B = pB; }
+    if (g->A) { memcpy(pA, g->A, sizeof(float) * a_len); perturbed.A = pA; }
+    if (g->B) { memcpy(pB, g->B, sizeof(float) * g->nx * nw); perturbed.B = pB; }
     if (g->C) { memcpy(pC, g->C, sizeof(float) * g->nu * g->nx); perturbed.C = pC; }
     if (g->D) { memcpy(pD, g->D, sizeof(float) * g->nu * g->ny); perturbed.D = pD; }
     for (k = 0; k < opt->n_perturb; k++) {
@@ -180,8 +186,9 @@ static const fw_gains_t *perturb_gains(const fw_gains_t *g, const options_t *opt
         int rows = 0, cols = 0;
         float *m = NULL;
         switch (p->matrix) {
-        case 'A': rows = g->nx; cols = g->nx; m = g->A ? pA : NULL; break;
-        case 'B': rows = g->nx; cols = g->ny; m = g->B ? pB : NULL; break;
+        /* a structured A (row groups) is addressed as one row of its stored entries */
+        case 'A': rows = g->groups ? 1 : g->nx; cols = g->groups ? (int)a_len : g->nx; m = g->A ? pA : NULL; break;
+        case 'B': rows = g->nx; cols = (int)nw; m = g->B ? pB : NULL; break;
         case 'C': rows = g->nu; cols = g->nx; m = g->C ? pC : NULL; break;
         default:  rows = g->nu; cols = g->ny; m = g->D ? pD : NULL; break;
         }

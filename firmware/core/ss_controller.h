@@ -1,6 +1,8 @@
 /* Discrete state-space controller on fw_gains_t, float32:
- *   u = sat(C x + D y, u_min, u_max);   then   x = A x + B y
- * (output first, so u[k] uses x[k]: no extra period of delay).
+ *   u = sat(C x + D y, u_min, u_max);   then   x = A x + B w,  w = y or [y; u] (anti-windup)
+ * (output first, so u[k] uses x[k]: no extra period of delay). A is walked by its row groups
+ * (fw_gains.h), two rows at a time where the group has two: one load of each state or input
+ * serves both rows (2x2 blocks of a modal form, row pairs of a Schur or dense form).
  * init/test/update in crazyflie-firmware style, with an explicit self. */
 #ifndef DAMPERCTL_SS_CONTROLLER_H
 #define DAMPERCTL_SS_CONTROLLER_H
@@ -16,7 +18,8 @@ extern "C" {
 
 typedef struct {
     const fw_gains_t *gains;
-    float x[FW_MAX_NX];     /* controller state */
+    float x[2][FW_MAX_NX];  /* controller state x[cur], next state written to x[cur ^ 1] */
+    unsigned cur;
 } ss_controller_t;
 
 /* Stores the gains and zeroes the state; reads no matrix, so it is safe on bad gains. */
@@ -35,6 +38,14 @@ const char *ss_controller_check_gains(const fw_gains_t *gains);
 bool ss_controller_update(ss_controller_t *self, const float *y, float *u);
 
 void ss_controller_reset(ss_controller_t *self);
+
+/* The current state (gains->nx entries). */
+const float *ss_controller_state(const ss_controller_t *self);
+
+/* Stored entries of A (by its row groups) and the columns of B (ny, + nu with anti-windup);
+ * for gains that passed ss_controller_check_gains. */
+unsigned ss_controller_a_len(const fw_gains_t *gains);
+unsigned ss_controller_nw(const fw_gains_t *gains);
 
 /* Clamp to [lo, hi]; NaN stays NaN (comparisons with NaN are false). */
 float ss_saturate(float v, float lo, float hi);

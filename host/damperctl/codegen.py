@@ -134,7 +134,8 @@ def gains_header(design, digest: str, name: str | None = None, kind: str = "forc
         f"    {nx}, {ny}, {nu}, {_f32(design.dt)},\n",
         f"    {n}_A, {n}_B, {n}_C, {n}_D,\n",
         f"    {n}_u_min, {n}_u_max, {n}_y_min, {n}_y_max,\n",
-        f"    {OUTPUT_KINDS[kind]}, {_f32(v_max)}, {n + '_force_y_index' if force_idx else '0'}\n}};\n\n",
+        f"    {OUTPUT_KINDS[kind]}, {_f32(v_max)}, {n + '_force_y_index' if force_idx else '0'},\n",
+        f"    0, 0, 0\n}};\n\n",
         f"#endif /* {guard} */\n",
     ]
     return "".join(out)

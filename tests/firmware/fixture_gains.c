@@ -17,7 +17,7 @@ static const float force_y_max[] = {50.0f, 0.2f};
 const fw_gains_t fixture_force_gains = {
     "fixture_force", "fixture-not-a-hash", 2, 2, 1, FW_DT_S,
     force_A, force_B, force_C, force_D, force_u_min, force_u_max, force_y_min, force_y_max,
-    FW_OUTPUT_FORCE, 0.0f, NULL};
+    FW_OUTPUT_FORCE, 0.0f, NULL, 0, NULL, 0};
 
 static const float clipped_A[] = {0.5f};
 static const float clipped_B[] = {0.0f, 0.0f};
@@ -32,7 +32,7 @@ static const int8_t clipped_force_y_index[] = {1};
 const fw_gains_t fixture_clipped_gains = {
     "fixture_clipped", "fixture-not-a-hash", 1, 2, 1, FW_DT_S,
     clipped_A, clipped_B, clipped_C, clipped_D, clipped_u_min, clipped_u_max, clipped_y_min,
-    clipped_y_max, FW_OUTPUT_CLIPPED_VOLTAGE, 2.25f, clipped_force_y_index};
+    clipped_y_max, FW_OUTPUT_CLIPPED_VOLTAGE, 2.25f, clipped_force_y_index, 0, NULL, 0};
 
 static const float diverging_A[] = {1e30f};
 static const float diverging_B[] = {1e30f};
@@ -46,4 +46,4 @@ static const float diverging_y_max[] = {10.0f};
 const fw_gains_t fixture_diverging_gains = {
     "fixture_diverging", "fixture-not-a-hash", 1, 1, 1, FW_DT_S,
     diverging_A, diverging_B, diverging_C, diverging_D, diverging_u_min, diverging_u_max,
-    diverging_y_min, diverging_y_max, FW_OUTPUT_FORCE, 0.0f, NULL};
+    diverging_y_min, diverging_y_max, FW_OUTPUT_FORCE, 0.0f, NULL, 0, NULL, 0};

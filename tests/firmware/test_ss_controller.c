@@ -199,12 +199,12 @@ static void test_output_before_state_update(void **state)
     ss_controller_init(&c, &fixture_force_gains);
     assert_true(ss_controller_update(&c, y, u));
     assert_true(u[0] == -20.0f);                 /* -10 * y0, C x[0] = 0 */
-    assert_true(c.x[0] == 0.001f * 2.0f);        /* x[1] = B y[0] */
-    assert_true(c.x[1] == 0.5f * 0.1f);
+    assert_true(ss_controller_state(&c)[0] == 0.001f * 2.0f);        /* x[1] = B y[0] */
+    assert_true(ss_controller_state(&c)[1] == 0.5f * 0.1f);
     assert_true(ss_controller_update(&c, y, u)); /* now C x[1] contributes */
     assert_true(fabsf(u[0] - (-20.0f - 200.0f * 0.002f - 100.0f * 0.05f)) < 1e-4f);
     ss_controller_reset(&c);
-    assert_true(c.x[0] == 0.0f && c.x[1] == 0.0f);
+    assert_true(ss_controller_state(&c)[0] == 0.0f && ss_controller_state(&c)[1] == 0.0f);
 }
 
 static void test_saturation(void **state)
@@ -221,7 +221,7 @@ static void test_saturation(void **state)
     assert_true(ss_controller_update(&c, y, u));
     assert_true(u[0] == -500.0f);
     /* saturation limits the output only, the state still integrates B y */
-    assert_true(c.x[0] == 0.001f * 10.0f);
+    assert_true(ss_controller_state(&c)[0] == 0.001f * 10.0f);
 
     ss_controller_reset(&c);
     y[0] = -10.0f; /* +1000 N -> u_max */
@@ -316,6 +316,302 @@ static void test_check_gains(void **state)
     }
 }
 
+/* ---- structured A (row groups) and anti-windup ------------------------------------------------ */
+
+/* Block sizes of a quasi-upper-triangular test A (a real Schur form's shape): 2,1,2,2,1,2 -> nx 10. */
+static const uint8_t test_blocks[] = {2, 1, 2, 2, 1, 2};
+#define TEST_NB (sizeof(test_blocks) / sizeof(test_blocks[0]))
+#define TEST_NX 10u
+#define TEST_NY 3u
+#define TEST_NU 2u
+
+typedef struct {
+    float A[TEST_NX * TEST_NX];        /* dense row-major */
+    float Ap[TEST_NX * TEST_NX];       /* by row groups */
+    fw_row_group_t groups[TEST_NB];
+    float B[TEST_NX * TEST_NY], C[TEST_NU * TEST_NX], D[TEST_NU * TEST_NY];
+    float u_min[TEST_NU], u_max[TEST_NU], y_min[TEST_NY], y_max[TEST_NY];
+    fw_gains_t dense, grouped;
+} structured_t;
+
+/* A random quasi-upper-triangular (upper = true) or block-diagonal A, diagonal blocks with
+ * spectral radius <= 0.95, coupling small enough that ||A||_inf < 1. */
+static void make_structured(structured_t *d, bool upper, test_rng_t *rng)
+{
+    unsigned k, i, j, r0 = 0, n = 0;
+    memset(d, 0, sizeof(*d));
+    for (k = 0; k < TEST_NB; k++) {
+        const unsigned b = test_blocks[k];
+        if (b == 1u) {
+            d->A[r0 * TEST_NX + r0] = (float)(0.9 * test_rng_symmetric(rng, 1.0));
+        } else { /* rotation-scaling block: eigenvalues rho exp(+-i theta) */
+            const double rho = 0.8 + 0.15 * test_rng_uniform(rng), th = 0.05 + test_rng_uniform(rng);
+            d->A[r0 * TEST_NX + r0] = (float)(rho * cos(th));
+            d->A[r0 * TEST_NX + r0 + 1] = (float)(rho * sin(th) * 2.0);
+            d->A[(r0 + 1) * TEST_NX + r0] = (float)(-rho * sin(th) * 0.5);
+            d->A[(r0 + 1) * TEST_NX + r0 + 1] = (float)(rho * cos(th));
+        }
+        for (i = r0; upper && i < r0 + b; i++) {
+            for (j = r0 + b; j < TEST_NX; j++) {
+                d->A[i * TEST_NX + j] = (float)test_rng_symmetric(rng, 0.01);
+            }
+        }
+        d->groups[k].rows = (uint8_t)b;
+        d->groups[k].col0 = (uint8_t)r0;
+        d->groups[k].ncol = (uint8_t)(upper ? TEST_NX - r0 : b);
+        for (i = r0; i < r0 + b; i++) {
+            for (j = r0; j < r0 + d->groups[k].ncol; j++) {
+                d->Ap[n++] = d->A[i * TEST_NX + j];
+            }
+        }
+        r0 += b;
+    }
+    for (i = 0; i < TEST_NX * TEST_NY; i++) {
+        d->B[i] = (float)test_rng_symmetric(rng, 1.0);
+    }
+    for (i = 0; i < TEST_NU * TEST_NX; i++) {
+        d->C[i] = (float)test_rng_symmetric(rng, 100.0);
+    }
+    for (i = 0; i < TEST_NU * TEST_NY; i++) {
+        d->D[i] = (float)test_rng_symmetric(rng, 10.0);
+    }
+    for (i = 0; i < TEST_NU; i++) {
+        d->u_min[i] = -1e9f;
+        d->u_max[i] = 1e9f;
+    }
+    for (i = 0; i < TEST_NY; i++) {
+        d->y_min[i] = -1e6f;
+        d->y_max[i] = 1e6f;
+    }
+    d->dense.name = "structured";
+    d->dense.input_hash = "test";
+    d->dense.nx = TEST_NX;
+    d->dense.ny = TEST_NY;
+    d->dense.nu = TEST_NU;
+    d->dense.dt = FW_DT_S;
+    d->dense.A = d->A;
+    d->dense.B = d->B;
+    d->dense.C = d->C;
+    d->dense.D = d->D;
+    d->dense.u_min = d->u_min;
+    d->dense.u_max = d->u_max;
+    d->dense.y_min = d->y_min;
+    d->dense.y_max = d->y_max;
+    d->dense.output_kind = FW_OUTPUT_FORCE;
+    d->grouped = d->dense;
+    d->grouped.A = d->Ap;
+    d->grouped.n_groups = (uint8_t)TEST_NB;
+    d->grouped.groups = d->groups;
+}
+
+/* The row-group step equals the dense step on the same A (the stored zeros add exact zeros). */
+static void check_grouped_equals_dense(bool upper)
+{
+    static structured_t d;
+    ss_controller_t dense, grouped;
+    test_rng_t rng = {upper ? 0x1234567ULL : 0x7654321ULL};
+    double max_err = 0.0, max_u = 0.0;
+    unsigned k, i;
+    make_structured(&d, upper, &rng);
+    assert_null(ss_controller_check_gains(&d.grouped));
+    assert_int_equal(ss_controller_a_len(&d.grouped), upper ? 59u : 18u);
+    ss_controller_init(&dense, &d.dense);
+    ss_controller_init(&grouped, &d.grouped);
+    for (k = 0; k < 2000u; k++) {
+        float y[TEST_NY], u_d[TEST_NU], u_g[TEST_NU];
+        for (i = 0; i < TEST_NY; i++) {
+            y[i] = (float)test_rng_symmetric(&rng, 1.0);
+        }
+        assert_true(ss_controller_update(&dense, y, u_d));
+        assert_true(ss_controller_update(&grouped, y, u_g));
+        for (i = 0; i < TEST_NU; i++) {
+            const double e = fabs((double)u_d[i] - (double)u_g[i]);
+            max_err = (e > max_err) ? e : max_err;
+            max_u = (fabs((double)u_d[i]) > max_u) ? fabs((double)u_d[i]) : max_u;
+        }
+    }
+    assert_true(max_u > 1.0);
+    assert_true(max_err <= 1e-6 * max_u);
+}
+
+static void test_grouped_schur_equals_dense(void **state)
+{
+    (void)state;
+    check_grouped_equals_dense(true);
+}
+
+static void test_grouped_block_diagonal_equals_dense(void **state)
+{
+    (void)state;
+    check_grouped_equals_dense(false);
+}
+
+/* Anti-windup in observer form: F = A - L C, B_aw = [B - L D, L], inputs [y; u applied].
+ * Unsaturated it is the original controller (to float32 rounding); saturated, its state follows
+ * x+ = F x + (B - L D) y + L sat(u) (double reference), and differs from the original's. */
+typedef struct {
+    float F[TEST_NX * TEST_NX], Baw[TEST_NX * (TEST_NY + TEST_NU)];
+    float u_min[TEST_NU], u_max[TEST_NU];
+    double L[TEST_NX * TEST_NU];
+    fw_gains_t aw;
+} aw_design_t;
+
+static void make_aw(const structured_t *d, aw_design_t *a, test_rng_t *rng, float u_lim)
+{
+    const unsigned nw = TEST_NY + TEST_NU;
+    unsigned i, j, k;
+    for (i = 0; i < TEST_NX * TEST_NU; i++) {
+        a->L[i] = test_rng_symmetric(rng, 1e-3);
+    }
+    for (i = 0; i < TEST_NX; i++) {
+        for (j = 0; j < TEST_NX; j++) {
+            double v = d->A[i * TEST_NX + j];
+            for (k = 0; k < TEST_NU; k++) {
+                v -= a->L[i * TEST_NU + k] * d->C[k * TEST_NX + j];
+            }
+            a->F[i * TEST_NX + j] = (float)v;
+        }
+        for (j = 0; j < TEST_NY; j++) {
+            double v = d->B[i * TEST_NY + j];
+            for (k = 0; k < TEST_NU; k++) {
+                v -= a->L[i * TEST_NU + k] * d->D[k * TEST_NY + j];
+            }
+            a->Baw[i * nw + j] = (float)v;
+        }
+        for (k = 0; k < TEST_NU; k++) {
+            a->Baw[i * nw + TEST_NY + k] = (float)a->L[i * TEST_NU + k];
+        }
+    }
+    for (k = 0; k < TEST_NU; k++) {
+        a->u_min[k] = -u_lim;
+        a->u_max[k] = u_lim;
+    }
+    a->aw = d->dense;
+    a->aw.A = a->F;
+    a->aw.B = a->Baw;
+    a->aw.u_min = a->u_min;
+    a->aw.u_max = a->u_max;
+    a->aw.anti_windup = 1u;
+}
+
+static void test_anti_windup_unsaturated_is_the_original(void **state)
+{
+    static structured_t d;
+    static aw_design_t a;
+    ss_controller_t orig, aw;
+    test_rng_t rng = {0xABCDEF12345ULL};
+    double max_err = 0.0, max_u = 0.0;
+    unsigned k, i;
+    (void)state;
+    make_structured(&d, false, &rng);
+    make_aw(&d, &a, &rng, 1e9f);
+    assert_null(ss_controller_check_gains(&a.aw));
+    assert_int_equal(ss_controller_nw(&a.aw), TEST_NY + TEST_NU);
+    ss_controller_init(&orig, &d.dense);
+    ss_controller_init(&aw, &a.aw);
+    for (k = 0; k < 3000u; k++) {
+        float y[TEST_NY], u_o[TEST_NU], u_a[TEST_NU];
+        for (i = 0; i < TEST_NY; i++) {
+            y[i] = (float)test_rng_symmetric(&rng, 1.0);
+        }
+        assert_true(ss_controller_update(&orig, y, u_o));
+        assert_true(ss_controller_update(&aw, y, u_a));
+        for (i = 0; i < TEST_NU; i++) {
+            const double e = fabs((double)u_o[i] - (double)u_a[i]);
+            max_err = (e > max_err) ? e : max_err;
+            max_u = (fabs((double)u_o[i]) > max_u) ? fabs((double)u_o[i]) : max_u;
+        }
+    }
+    print_message("anti-windup form, unsaturated: max |u_aw - u| / max |u| = %.3g\n", max_err / max_u);
+    assert_true(max_u > 1.0);
+    assert_true(max_err <= 1e-5 * max_u);
+}
+
+static void test_anti_windup_feeds_the_applied_output(void **state)
+{
+    static structured_t d;
+    static aw_design_t a;
+    ss_controller_t orig, aw;
+    test_rng_t rng = {0x5555AAAA1234ULL};
+    double x[TEST_NX] = {0.0}, max_err = 0.0, max_x = 0.0, max_diff = 0.0;
+    unsigned k, i, j, saturated = 0;
+    (void)state;
+    make_structured(&d, true, &rng);
+    make_aw(&d, &a, &rng, 20.0f); /* |u| reaches ~100: saturated most of the time */
+    memcpy(d.u_min, a.u_min, sizeof(d.u_min));
+    memcpy(d.u_max, a.u_max, sizeof(d.u_max));
+    ss_controller_init(&orig, &d.dense);
+    ss_controller_init(&aw, &a.aw);
+    for (k = 0; k < 2000u; k++) {
+        float y[TEST_NY], u_o[TEST_NU], u_a[TEST_NU];
+        double ua[TEST_NU], xn[TEST_NX];
+        for (i = 0; i < TEST_NY; i++) {
+            y[i] = (float)test_rng_symmetric(&rng, 1.0);
+        }
+        assert_true(ss_controller_update(&orig, y, u_o));
+        assert_true(ss_controller_update(&aw, y, u_a));
+        for (i = 0; i < TEST_NU; i++) { /* reference output, clamped */
+            double v = 0.0;
+            for (j = 0; j < TEST_NX; j++) {
+                v += (double)d.C[i * TEST_NX + j] * x[j];
+            }
+            for (j = 0; j < TEST_NY; j++) {
+                v += (double)d.D[i * TEST_NY + j] * (double)y[j];
+            }
+            saturated += (fabs(v) > 20.0);
+            ua[i] = (v > 20.0) ? 20.0 : ((v < -20.0) ? -20.0 : v);
+        }
+        for (i = 0; i < TEST_NX; i++) {
+            double v = 0.0;
+            for (j = 0; j < TEST_NX; j++) {
+                v += (double)a.F[i * TEST_NX + j] * x[j];
+            }
+            for (j = 0; j < TEST_NY; j++) {
+                v += (double)a.Baw[i * (TEST_NY + TEST_NU) + j] * (double)y[j];
+            }
+            for (j = 0; j < TEST_NU; j++) {
+                v += (double)a.Baw[i * (TEST_NY + TEST_NU) + TEST_NY + j] * ua[j];
+            }
+            xn[i] = v;
+        }
+        memcpy(x, xn, sizeof(x));
+        for (i = 0; i < TEST_NX; i++) {
+            const double e = fabs((double)ss_controller_state(&aw)[i] - x[i]);
+            const double diff = fabs((double)ss_controller_state(&orig)[i] - x[i]);
+            max_err = (e > max_err) ? e : max_err;
+            max_diff = (diff > max_diff) ? diff : max_diff;
+            max_x = (fabs(x[i]) > max_x) ? fabs(x[i]) : max_x;
+        }
+    }
+    print_message("anti-windup, saturated %u of %u outputs: state error %.3g, original differs by %.3g "
+                  "(of max |x| %.3g)\n", saturated, 2000u * TEST_NU, max_err, max_diff, max_x);
+    assert_true(saturated > 500u);
+    assert_true(max_err <= 1e-4 * max_x);
+    assert_true(max_diff >= 1e-2 * max_x); /* the test can tell anti-windup from none */
+}
+
+static void test_check_groups(void **state)
+{
+    static structured_t d;
+    fw_row_group_t bad[TEST_NB];
+    fw_gains_t g;
+    test_rng_t rng = {42u};
+    (void)state;
+    make_structured(&d, true, &rng);
+    memcpy(bad, d.groups, sizeof(bad));
+    g = d.grouped; g.groups = bad;
+    bad[0].rows = 3; expect_rejected(&g, "a group of 3 rows");
+    bad[0].rows = 0; expect_rejected(&g, "a group of 0 rows");
+    memcpy(bad, d.groups, sizeof(bad));
+    bad[5].ncol = 3; expect_rejected(&g, "columns beyond nx");
+    memcpy(bad, d.groups, sizeof(bad));
+    bad[1].ncol = 0; expect_rejected(&g, "a group without columns");
+    g = d.grouped; g.n_groups = TEST_NB - 1; expect_rejected(&g, "groups not covering nx");
+    g = d.grouped; g.groups = NULL; expect_rejected(&g, "n_groups without groups");
+    g = d.grouped; g.anti_windup = 2; expect_rejected(&g, "anti_windup = 2");
+    g = d.grouped; d.Ap[58] = NAN; expect_rejected(&g, "NaN in the last stored entry of A");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +621,11 @@ int main(void)
         cmocka_unit_test(test_saturation),
         cmocka_unit_test(test_state_overflow_is_reported),
         cmocka_unit_test(test_check_gains),
+        cmocka_unit_test(test_grouped_schur_equals_dense),
+        cmocka_unit_test(test_grouped_block_diagonal_equals_dense),
+        cmocka_unit_test(test_anti_windup_unsaturated_is_the_original),
+        cmocka_unit_test(test_anti_windup_feeds_the_applied_output),
+        cmocka_unit_test(test_check_groups),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

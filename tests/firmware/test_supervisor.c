@@ -224,7 +224,7 @@ static void test_output_fault_resets_controller(void **state)
     assert_int_equal(status_now().state, FW_STATE_FAILSAFE);
     assert_int_equal(status_now().fault_reason, FW_FAULT_OUTPUT);
     assert_int_equal(status_now().faults, 1);
-    assert_true(app.controller.ss.x[0] == 0.0f); /* reset, no NaN kept */
+    assert_true(ss_controller_state(&app.controller.ss)[0] == 0.0f); /* reset, no NaN kept */
 }
 
 static void test_passive_config_is_not_supervised(void **state)

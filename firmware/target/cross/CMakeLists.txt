@@ -53,7 +53,10 @@ include_directories(${FW}/core ${FW}/hal ${FW}/hal/can ${FW}/hal/uart ${T}/commo
 add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/ss_controller.c
   ${FW}/core/supervisor.c ${FW}/hal/can/fw_can.c ${FW}/hal/can/hal_can.c ${FW}/hal/can/fw_can_loop.c
   ${CAN_GEN}/damperctl.h)
-target_compile_options(t_core PRIVATE ${STRICT})
+# -ffp-contract=fast: a * b + c as one fused multiply-add (vfma.f32), which ISO C mode (-std=c99)
+# otherwise forbids; only the rounding of each multiply-add changes (float32_rel_error in
+# out/bench/target_cost.json measures the result against float64).
+target_compile_options(t_core PRIVATE ${STRICT} -ffp-contract=fast)
 add_library(t_uart OBJECT ${FW}/hal/uart/slip.c ${FW}/hal/uart/uart_can_port.c ${CAN_GEN}/damperctl.h)
 target_compile_options(t_uart PRIVATE ${STRICT})
 # generated code: the generators' style, -Wall -Wextra -Werror
