@@ -44,6 +44,13 @@ target_link_libraries(damperctl_fw_posix PUBLIC damperctl_fw_core damperctl_fw_g
 set_target_properties(damperctl_fw_posix PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_compile_options(damperctl_fw_posix PRIVATE -Wall -Wextra -Werror)
 
+# Real-time support of the Linux loops (SCHED_FIFO, mlockall, wake-up latency): firmware and simulator.
+add_library(damperctl_rt_posix STATIC hal/posix/rt_posix.c)
+target_include_directories(damperctl_rt_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hal/posix)
+set_target_properties(damperctl_rt_posix PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(damperctl_rt_posix PRIVATE -Wall -Wextra -Werror)
+
 add_executable(damperctl-fw main_sil.c)
-target_link_libraries(damperctl-fw PRIVATE damperctl_fw_hal_lcm damperctl_fw_posix damperctl_fw_gen damperctl_fw_core)
+target_link_libraries(damperctl-fw PRIVATE damperctl_fw_hal_lcm damperctl_fw_posix damperctl_fw_gen damperctl_fw_core
+                      damperctl_rt_posix)
 target_compile_options(damperctl-fw PRIVATE -Wall -Wextra -Werror)

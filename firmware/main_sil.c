@@ -16,6 +16,7 @@
 #include "hal.h"
 #include "fw_posix.h"
 #include "hal_lcm.h"
+#include "rt_posix.h"
 
 #define DEFAULT_LCM_URL "udpm://239.255.76.67:7667?ttl=0"
 #define DEFAULT_STATUS_EVERY 1000
@@ -32,6 +33,8 @@ typedef struct {
     run_mode_t mode;
     long status_every;   /* 0: only at start-up, on transitions and at exit */
     bool list;
+    long rt_priority;    /* realtime mode: SCHED_FIFO priority, 0: do not ask */
+    const char *latency_json; /* realtime mode: wake-up latency and overruns written here at exit */
 } options_t;
 
 typedef struct {
@@ -40,11 +43,14 @@ typedef struct {
     long status_every;
     int64_t status_seq;
     long send_failures;
+    rt_latency_t *latency;  /* realtime mode: wake-up latency of each period */
+    int64_t periods;
 } loop_t;
 
 /* Static storage: the same core runs on a target without heap. */
 static fw_app_t app;
 static hal_lcm_t hal_lcm;
+static rt_latency_t latency;
 static volatile sig_atomic_t stop_requested = 0;
 
 static void on_stop_signal(int signo)
@@ -65,15 +71,20 @@ static void usage(FILE *out)
     fprintf(out,
             "usage: damperctl-fw --controller NAME|passive [--lcm-url URL]\n"
             "                    [--mode lockstep|realtime] [--status-every N] [--list] [--help]\n"
+            "                    [--rt-priority P] [--latency-json FILE]\n"
             "  --controller NAME  design from fw_designs[] (see --list), or passive (0 N, 0 V)\n"
             "  --lcm-url URL      LCM provider URL (default %s)\n"
             "  --mode MODE        lockstep: one step per SENSORS sample (default);\n"
             "                     realtime: own %d Hz clock, steps on the latest sample\n"
             "  --status-every N   CONTROLLER_STATUS every N steps (default %d; 0: only at start,\n"
             "                     on state transitions and at exit)\n"
+            "  --rt-priority P    realtime: SCHED_FIFO priority 1..99 (default %d; 0: normal scheduler);\n"
+            "                     memory is locked too; refused (not root, rlimits) -> a message, runs on\n"
+            "  --latency-json F   realtime: write the wake-up latency [us] {p50,p99,p999,max}, overruns\n"
+            "                     and steps to F at exit\n"
             "  --list             print the compiled-in designs and exit\n"
             "exit: 0 ok, 1 invalid design gains / runtime error, 2 bad command line, 3 LCM unavailable\n",
-            DEFAULT_LCM_URL, FW_RATE_HZ, DEFAULT_STATUS_EVERY);
+            DEFAULT_LCM_URL, FW_RATE_HZ, DEFAULT_STATUS_EVERY, RT_DEFAULT_PRIORITY);
 }
 
 static int usage_error(const char *option, const char *value, const char *why)
@@ -96,6 +107,8 @@ static int parse_options(int argc, char **argv, options_t *opt)
     opt->mode = MODE_LOCKSTEP;
     opt->status_every = DEFAULT_STATUS_EVERY;
     opt->list = false;
+    opt->rt_priority = RT_DEFAULT_PRIORITY;
+    opt->latency_json = NULL;
 
     for (i = 1; i < argc; i++) {
         char name[32];
@@ -112,7 +125,8 @@ static int parse_options(int argc, char **argv, options_t *opt)
         name[name_len] = '\0';
 
         takes_value = strcmp(name, "--lcm-url") == 0 || strcmp(name, "--controller") == 0 ||
-                      strcmp(name, "--mode") == 0 || strcmp(name, "--status-every") == 0;
+                      strcmp(name, "--mode") == 0 || strcmp(name, "--status-every") == 0 ||
+                      strcmp(name, "--rt-priority") == 0 || strcmp(name, "--latency-json") == 0;
         if (!takes_value) {
             if (eq != NULL) {
                 return usage_error(name, eq + 1, "option takes no value");
@@ -142,6 +156,20 @@ static int parse_options(int argc, char **argv, options_t *opt)
             opt->lcm_url = value;
         } else if (strcmp(name, "--controller") == 0) {
             opt->controller = value;
+        } else if (strcmp(name, "--latency-json") == 0) {
+            if (value[0] == '\0') {
+                return usage_error(name, value, "empty file name");
+            }
+            opt->latency_json = value;
+        } else if (strcmp(name, "--rt-priority") == 0) {
+            char *end = NULL;
+            long n;
+            errno = 0;
+            n = strtol(value, &end, 10);
+            if (value[0] == '\0' || *end != '\0' || errno != 0 || n < 0 || n > 99) {
+                return usage_error(name, value, "expected 0..99");
+            }
+            opt->rt_priority = n;
         } else if (strcmp(name, "--mode") == 0) {
             if (strcmp(value, "lockstep") == 0) {
                 opt->mode = MODE_LOCKSTEP;
@@ -262,6 +290,9 @@ static int run_realtime(loop_t *loop)
         int64_t t0, t1, done;
 
         loop->hal.sleep_until_ns(loop->hal.ctx, next_tick);
+        if (!stop_requested) {
+            rt_latency_add(loop->latency, loop->hal.now_ns(loop->hal.ctx) - next_tick);
+        }
         /* drain: older samples of this period are superseded by the newest */
         while ((rx = loop->hal.receive(loop->hal.ctx, &sample, 0)) == HAL_RX_SAMPLE) {
             latest = sample;
@@ -285,6 +316,7 @@ static int run_realtime(loop_t *loop)
             send_command(loop, &cmd);
         }
         periods++;
+        loop->periods = periods;
         if (fw_app_state(loop->app) == FW_STATE_INIT) {
             if (t0 >= next_startup_status) {
                 publish_status(loop);
@@ -308,6 +340,23 @@ static int run_realtime(loop_t *loop)
     return 0;
 }
 
+/* The real-time run's own figures (make bench: out/bench/realtime.json). */
+static int write_latency_json(const char *path, const loop_t *loop, const rt_setup_t *rt)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return -1;
+    }
+    fprintf(f, "{\"program\": \"damperctl-fw\", \"rate_hz\": %d, \"sched_fifo\": %s, \"mlockall\": %s, "
+            "\"rt_priority\": %d, \"rt_note\": \"%s\", \"steps\": %" PRId64 ", \"overruns\": %" PRId32
+            ", \"wakeup_latency_us\": ", FW_RATE_HZ, (rt && rt->fifo) ? "true" : "false",
+            (rt && rt->locked) ? "true" : "false", rt ? rt->priority : 0, rt ? rt->note : "not asked",
+            loop->periods, loop->app->deadline_overruns);
+    rt_latency_write_json(f, loop->latency);
+    fprintf(f, "}\n");
+    return fclose(f) == 0 ? 0 : -1;
+}
+
 int main(int argc, char **argv)
 {
     options_t opt;
@@ -315,6 +364,7 @@ int main(int argc, char **argv)
     const char *why;
     sigset_t wait_mask;
     loop_t loop;
+    rt_setup_t rt;
     int rc;
 
     rc = parse_options(argc, argv, &opt);
@@ -346,6 +396,11 @@ int main(int argc, char **argv)
      * receive thread masks every signal, so they are delivered to this thread. */
     fw_posix_block_stop_signals(on_stop_signal, &wait_mask);
 
+    if (opt.mode == MODE_REALTIME && opt.rt_priority > 0) {
+        rt_setup((int)opt.rt_priority, 64u * 1024u, &rt);
+        rt_describe("damperctl-fw", &rt, stderr);
+    }
+
     hal_lcm_init(&hal_lcm, &app);
     rc = hal_lcm_open(&hal_lcm, opt.lcm_url, &wait_mask);
     if (rc != 0) {
@@ -363,12 +418,20 @@ int main(int argc, char **argv)
     loop.status_every = opt.status_every;
     loop.status_seq = 0;
     loop.send_failures = 0;
+    loop.latency = &latency;
+    loop.periods = 0;
+    rt_latency_reset(&latency);
 
     fprintf(stderr, "damperctl-fw: controller %s, %s mode at %d Hz on %s\n", opt.controller,
             opt.mode == MODE_LOCKSTEP ? "lockstep" : "realtime", FW_RATE_HZ, opt.lcm_url);
     rc = (opt.mode == MODE_LOCKSTEP) ? run_lockstep(&loop) : run_realtime(&loop);
 
     publish_status(&loop); /* final status, also after SIGTERM */
+    if (opt.mode == MODE_REALTIME && opt.latency_json != NULL &&
+        write_latency_json(opt.latency_json, &loop, opt.rt_priority > 0 ? &rt : NULL) != 0) {
+        fprintf(stderr, "damperctl-fw: --latency-json: cannot write '%s'\n", opt.latency_json);
+        rc = (rc == 0) ? 1 : rc;
+    }
     if (loop.send_failures > 0) {
         fprintf(stderr, "damperctl-fw: %ld LCM publish failures\n", loop.send_failures);
     }

@@ -6,9 +6,10 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libglib2.0-0 libeigen3-dev nlohmann-json3-dev libcmocka-dev googletest
       libgtest-dev iproute2 util-linux gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
-      openjdk-17-jdk-headless openjdk-17-jre xvfb fonts-dejavu-core chromium chromium-driver)
+      openjdk-17-jdk-headless openjdk-17-jre xvfb fonts-dejavu-core chromium chromium-driver rt-tests)
 # openjdk + xvfb: lcm-spy and its jar of the project types (make spy, tests/integration/test_spy.py);
 # chromium + chromium-driver: the headless check of out/report.html
+# rt-tests: cyclictest, the wake-up latency baseline of `make bench` (out/bench/realtime.json)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

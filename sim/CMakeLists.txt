@@ -21,7 +21,7 @@ target_link_libraries(damperctl_sim
 target_compile_options(damperctl_sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 add_executable(damperctl-sim main.cpp)
-target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared)
+target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared damperctl_rt_posix)
 target_compile_options(damperctl-sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 # MR damper characterisation (the device alone under an imposed stroke): CSV for plots.

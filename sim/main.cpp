@@ -16,6 +16,7 @@
 
 extern "C" {
 #include "damperctl_msgs_controller_status_t.h"
+#include "rt_posix.h"
 }
 
 using namespace damperctl::sim;
@@ -73,12 +74,16 @@ void usage() {
       "                            0 = do not wait)\n"
       "  --command-timeout-ms MS   lockstep: wait per command (default 2000)\n"
       "  --max-speed F             lockstep at most F x real time (0 = unlimited; a logger must keep up)\n"
+      "  --rt-priority P           realtime: SCHED_FIFO priority 1..99 and locked memory (default %d;\n"
+      "                            0: normal scheduler); refused -> a message, runs on\n"
+      "  --latency-json FILE       realtime: write the wake-up latency [us] {p50,p99,p999,max}, overruns\n"
+      "                            and steps at exit\n"
       "  --cpu N                   pin to CPU N. Start the firmware (and lcm-logger) on the same CPU\n"
       "                            (e.g. taskset -c N): on a VM, cross-CPU wake-ups dominate the\n"
       "                            LCM round trip\n\n"
       "exit: 0 done, 2 bad option or plant file, 3 LCM unusable or firmware not ready,\n"
       "      4 firmware stopped answering (3 consecutive timeouts), 130 interrupted\n",
-      kProgram, kProgram, sim_options_help().c_str(), kDefaultLcmUrl);
+      kProgram, kProgram, sim_options_help().c_str(), kDefaultLcmUrl, RT_DEFAULT_PRIORITY);
 }
 
 // Pre-encoded fixed-size messages: encode into these buffers, never allocate in the loop.
@@ -196,11 +201,16 @@ class LcmRun {
     const double wall0 = monotonic_s();
     double deadline = wall0;
     s.deadline_overruns = 0;
+    rt_latency_reset(&latency_);
     for (std::int64_t k = 0; k < n; ++k) {
       if (g_stop) return kExitInterrupted;
       if (!publish(k, wall_utime())) return publish_failed();
       deadline += period;
-      while (!g_stop && monotonic_s() < deadline) handle_one_until(lcm_, fd_, deadline);
+      double woke = monotonic_s();
+      while (!g_stop && woke < deadline) {
+        handle_one_until(lcm_, fd_, deadline);
+        woke = monotonic_s();
+      }
       // The most recent command, whatever sample it answers, acts over this period.
       if (inbox_.fresh) {
         inbox_.fresh = false;
@@ -208,6 +218,7 @@ class LcmRun {
       } else {
         ++s.commands_missing;
       }
+      rt_latency_add(&latency_, std::llround(1e9 * (woke - deadline)));
       session_.advance(k);
       // Woken or finished more than half a period late. The schedule stays absolute: after a
       // stall the plant catches up (simulated time keeps pace with the wall clock).
@@ -234,6 +245,7 @@ class LcmRun {
 
  public:
   double max_speed_ = 0.0;
+  rt_latency_t latency_{};  // realtime: how late each period's deadline was met
 
  private:
   int publish_failed() {
@@ -257,13 +269,24 @@ class LcmRun {
 
 int main(int argc, char** argv) {
   SimOptions opt;
-  long long cpu = -1;
+  long long cpu = -1, rt_priority = RT_DEFAULT_PRIORITY;
   double max_speed = 0.0;
+  std::string latency_json;
   try {
     parse_sim_options(argc, argv, opt, [&](const std::string& o, ArgCursor& args) {
       if (o == "--max-speed") {
         max_speed = parse_number(o, args.value(o));
         if (!(max_speed >= 0.0)) throw UsageError("option --max-speed: must be >= 0 (0 = unlimited)");
+        return true;
+      }
+      if (o == "--rt-priority") {
+        rt_priority = parse_integer(o, args.value(o));
+        if (rt_priority < 0 || rt_priority > 99) throw UsageError("option --rt-priority: expected 0..99");
+        return true;
+      }
+      if (o == "--latency-json") {
+        latency_json = args.value(o);
+        if (latency_json.empty()) throw UsageError("option --latency-json: empty file name");
         return true;
       }
       if (o != "--cpu") return false;
@@ -309,6 +332,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: option --cpu: cannot pin to CPU %lld\n", kProgram, cpu);
     return kExitUsage;
   }
+  // Before lcm_create as well: LCM's receive thread inherits the policy.
+  rt_setup_t rt{};
+  const bool want_rt = opt.mode == RunMode::realtime && rt_priority > 0;
+  if (want_rt) {
+    rt_setup(static_cast<int>(rt_priority), 256u * 1024u, &rt);
+    rt_describe(kProgram, &rt, stderr);
+  }
   lcm_t* lcm = open_lcm_or_explain(kProgram, opt.lcm_url.c_str());
   if (!lcm) return kExitLcm;
 
@@ -324,6 +354,25 @@ int main(int argc, char** argv) {
     LcmRun run(opt, *session, lcm);
     run.max_speed_ = max_speed;
     rc = run.run(summary);
+    if (opt.mode == RunMode::realtime && !latency_json.empty()) {
+      FILE* f = std::fopen(latency_json.c_str(), "w");
+      if (!f) {
+        std::fprintf(stderr, "%s: --latency-json: cannot write '%s'\n", kProgram, latency_json.c_str());
+        if (rc == kExitOk) rc = kExitRuntime;
+      } else {
+        std::fprintf(f,
+                     "{\"program\": \"%s\", \"sched_fifo\": %s, \"mlockall\": %s, \"rt_priority\": %d, "
+                     "\"rt_note\": \"%s\", \"steps\": %lld, \"overruns\": %lld, \"commands_missing\": %lld, "
+                     "\"wakeup_latency_us\": ",
+                     kProgram, rt.fifo ? "true" : "false", rt.locked ? "true" : "false", want_rt ? rt.priority : 0,
+                     want_rt ? rt.note : "not asked", static_cast<long long>(summary.steps),
+                     static_cast<long long>(summary.deadline_overruns),
+                     static_cast<long long>(summary.commands_missing));
+        rt_latency_write_json(f, &run.latency_);
+        std::fprintf(f, "}\n");
+        std::fclose(f);
+      }
+    }
   }
   lcm_destroy(lcm);
   if (rc == kExitLcm && summary.steps == 0 && summary.wall_s == 0.0) return rc;

@@ -103,7 +103,11 @@ def cmd_tune(args):
 
 def cmd_bench(args):
     from .bench import run_bench
-    run_bench(Path(args.out), seconds=args.seconds)
+    if not args.realtime_only:
+        run_bench(Path(args.out), seconds=args.seconds)
+    if args.realtime_seconds > 0:
+        from .bench import run_realtime_bench
+        run_realtime_bench(Path(args.out), seconds=args.realtime_seconds)
 
 
 def main(argv=None):
@@ -140,6 +144,9 @@ def main(argv=None):
     b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
     b.add_argument("--out", default=str(ROOT / "out" / "bench"))
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
+    b.add_argument("--realtime-seconds", type=float, default=60.0,
+                   help="real-time run (SCHED_FIFO) beside cyclictest -> out/bench/realtime.json (0: skip)")
+    b.add_argument("--realtime-only", action="store_true", help="only the real-time run")
     b.set_defaults(fn=cmd_bench)
     from .cli_logs import register as register_log_commands  # report, run-report, check-log, replay, golden, watch
     register_log_commands(sub)
