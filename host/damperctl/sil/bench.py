@@ -19,10 +19,11 @@ import sys
 import time
 from pathlib import Path
 
+from ..config.root import root
 from . import lcmio
-from .errors import DamperctlError
+from ..config.errors import DamperctlError
 from .runner import LOOP_CPU, _pin, _port, _stop, run_one, write_json_atomic
-from .scenario import ROOT, load_scenario
+from .scenario import load_scenario
 
 
 def roundtrip(url, count=20000):
@@ -46,7 +47,7 @@ def roundtrip(url, count=20000):
 def run_bench(outdir: Path, seconds=20.0):
     lcmio.check_multicast_route()
     outdir.mkdir(parents=True, exist_ok=True)
-    scn = load_scenario(ROOT / "scenarios" / "quarter_hinf.yaml")
+    scn = load_scenario(root() / "scenarios" / "quarter_hinf.yaml")
     road = dict(next(r for r in scn.roads if r["type"] == "iso"), duration_s=seconds)
     case = next(c for c in scn.cases if c["controller"] != "passive")
     print(f"bench: LCM round trip on loopback ...", file=sys.stderr, flush=True)
@@ -120,7 +121,7 @@ def run_realtime_bench(outdir: Path, seconds=60.0):
     """Real-time SIL run (quarter_hinf on the ISO road) beside cyclictest, same duration."""
     lcmio.check_multicast_route()
     outdir.mkdir(parents=True, exist_ok=True)
-    scn = dataclasses.replace(load_scenario(ROOT / "scenarios" / "quarter_hinf.yaml"), mode="realtime")
+    scn = dataclasses.replace(load_scenario(root() / "scenarios" / "quarter_hinf.yaml"), mode="realtime")
     road = dict(next(r for r in scn.roads if r["type"] == "iso"), duration_s=seconds)
     case = next(c for c in scn.cases if c["controller"] != "passive")
     fw_json, sim_json, ct_json = (outdir / f".rt_{k}.json" for k in ("fw", "sim", "cyclictest"))
