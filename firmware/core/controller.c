@@ -50,15 +50,13 @@ static const char *ss_check(const fw_gains_t *gains)
 static bool ss_update(controller_t *self, const float *y, controller_output_t *out)
 {
     unsigned i;
-    const bool ok = ss_controller_update(&self->ss, y, out->force);
-    out->n_u = self->ss.gains->nu;
+    /* entries beyond n_u stay 0; ss_controller_update writes force[0 .. n_u - 1] */
     for (i = 0; i < FW_MAX_NU; i++) {
+        out->force[i] = 0.0f;
         out->voltage[i] = 0.0f;
-        if (i >= out->n_u) {
-            out->force[i] = 0.0f;
-        }
     }
-    return ok;
+    out->n_u = self->ss.gains->nu;
+    return ss_controller_update(&self->ss, y, out->force);
 }
 
 static void ss_reset(controller_t *self)

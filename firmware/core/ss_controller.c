@@ -27,7 +27,21 @@ float ss_saturate(float v, float lo, float hi)
 
 void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
 {
+    unsigned k, r = 0;
     self->gains = gains;
+    self->n_blocks2 = 0;
+    /* read only what ss_controller_check_gains will also check: the groups inside nx */
+    for (k = 0; gains != NULL && gains->groups != NULL && k < gains->n_groups; k++) {
+        const fw_row_group_t *grp = &gains->groups[k];
+        if (grp->rows != 2u || grp->col0 != r || grp->ncol != 2u || r + 2u > gains->nx) {
+            break;
+        }
+        self->n_blocks2++;
+        r += 2u;
+    }
+    self->tail1 = (gains != NULL && gains->groups != NULL && k + 1u == gains->n_groups &&
+                   r + 1u == gains->nx && gains->groups[k].rows == 1u &&
+                   gains->groups[k].col0 == r && gains->groups[k].ncol == 1u) ? 1u : 0u;
     ss_controller_reset(self);
 }
 
@@ -37,6 +51,9 @@ void ss_controller_reset(ss_controller_t *self)
     for (i = 0; i < FW_MAX_NX; i++) {
         self->x[0][i] = 0.0f;
         self->x[1][i] = 0.0f;
+    }
+    for (i = 0; i < FW_MAX_NU; i++) {
+        self->cx[i] = 0.0f; /* C x of x = 0 */
     }
     self->cur = 0u;
 }
@@ -159,24 +176,17 @@ SS_KERNEL void dot2(const float *a0, const float *a1, const float *v, unsigned n
                     float *s1)
 {
     float t0 = *s0, t1 = *s1;
-    for (; n >= 4u; n -= 4u) {
-        const float v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3];
-        t0 += a0[0] * v0;
-        t1 += a1[0] * v0;
-        t0 += a0[1] * v1;
-        t1 += a1[1] * v1;
-        t0 += a0[2] * v2;
-        t1 += a1[2] * v2;
-        t0 += a0[3] * v3;
-        t1 += a1[3] * v3;
-        a0 += 4;
-        a1 += 4;
-        v += 4;
+    unsigned j;
+    for (j = 0; j + 2u <= n; j += 2u) {
+        const float v0 = v[j], v1 = v[j + 1u];
+        t0 += a0[j] * v0;
+        t1 += a1[j] * v0;
+        t0 += a0[j + 1u] * v1;
+        t1 += a1[j + 1u] * v1;
     }
-    for (; n > 0u; n--) {
-        const float v0 = *v++;
-        t0 += *a0++ * v0;
-        t1 += *a1++ * v0;
+    if (j < n) {
+        t0 += a0[j] * v[j];
+        t1 += a1[j] * v[j];
     }
     *s0 = t0;
     *s1 = t1;
@@ -185,63 +195,45 @@ SS_KERNEL void dot2(const float *a0, const float *a1, const float *v, unsigned n
 /* One row: s + a . v over n entries, unrolled by four. */
 SS_KERNEL float dot1(const float *a, const float *v, unsigned n, float s)
 {
-    for (; n >= 4u; n -= 4u) {
-        s += a[0] * v[0];
-        s += a[1] * v[1];
-        s += a[2] * v[2];
-        s += a[3] * v[3];
-        a += 4;
-        v += 4;
+    unsigned j;
+    for (j = 0; j + 2u <= n; j += 2u) {
+        s += a[j] * v[j];
+        s += a[j + 1u] * v[j + 1u];
     }
-    for (; n > 0u; n--) {
-        s += *a++ * *v++;
+    if (j < n) {
+        s += a[j] * v[j];
     }
     return s;
 }
 
-bool ss_controller_update(ss_controller_t *self, const float *y, float *u)
+/* cx[i] += C[i][r] * v for the nu outputs (nu a constant where inlined from step_nw) */
+SS_KERNEL void add_cx(float *cx, const float *c, unsigned nx, unsigned nu, float v)
 {
-    const fw_gains_t *g = self->gains;
-    const unsigned nx = g->nx, ny = g->ny, nu = g->nu;
-    const unsigned nw = ss_controller_nw(g);
-    const unsigned cur = self->cur & 1u;
-    const float *x = self->x[cur];
-    float *xn = self->x[cur ^ 1u];
-    float w[FW_MAX_NY + FW_MAX_NU];
-    float fin = 0.0f; /* sum of every output and new state: not finite iff one is not (or overflow) */
-    const float *a = g->A;
-    const float *b = g->B;
+    unsigned i;
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        cx[i] += c[i * nx] * v;
+    }
+}
+
+/* The row groups after the leading 2x2 blocks (Schur, dense, or a modal form's single 1x1 row),
+ * with run-time loop counts: not inlined, so that each specialized step stays small. */
+static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const float *x, float *xn,
+                         const float *y, const float *u, unsigned nw, unsigned nu, const float *a,
+                         const float *b, float *cx)
+{
+    const unsigned nx = g->nx, ny = g->ny;
     const fw_row_group_t *grp = g->groups;
-    unsigned i, r;
-
-    /* u = sat(C x + D y), two outputs at a time (C may be NULL when nx == 0: n = 0 reads none) */
-    for (i = 0; i < ny; i++) {
-        w[i] = y[i];
+    const float *c = g->C;
+    float wr[FW_MAX_NY + FW_MAX_NU];
+    unsigned j;
+    for (j = 0; j < nw; j++) {
+        wr[j] = (j < ny) ? y[j] : u[j - ny];
     }
-    for (i = 0; i < nu; i += 2u) {
-        const float *c0 = (nx > 0u) ? &g->C[i * nx] : g->D, *d0 = &g->D[i * ny];
-        if (i + 1u < nu) {
-            float s0 = 0.0f, s1 = 0.0f;
-            dot2(c0, c0 + nx, x, nx, &s0, &s1);
-            dot2(d0, d0 + ny, y, ny, &s0, &s1);
-            s0 = ss_saturate(s0, g->u_min[i], g->u_max[i]);
-            s1 = ss_saturate(s1, g->u_min[i + 1u], g->u_max[i + 1u]);
-            u[i] = s0;
-            u[i + 1u] = s1;
-            w[ny + i] = s0; /* the applied (saturated) output: anti-windup input */
-            w[ny + i + 1u] = s1;
-            fin += s0 + s1;
-        } else {
-            const float s0 = ss_saturate(dot1(d0, y, ny, dot1(c0, x, nx, 0.0f)), g->u_min[i],
-                                         g->u_max[i]);
-            u[i] = s0;
-            w[ny + i] = s0;
-            fin += s0;
-        }
+    if (grp != NULL) {
+        grp += n2;
     }
-
-    /* x = A x + B w by row groups; without groups (dense A) row pairs over all columns */
-    for (r = 0; r < nx;) {
+    while (r < nx) {
         unsigned rows = 2u, col0 = 0u, ncol = nx;
         if (grp != NULL) {
             rows = grp->rows;
@@ -253,29 +245,129 @@ bool ss_controller_update(ss_controller_t *self, const float *y, float *u)
         }
         if (rows == 2u) {
             float s0 = 0.0f, s1 = 0.0f;
-            if (ncol == 2u) { /* a 2x2 block of a modal form */
-                const float x0 = x[col0], x1 = x[col0 + 1u];
-                s0 = a[0] * x0 + a[1] * x1;
-                s1 = a[2] * x0 + a[3] * x1;
-            } else {
-                dot2(a, a + ncol, &x[col0], ncol, &s0, &s1);
+            dot2(a, a + ncol, &x[col0], ncol, &s0, &s1);
+            for (j = 0; j < nw; j++) {
+                s0 += b[j] * wr[j];
+                s1 += b[nw + j] * wr[j];
             }
-            dot2(b, b + nw, w, nw, &s0, &s1);
             xn[r] = s0;
             xn[r + 1u] = s1;
-            fin += s0 + s1;
+            add_cx(cx, &c[r], nx, nu, s0);
+            add_cx(cx, &c[r + 1u], nx, nu, s1);
             a += 2u * ncol;
             b += 2u * nw;
             r += 2u;
         } else {
-            const float s0 = dot1(b, w, nw, dot1(a, &x[col0], ncol, 0.0f));
+            float s0 = dot1(a, &x[col0], ncol, 0.0f);
+            for (j = 0; j < nw; j++) {
+                s0 += b[j] * wr[j];
+            }
             xn[r] = s0;
-            fin += s0;
+            add_cx(cx, &c[r], nx, nu, s0);
             a += ncol;
             b += nw;
             r += 1u;
         }
     }
-    self->cur = cur ^ 1u;
+}
+
+/* One step, inlined per (ny, nu, nw) below: with both constants the w and output loops unroll fully
+ * and w and C x[k+1] stay in registers across all the row groups.
+ *   u = sat(cx + D y); w = [y; u] (anti-windup) or y;
+ *   x[k+1] = A x + B w by row groups (fast path: the leading 2x2 diagonal blocks), and on the way
+ *   cx = C x[k+1] for the next step. */
+SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsigned ny,
+                    const unsigned nu, const unsigned nw)
+{
+    const fw_gains_t *g = self->gains;
+    const unsigned nx = g->nx;
+    const unsigned cur = self->cur & 1u;
+    const float *x = self->x[cur];
+    float *xn = self->x[cur ^ 1u];
+    const float *a = g->A, *b = g->B, *c = g->C;
+    float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
+    /* Sum of the outputs and of C x[k+1]: not finite iff one of them or a new state is not
+     * (0 * Inf and 0 * NaN are NaN, so a state under a zero column of C is seen as well), or if
+     * the sum overflows, where the next output would be out of float range anyway. */
+    float fin = 0.0f;
+    unsigned i, j, r, n2 = self->n_blocks2;
+
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        const float s0 = ss_saturate(dot1(&g->D[i * ny], y, ny, self->cx[i]), g->u_min[i], g->u_max[i]);
+        u[i] = s0;
+        fin += s0;
+        cx[i] = 0.0f;
+    }
+#pragma GCC unroll 12
+    for (j = 0; j < FW_MAX_NY + FW_MAX_NU; j++) {
+        wr[j] = (j < ny) ? y[j] : ((j < nw) ? u[j - ny] : 0.0f); /* u: the applied (saturated) output */
+    }
+    r = 0;
+#pragma GCC unroll 2
+    for (; n2 > 0u; n2--) {
+        const float x0 = x[r], x1 = x[r + 1u];
+        float s0 = a[0] * x0, s1 = a[2] * x0;
+        s0 += a[1] * x1;
+        s1 += a[3] * x1;
+#pragma GCC unroll 12
+        for (j = 0; j < nw; j++) {
+            s0 += b[j] * wr[j];
+            s1 += b[nw + j] * wr[j];
+        }
+        xn[r] = s0;
+        xn[r + 1u] = s1;
+        add_cx(cx, &c[r], nx, nu, s0);
+        add_cx(cx, &c[r + 1u], nx, nu, s1);
+        a += 4;
+        b += 2u * nw;
+        r += 2u;
+    }
+    if (self->tail1) { /* the last 1x1 block of an odd-order modal form */
+        float s0 = a[0] * x[r];
+#pragma GCC unroll 12
+        for (j = 0; j < nw; j++) {
+            s0 += b[j] * wr[j];
+        }
+        xn[r] = s0;
+        add_cx(cx, &c[r], nx, nu, s0);
+    } else if (r < nx) {
+        rows_generic(g, self->n_blocks2, r, x, xn, y, u, nw, nu, a, b, cx);
+    }
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        self->cx[i] = cx[i];
+        fin += cx[i];
+    }
+    self->cur = (nx > 0u) ? (cur ^ 1u) : cur;
     return isfinite(fin) != 0;
+}
+
+/* anti-windup designs with 1 or 2 outputs and 1..6 measurements get a step of their own */
+#define SS_CASE(NY, NU)                                                                         \
+    case (NY) * 8u + (NU):                                                                      \
+        return step(self, y, u, NY, NU, (NY) + (NU))
+
+bool ss_controller_update(ss_controller_t *self, const float *y, float *u)
+{
+    const fw_gains_t *g = self->gains;
+    const unsigned ny = g->ny, nu = g->nu;
+    switch (g->anti_windup ? ny * 8u + nu : 0u) {
+        SS_CASE(1, 1);
+        SS_CASE(2, 1);
+        SS_CASE(3, 1);
+        SS_CASE(4, 1);
+        SS_CASE(5, 1);
+        SS_CASE(6, 1);
+
+        SS_CASE(1, 2);
+        SS_CASE(2, 2);
+        SS_CASE(3, 2);
+        SS_CASE(4, 2);
+        SS_CASE(5, 2);
+        SS_CASE(6, 2);
+
+    default: /* any other design: the same step with run-time loop counts */
+        return step(self, y, u, ny, nu, ss_controller_nw(g));
+    }
 }

@@ -1,6 +1,8 @@
 /* Discrete state-space controller on fw_gains_t, float32:
  *   u = sat(C x + D y, u_min, u_max);   then   x = A x + B w,  w = y or [y; u] (anti-windup)
- * (output first, so u[k] uses x[k]: no extra period of delay). A is walked by its row groups
+ * (output first, so u[k] uses x[k]: no extra period of delay). C x[k+1] is accumulated while
+ * x[k+1] is computed (each new state entry is in a register then), so the next step's output
+ * only adds D y: the sample-to-command path is nu x ny multiply-adds. A is walked by its row groups
  * (fw_gains.h), two rows at a time where the group has two: one load of each state or input
  * serves both rows (2x2 blocks of a modal form, row pairs of a Schur or dense form).
  * init/test/update in crazyflie-firmware style, with an explicit self. */
@@ -20,6 +22,9 @@ typedef struct {
     const fw_gains_t *gains;
     float x[2][FW_MAX_NX];  /* controller state x[cur], next state written to x[cur ^ 1] */
     unsigned cur;
+    float cx[FW_MAX_NU];    /* C x[cur], computed with x[cur] at the end of the previous step */
+    unsigned n_blocks2;     /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
+    unsigned tail1;         /* 1: after them, one last 1x1 block (odd modal order): fast path too */
 } ss_controller_t;
 
 /* Stores the gains and zeroes the state; reads no matrix, so it is safe on bad gains. */

@@ -80,6 +80,10 @@ int main(void)
         put_u(g->nu);
         put(" kind ");
         put_u(g->output_kind);
+        put(" a_len ");
+        put_u(g->nx ? ss_controller_a_len(g) : 0u);
+        put(" nw ");
+        put_u(ss_controller_nw(g));
         put("\n");
 
         /* the controller step alone, after two warm-up steps */

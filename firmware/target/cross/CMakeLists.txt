@@ -56,7 +56,9 @@ add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core
 # -ffp-contract=fast: a * b + c as one fused multiply-add (vfma.f32), which ISO C mode (-std=c99)
 # otherwise forbids; only the rounding of each multiply-add changes (float32_rel_error in
 # out/bench/target_cost.json measures the result against float64).
-target_compile_options(t_core PRIVATE ${STRICT} -ffp-contract=fast)
+# -fno-tree-loop-distribute-patterns: the zeroing of 1..3 unused outputs stays a few stores, not a
+# call to the byte-wise memset of mini_libc.c.
+target_compile_options(t_core PRIVATE ${STRICT} -ffp-contract=fast -fno-tree-loop-distribute-patterns)
 add_library(t_uart OBJECT ${FW}/hal/uart/slip.c ${FW}/hal/uart/uart_can_port.c ${CAN_GEN}/damperctl.h)
 target_compile_options(t_uart PRIVATE ${STRICT})
 # generated code: the generators' style, -Wall -Wextra -Werror

@@ -10,7 +10,10 @@ of bench_begin and the entry of bench_end are counted, minus the same count for 
   controller  controller_update(): u = sat(C x + D y), x = A x + B y, finiteness checks
   app         fw_app_on_sample(): sequence, supervisor checks, controller, command
   can_io      fw_can_rx_frame() of the sample's NumY frames + fw_can_tx_command()
-printed against the multiply-accumulates of the state-space update, nx (nx + ny) + nu (nx + ny).
+printed against the multiply-adds of the realization the firmware runs (fw_gains.h): the stored
+entries of A (by its row groups: 2x2 blocks of a modal form, the upper triangle of a Schur form;
+including the zeros of two real modes stored as one 2-row group), nx nw of B (nw = ny + nu with
+anti-windup), nu nx of C and nu ny of D.
 Instructions, not cycles (the M4 issues at most one per cycle, so instructions / f_cpu is a lower
 bound of the time). Deterministic: same image, same count.
 
@@ -88,9 +91,10 @@ def count_regions(trace: Path):
 def designs_from_console(text: str):
     out = []
     kinds = {0: "force", 1: "clipped_voltage", 2: "constant_voltage"}
-    for m in re.finditer(r"^design (\d+) (\S+) nx (\d+) ny (\d+) nu (\d+) kind (\d+)$", text, re.M):
+    for m in re.finditer(r"^design (\d+) (\S+) nx (\d+) ny (\d+) nu (\d+) kind (\d+) a_len (\d+) nw (\d+)$",
+                         text, re.M):
         out.append({"index": int(m[1]), "name": m[2], "nx": int(m[3]), "ny": int(m[4]), "nu": int(m[5]),
-                    "output": kinds.get(int(m[6]), m[6])})
+                    "output": kinds.get(int(m[6]), m[6]), "a_stored": int(m[7]), "nw": int(m[8])})
     return out
 
 
@@ -111,7 +115,7 @@ def measure(image: Path, keep: Path | None = None):
         k = 1 + len(REGIONS) * d["index"]
         nx, ny, nu = d["nx"], d["ny"], d["nu"]
         # a constant-voltage design (passive-on MR damper) has no state-space update
-        d["macs"] = nx * (nx + ny) + nu * (nx + ny)
+        d["macs"] = d["a_stored"] + nx * d["nw"] + nu * (nx + ny)
         d["state_space_update"] = d["output"] != "constant_voltage"
         for j, r in enumerate(REGIONS):
             d[f"{r}_instructions"] = counts[k + j] - overhead

@@ -15,7 +15,7 @@ import numpy as np
 from .. import __version__
 
 # the generator's own sources (paths in the damperctl package): part of every input hash
-GENERATOR_SOURCES = ("codegen/gains.py", "synthesis/design.py", "models/assembly.py", "models/plant.py",
+GENERATOR_SOURCES = ("codegen/gains.py", "codegen/realize.py", "synthesis/design.py", "models/assembly.py", "models/plant.py",
                      "models/vehicles.py", "models/building.py", "synthesis/hinf.py", "synthesis/weights.py",
                      "synthesis/discrete.py", "synthesis/lqg.py")
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -98,14 +98,40 @@ def clipped_io(design):
     return Kc, meas, ranges, meas.index("damper_force")
 
 
-def gains_header(design, digest: str, name: str | None = None, kind: str = "force") -> str:
-    """C header text for a ``Design`` (see firmware/core/fw_gains.h for the struct)."""
+def firmware_controller(design, kind: str = "force"):
+    """What a firmware variant runs: (Kd synthesized, measurements, ranges, force index or None,
+    Realization or None). The realization (codegen/realize.py) is the structured, anti-windup form;
+    a constant-voltage variant has none (its A, B, C, D are not used)."""
+    from .realize import realize
     Kd, meas, ranges = design.Kd, design.measurements, design.sensor_ranges
     force_idx = None
     if kind == "clipped":
         Kd, meas, ranges, i = clipped_io(design)
         force_idx = [i] * Kd.noutputs
-    nx, ny, nu = Kd.nstates, Kd.ninputs, Kd.noutputs
+    real = None if kind == "constant_voltage" else realize(Kd.A, Kd.B, Kd.C, Kd.D, anti_windup=True)
+    return Kd, meas, ranges, force_idx, real
+
+
+def _realization_comment(real, nx_syn):
+    if real is None:
+        return " * realization: dense, as synthesized (A, B, C, D unused by the constant-voltage law)\n"
+    g = real.groups
+    return (f" * realization: {real.form} (eigenvector condition number {real.cond:.3g}), order {real.order} "
+            f"of {nx_syn} synthesized,\n"
+            f" *   {len(g)} row groups of A ({sum(1 for r in g if r[0] == 2)} of two rows), "
+            f"{real.packed_A().size} stored entries of A\n"
+            f" * anti-windup: observer form, x+ = F x + (Bk - L Dk) y + L u_applied, F = Ak - L Ck "
+            f"(L: DARE, codegen/realize.py)\n")
+
+
+def gains_header(design, digest: str, name: str | None = None, kind: str = "force") -> str:
+    """C header text for a ``Design`` (see firmware/core/fw_gains.h for the struct)."""
+    Kd, meas, ranges, force_idx, real = firmware_controller(design, kind)
+    nx_syn, ny, nu = Kd.nstates, Kd.ninputs, Kd.noutputs
+    if real is not None:
+        nx, A_st, B_st, C_st = real.order, real.packed_A(), real.B, real.C
+    else:
+        nx, A_st, B_st, C_st = nx_syn, Kd.A, Kd.B, Kd.C
     n = name or design.name
     v_max = float(design.clipped["v_max"]) if design.clipped else 0.0
     f_max = [design.plant.params.devices["hydraulic"]["u_max"] if a.kind == "hydraulic" else a.f_max
@@ -126,18 +152,22 @@ def gains_header(design, digest: str, name: str | None = None, kind: str = "forc
         f" * measurements y: {', '.join(m + ' [' + ('N' if m == 'damper_force' else design.plant.signal(m).unit) + ']' for m in meas)}\n",
         f" * outputs u: {', '.join(a.name + ' force [N]' for a in design.plant.model.actuators)}"
         f"{'; MR damper voltage by the clipped-optimal law on y[' + str(force_idx[0]) + ']' if force_idx else ''}"
-        f"{'; MR damper held at v_max (passive-on)' if kind == 'constant_voltage' else ''}\n */\n",
-        _c_array(f"{n}_A", Kd.A), _c_array(f"{n}_B", Kd.B), _c_array(f"{n}_C", Kd.C), _c_array(f"{n}_D", Kd.D),
+        f"{'; MR damper held at v_max (passive-on)' if kind == 'constant_voltage' else ''}\n",
+        _realization_comment(real, nx_syn), " */\n",
+        _c_array(f"{n}_A", A_st), _c_array(f"{n}_B", B_st), _c_array(f"{n}_C", C_st), _c_array(f"{n}_D", Kd.D),
         _c_array(f"{n}_u_min", [-f for f in f_max]), _c_array(f"{n}_u_max", f_max),
         _c_array(f"{n}_y_min", lo), _c_array(f"{n}_y_max", hi),
         (_c_array(f"{n}_force_y_index", force_idx, ctype="int8_t") if force_idx else ""),
+        (f"static const fw_row_group_t {n}_groups[{len(real.groups)}] = {{\n    "
+         + ", ".join(f"{{{r}, {c0}, {nc}}}" for r, c0, nc in real.groups) + "\n};\n" if real and real.groups else ""),
         f"\nstatic const fw_gains_t {n}_gains = {{\n",
         f"    \"{n}\", \"{digest}\",\n",
         f"    {nx}, {ny}, {nu}, {_f32(design.dt)},\n",
         f"    {n}_A, {n}_B, {n}_C, {n}_D,\n",
         f"    {n}_u_min, {n}_u_max, {n}_y_min, {n}_y_max,\n",
         f"    {OUTPUT_KINDS[kind]}, {_f32(v_max)}, {n + '_force_y_index' if force_idx else '0'},\n",
-        f"    0, 0, 0\n}};\n\n",
+        (f"    {len(real.groups)}, {n}_groups, 1\n}};\n\n" if real and real.groups
+         else f"    0, 0, {1 if real else 0}\n}};\n\n"),
         f"#endif /* {guard} */\n",
     ]
     return "".join(out)
