@@ -44,3 +44,14 @@ if(TARGET damperctl-sil-inproc)
   add_test(NAME sim_inproc_passive
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh inproc $<TARGET_FILE:damperctl-sil-inproc> ${SIM_TEST_FIXTURES})
 endif()
+
+# Anti-windup through the firmware core and the plant (issue 9): the generated quarter_hinf gains.
+if(TARGET damperctl_fw_gen)
+  add_executable(sim_antiwindup_test test_antiwindup.cpp)
+  target_include_directories(sim_antiwindup_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
+  target_link_libraries(sim_antiwindup_test PRIVATE damperctl_sim damperctl_fw_gen damperctl_fw_core GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(sim_antiwindup_test PRIVATE DAMPERCTL_PLANTS="${CMAKE_SOURCE_DIR}/sim/plants")
+  target_compile_options(sim_antiwindup_test PRIVATE -Wall -Wextra -Werror)
+  gtest_discover_tests(sim_antiwindup_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
+endif()
