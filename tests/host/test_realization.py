@@ -1,0 +1,111 @@
+"""The realization the firmware runs (codegen/realize.py): same input-output map as the synthesized
+controller, structured A, anti-windup dynamics stable, and what the generated header holds."""
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from damperctl.codegen.gains import firmware_controller, firmware_variants
+from damperctl.codegen.realize import freq_response, realize
+from damperctl.synthesis.design import run_design
+
+DESIGNS = ["quarter_hinf", "quarter_passenger_hinf", "half_hinf", "half_passenger_hinf", "building_lqg",
+           "building_bracing_lqg"]
+F_HZ = np.logspace(-3, np.log10(499.0), 400)  # [Hz] up to just below Nyquist at 1 kHz
+
+
+def _rel_err(G1, G0):
+    return float(np.max(np.abs(G1 - G0)) / np.max(np.abs(G0)))
+
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def designs():
+    return {n: run_design(ROOT / "designs" / f"{n}.yaml") for n in DESIGNS}
+
+
+@pytest.mark.parametrize("name", DESIGNS)
+def test_realized_frequency_response_equals_synthesized(designs, name):
+    """Every firmware variant: realized (F + L C, G + L D, C, D) against the synthesized (Ak, Bk,
+    Ck, Dk), 1 mHz .. 499 Hz; and the anti-windup loop's own dynamics F stable."""
+    d = designs[name]
+    for variant, kind in firmware_variants(d):
+        Kd, _, _, _, real = firmware_controller(d, kind)
+        if real is None:
+            continue
+        G0 = freq_response(Kd.A, Kd.B, Kd.C, Kd.D, d.dt, F_HZ)
+        G1 = freq_response(*real.original_form(), d.dt, F_HZ)
+        assert _rel_err(G1, G0) < 1e-8, variant
+        assert np.max(np.abs(np.linalg.eigvals(real.A))) < 1.0, f"{variant}: F = A - L C not stable"
+        assert real.order == real.order_synthesized == Kd.nstates
+
+
+@pytest.mark.parametrize("name", DESIGNS)
+def test_realized_structure(designs, name):
+    """A is block-diagonal (modal) or quasi-upper-triangular (Schur) as its row groups say: every
+    entry outside the stored ones is exactly zero, and the groups tile the states."""
+    real = firmware_controller(designs[name])[4]
+    n = real.order
+    stored = np.zeros((n, n), bool)
+    r = 0
+    for rows, col0, ncol in real.groups:
+        assert rows in (1, 2) and col0 >= r and col0 + ncol <= n
+        stored[r:r + rows, col0:col0 + ncol] = True
+        r += rows
+    assert r == n
+    assert np.all(real.A[~stored] == 0.0)
+    if real.form == "modal":
+        assert all(nc == rows for rows, _, nc in real.groups)  # block-diagonal
+        assert real.packed_A().size <= 2 * n
+    assert real.form in ("modal", "schur")
+
+
+def test_schur_fallback_and_unstable_controller():
+    """A controller with a defective (Jordan) block has no well-conditioned eigenvector basis:
+    real Schur form (here without anti-windup, whose L would move the poles apart), same map; the
+    Schur form of an anti-windup design too (forced). An unstable controller gets a stabilizing L
+    (F stable) and the same unsaturated map."""
+    rng = np.random.default_rng(1)
+    n = 6
+    J = np.diag([0.9] * n) + np.diag([1.0] * (n - 1), 1)  # one Jordan block: cond(V) infinite
+    T = rng.normal(size=(n, n))
+    A = T @ J @ np.linalg.inv(T)
+    B, C, D = rng.normal(size=(n, 2)), rng.normal(size=(1, n)), rng.normal(size=(1, 2))
+    r = realize(A, B, C, D, anti_windup=False)
+    G0 = freq_response(A, B, C, D, 1e-3, F_HZ)
+    assert r.form == "schur"
+    assert _rel_err(freq_response(*r.original_form(), 1e-3, F_HZ), G0) < 1e-6
+    rs = realize(A, B, C, D, cond_max=0.0)
+    assert rs.form == "schur" and rs.anti_windup
+    assert _rel_err(freq_response(*rs.original_form(), 1e-3, F_HZ), G0) < 1e-6
+    assert np.all(np.tril(rs.A, -2) == 0.0)
+    # unstable: poles at 1.01 and 1.02
+    Au = np.diag([1.01, 1.02, 0.5])
+    Bu, Cu, Du = np.ones((3, 1)), np.array([[1.0, 2.0, 0.5]]), np.zeros((1, 1))
+    ru = realize(Au, Bu, Cu, Du)
+    assert np.max(np.abs(np.linalg.eigvals(ru.A))) < 1.0
+    assert _rel_err(freq_response(*ru.original_form(), 1e-3, F_HZ[:300]),
+                    freq_response(Au, Bu, Cu, Du, 1e-3, F_HZ[:300])) < 1e-8
+
+
+def test_header_holds_the_realization(designs):
+    """The generated quarter_hinf header stores exactly the realization's packed A, B = [G L], C
+    (float32), its row groups and the anti-windup flag."""
+    from damperctl.codegen.gains import gains_header
+    d = designs["quarter_hinf"]
+    text = gains_header(d, "0" * 64)
+    real = firmware_controller(d)[4]
+
+    def arr(name):
+        body = re.search(rf"quarter_hinf_{name}\[\d+\] = \{{(.*?)\}};", text, re.S).group(1)
+        return np.array([float(v.strip().rstrip("f")) for v in body.split(",")], dtype=np.float32)
+    np.testing.assert_array_equal(arr("A"), real.packed_A().astype(np.float32))
+    np.testing.assert_array_equal(arr("B"), real.B.ravel().astype(np.float32))
+    np.testing.assert_array_equal(arr("C"), real.C.ravel().astype(np.float32))
+    groups = re.search(r"quarter_hinf_groups\[(\d+)\] = \{\n    (.*)\n\};", text)
+    assert int(groups.group(1)) == len(real.groups)
+    assert re.search(rf"\n    {len(real.groups)}, quarter_hinf_groups, 1\n}};", text)
+    assert f"realization: {real.form}" in text
