@@ -32,7 +32,9 @@ void usage() {
       "Plant and firmware core in one process, lockstep, messages encoded and decoded as over LCM.\n\n%s"
       "  --controller NAME|passive design from fw_designs[] (see --list), or passive\n"
       "  --list                    list the designs and exit\n"
-      "  --truth-csv FILE          write t,x...,z...,force_applied... per step\n\n"
+      "  --truth-csv FILE          write t,x...,z...,force_applied... per step\n"
+      "  --io-csv FILE             write k,mode,y...,u... per step: the firmware's sensor input and\n"
+      "                            its float32 command, as decoded (for accuracy checks)\n\n"
       "exit: 0 done, 2 bad option, plant file or controller, 4 firmware answered no sample 3 times\n",
       kProgram, sim_options_help().c_str());
 }
@@ -55,12 +57,13 @@ using Ring = MessageRing<4, 512>;
 
 int main(int argc, char** argv) {
   SimOptions opt;
-  std::string controller, truth_csv;
+  std::string controller, truth_csv, io_csv;
   bool list = false;
   try {
     parse_sim_options(argc, argv, opt, [&](const std::string& o, ArgCursor& args) {
       if (o == "--controller") controller = args.value(o);
       else if (o == "--truth-csv") truth_csv = args.value(o);
+      else if (o == "--io-csv") io_csv = args.value(o);
       else if (o == "--list") list = true;
       else return false;
       return true;
@@ -129,6 +132,16 @@ int main(int argc, char** argv) {
     std::fprintf(truth_file, "\n");
   }
 
+  FILE* io_file = nullptr;
+  if (!io_csv.empty()) {
+    io_file = std::fopen(io_csv.c_str(), "w");
+    if (!io_file) {
+      std::fprintf(stderr, "%s: --io-csv: cannot write '%s'\n", kProgram, io_csv.c_str());
+      if (truth_file) std::fclose(truth_file);
+      return kExitRuntime;
+    }
+  }
+
   fw_app_init(&g_app, gains);
   Ring to_fw, from_fw;
   PlantSample sample;
@@ -179,6 +192,12 @@ int main(int argc, char** argv) {
         from_fw.release();
         if (cmd_ok && command_rx.sample_seq == k) {
           answered = true;
+          if (io_file) {
+            std::fprintf(io_file, "%lld,%d", static_cast<long long>(k), command_rx.mode);
+            for (int i = 0; i < sensor_rx.n_y; ++i) std::fprintf(io_file, ",%.9g", double(sensor_rx.y[i]));
+            for (int i = 0; i < command_rx.n_u; ++i) std::fprintf(io_file, ",%.9g", double(command_rx.force[i]));
+            std::fputc('\n', io_file);
+          }
           if (!session->hold(command_rx)) ++s.commands_invalid;
         }
       }
@@ -211,6 +230,10 @@ int main(int argc, char** argv) {
   }
   s.wall_s = monotonic_s() - wall0;
   s.sim_s = static_cast<double>(s.steps) * session->period_s();
+  if (io_file && std::fclose(io_file) != 0) {
+    std::fprintf(stderr, "%s: --io-csv: error writing '%s'\n", kProgram, io_csv.c_str());
+    if (rc == kExitOk) rc = kExitRuntime;
+  }
   if (truth_file && std::fclose(truth_file) != 0) {
     std::fprintf(stderr, "%s: --truth-csv: error writing '%s'\n", kProgram, truth_csv.c_str());
     if (rc == kExitOk) rc = kExitRuntime;

@@ -29,7 +29,7 @@ if(QEMU_SYSTEM_ARM)
     COMMAND ${DAMPERCTL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/../../tests/flash/pil_smoke.py ${FW_TARGET_DIR}/damperctl_mps2_pil.elf)
   # instruction counts from the QEMU trace: every design, twice, identical
   add_test(NAME fw_target_cost_deterministic
-    COMMAND ${DAMPERCTL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/target_cost.py --check-deterministic
+    COMMAND ${DAMPERCTL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/target_cost.py --check-deterministic --no-accuracy
             --image ${FW_TARGET_DIR}/damperctl_mps2_bench.elf --json ${CMAKE_CURRENT_BINARY_DIR}/target_cost.json)
   # the STM32F407 image itself boots into its real-time loop (QEMU netduinoplus2, an STM32F405)
   add_test(NAME fw_target_stm32_boots

@@ -17,7 +17,12 @@ anti-windup), nu nx of C and nu ny of D.
 Instructions, not cycles (the M4 issues at most one per cycle, so instructions / f_cpu is a lower
 bound of the time). Deterministic: same image, same count.
 
-usage: target_cost.py [--image ELF] [--json out/bench/target_cost.json] [--keep-trace DIR]
+Per design also: order_synthesized (the synthesis' state count), order_realized (the firmware's),
+and float32_rel_error (host/damperctl/sil/accuracy.py: the float32 firmware over the design's
+scenario run against a float64 evaluation of the synthesized, untransformed controller); skipped
+with --no-accuracy (the ctest determinism check).
+
+usage: target_cost.py [--image ELF] [--json out/bench/target_cost.json] [--keep-trace DIR] [--no-accuracy]
 """
 from __future__ import annotations
 
@@ -131,14 +136,36 @@ def measure(image: Path, keep: Path | None = None):
             "marker_overhead_instructions": overhead, "designs": designs}
 
 
+def add_accuracy(res):
+    """order_synthesized, order_realized, float32_rel_error (and how it was measured) per design."""
+    import warnings
+    sys.path.insert(0, str(ROOT / "host"))
+    from damperctl.sil.accuracy import design_variants, float32_error
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # scipy's conditioning notes on the Lyapunov solves
+        variants = design_variants()
+    for d in res["designs"]:
+        d["order_realized"] = d["nx"]
+        acc = float32_error(d["name"], variants)
+        if acc is None:
+            d["order_synthesized"] = int(variants[d["name"]][0].Kd.nstates) if d["name"] in variants else None
+            d["float32_rel_error"] = None
+            continue
+        d["order_synthesized"] = acc.pop("order_synthesized")
+        d["float32_rel_error"] = acc.pop("float32_rel_error")
+        d["float32_check"] = acc
+
+
 def table(res) -> str:
     rows = [f"{'design':<26} {'nx':>3} {'ny':>3} {'nu':>3} {'MACs':>6} {'controller':>11} {'instr/MAC':>10} "
-            f"{'app step':>9} {'CAN I/O':>8} {'us@168MHz>=':>12}"]
+            f"{'app step':>9} {'CAN I/O':>8} {'us@168MHz>=':>12} {'order':>7} {'f32 err':>9}"]
     for d in res["designs"]:
         rows.append(f"{d['name']:<26} {d['nx']:>3} {d['ny']:>3} {d['nu']:>3} {d['macs']:>6} "
                     f"{d['controller_instructions']:>11} "
                     + (f"{d['controller_instructions_per_mac']:>10.2f} " if d["state_space_update"] else f"{'-':>10} ") +
                     f"{d['app_instructions']:>9} {d['can_io_instructions']:>8} {d['app_us_at_168mhz_lower_bound']:>12.1f}"
+                    f" {str(d.get('order_realized', '')) + '/' + str(d.get('order_synthesized', '')):>7}"
+                    f" {('%9.2e' % d['float32_rel_error']) if d.get('float32_rel_error') is not None else '-':>9}"
                     + ("" if d["state_space_update"] else "  (constant voltage: A, B, C, D unused)"))
     return "\n".join(rows)
 
@@ -149,6 +176,7 @@ def main(argv=None):
     p.add_argument("--json", type=Path, default=ROOT / "out" / "bench" / "target_cost.json")
     p.add_argument("--keep-trace", type=Path)
     p.add_argument("--check-deterministic", action="store_true", help="measure twice, fail if the counts differ")
+    p.add_argument("--no-accuracy", action="store_true", help="skip float32_rel_error and order_synthesized")
     a = p.parse_args(argv)
     if not a.image.exists():
         raise SystemExit(f"{a.image} not built: run `make flash` (or `make build`)")
@@ -159,6 +187,8 @@ def main(argv=None):
             print("FAIL: instruction counts differ between two runs of the same image", file=sys.stderr)
             return 1
         print("deterministic: two runs gave the same counts")
+    if not a.no_accuracy:
+        add_accuracy(res)
     print("== target cost: ARM instructions per step on the Cortex-M4F (QEMU trace) ==")
     print(table(res))
     a.json.parent.mkdir(parents=True, exist_ok=True)

@@ -42,6 +42,7 @@ class Realization:
     cond: float               # condition number of the modal eigenvector matrix (balanced coordinates)
     hsv: np.ndarray = field(default_factory=lambda: np.zeros(0))
     L: np.ndarray | None = None  # in the realized coordinates (= the last nu columns of B)
+    L_synth: np.ndarray | None = None  # the same gain in the synthesized controller's coordinates
 
     @property
     def order(self) -> int:
@@ -202,7 +203,7 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
         form = "schur"
     ny = Dk.shape[1]
     return Realization(form, Fz, Hz, Cz, Dk.copy(), groups, anti_windup, n, float(cond), hsv,
-                       Hz[:, ny:] if anti_windup else None)
+                       Hz[:, ny:] if anti_windup else None, L if anti_windup else None)
 
 
 def freq_response(A, B, C, D, dt, f_hz):
