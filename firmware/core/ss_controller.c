@@ -49,18 +49,16 @@ void ss_controller_reset(ss_controller_t *self)
 {
     unsigned i;
     for (i = 0; i < FW_MAX_NX; i++) {
-        self->x[0][i] = 0.0f;
-        self->x[1][i] = 0.0f;
+        self->x[i] = 0.0f;
     }
     for (i = 0; i < FW_MAX_NU; i++) {
         self->cx[i] = 0.0f; /* C x of x = 0 */
     }
-    self->cur = 0u;
 }
 
 const float *ss_controller_state(const ss_controller_t *self)
 {
-    return self->x[self->cur & 1u];
+    return self->x;
 }
 
 unsigned ss_controller_nw(const fw_gains_t *g)
@@ -94,6 +92,9 @@ static const char *check_groups(const fw_gains_t *g)
         }
         if (r->ncol < 1 || (unsigned)r->col0 + r->ncol > g->nx) {
             return "row group columns outside 0..nx-1";
+        }
+        if (r->col0 < rows) {
+            return "row group reads a state row above its own (the update is in place)";
         }
         rows += r->rows;
     }
@@ -192,7 +193,7 @@ SS_KERNEL void dot2(const float *a0, const float *a1, const float *v, unsigned n
     *s1 = t1;
 }
 
-/* One row: s + a . v over n entries, unrolled by four. */
+/* One row: s + a . v over n entries, unrolled by two. */
 SS_KERNEL float dot1(const float *a, const float *v, unsigned n, float s)
 {
     unsigned j;
@@ -225,10 +226,16 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
     const unsigned nx = g->nx, ny = g->ny;
     const fw_row_group_t *grp = g->groups;
     const float *c = g->C;
-    float wr[FW_MAX_NY + FW_MAX_NU];
+    float wr[FW_MAX_NY + FW_MAX_NU], xo[FW_MAX_NX];
     unsigned j;
     for (j = 0; j < nw; j++) {
         wr[j] = (j < ny) ? y[j] : u[j - ny];
+    }
+    if (grp == NULL) { /* dense A: every row reads every state, so from a copy of the old ones */
+        for (j = 0; j < nx; j++) {
+            xo[j] = x[j];
+        }
+        x = xo;
     }
     if (grp != NULL) {
         grp += n2;
@@ -281,9 +288,7 @@ SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsig
 {
     const fw_gains_t *g = self->gains;
     const unsigned nx = g->nx;
-    const unsigned cur = self->cur & 1u;
-    const float *x = self->x[cur];
-    float *xn = self->x[cur ^ 1u];
+    float *x = self->x, *xn = self->x; /* in place */
     const float *a = g->A, *b = g->B, *c = g->C;
     float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
     /* Sum of the outputs and of C x[k+1]: not finite iff one of them or a new state is not
@@ -339,7 +344,6 @@ SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsig
         self->cx[i] = cx[i];
         fin += cx[i];
     }
-    self->cur = (nx > 0u) ? (cur ^ 1u) : cur;
     return isfinite(fin) != 0;
 }
 

@@ -20,8 +20,8 @@ extern "C" {
 
 typedef struct {
     const fw_gains_t *gains;
-    float x[2][FW_MAX_NX];  /* controller state x[cur], next state written to x[cur ^ 1] */
-    unsigned cur;
+    float x[FW_MAX_NX];     /* controller state, updated in place (row groups read no row above
+                             * their own; a dense A is read from a copy) */
     float cx[FW_MAX_NU];    /* C x[cur], computed with x[cur] at the end of the previous step */
     unsigned n_blocks2;     /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
     unsigned tail1;         /* 1: after them, one last 1x1 block (odd modal order): fast path too */

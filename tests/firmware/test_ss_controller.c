@@ -606,6 +606,8 @@ static void test_check_groups(void **state)
     bad[5].ncol = 3; expect_rejected(&g, "columns beyond nx");
     memcpy(bad, d.groups, sizeof(bad));
     bad[1].ncol = 0; expect_rejected(&g, "a group without columns");
+    memcpy(bad, d.groups, sizeof(bad));
+    bad[2].col0 = 0; bad[2].ncol = 3; expect_rejected(&g, "a group reading rows above it (in place)");
     g = d.grouped; g.n_groups = TEST_NB - 1; expect_rejected(&g, "groups not covering nx");
     g = d.grouped; g.groups = NULL; expect_rejected(&g, "n_groups without groups");
     g = d.grouped; g.anti_windup = 2; expect_rejected(&g, "anti_windup = 2");
