@@ -5,9 +5,11 @@ find_package(nlohmann_json 3.2 REQUIRED)  # Debian: nlohmann-json3-dev
 
 set(DAMPERCTL_SIM_WARNINGS -Wall -Wextra -Werror)
 
-# Eigen is confined to plant_sim.cpp and road.cpp (slow to compile), JSON to plant_file.cpp.
+# Eigen is confined to plant_sim.cpp and road.cpp (slow to compile), JSON to plant_file.cpp and
+# batch.cpp.
 add_library(damperctl_sim STATIC
   actuator.cpp
+  batch.cpp
   ground_motion.cpp
   mr_characterize.cpp
   plant_file.cpp
@@ -20,8 +22,9 @@ target_link_libraries(damperctl_sim
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(damperctl_sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
-add_executable(damperctl-sim main.cpp)
-target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared damperctl_rt_posix)
+find_package(Threads REQUIRED)
+add_executable(damperctl-sim main.cpp log_writer.cpp)
+target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared Threads::Threads damperctl_rt_posix)
 target_compile_options(damperctl-sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 # MR damper characterisation (the device alone under an imposed stroke): CSV for plots.

@@ -54,7 +54,8 @@ endif()
 
 # Golden-log regression (issue 6): every tests/golden/*.lcmlog replays bit for bit through the current
 # core and designs (damperctl-fw-replay; exit 3 = stale log: `make golden`), and an altered gain makes
-# the replay fail: A[0][0] of quarter_hinf (0.919) x (1 + 1e-6), a change of 15 float32 ulps.
+# the replay fail: the first stored entry of quarter_hinf's A (row 0 of its first 2x2 block) x (1 + 1e-6),
+# about 16 float32 ulps.
 set(FW_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../golden)
 add_test(NAME fw_golden_replay
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/golden_replay.sh all $<TARGET_FILE:damperctl-fw-replay> ${FW_GOLDEN_DIR})
