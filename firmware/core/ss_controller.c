@@ -337,7 +337,16 @@ SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsig
         xn[r] = s0;
         add_cx(cx, &c[r], nx, nu, s0);
     } else if (r < nx) {
-        rows_generic(g, self->n_blocks2, r, x, xn, y, u, nw, nu, a, b, cx);
+        float cxg[FW_MAX_NU]; /* a copy, so that cx itself never leaves registers */
+#pragma GCC unroll 4
+        for (i = 0; i < nu; i++) {
+            cxg[i] = cx[i];
+        }
+        rows_generic(g, self->n_blocks2, r, x, xn, y, u, nw, nu, a, b, cxg);
+#pragma GCC unroll 4
+        for (i = 0; i < nu; i++) {
+            cx[i] = cxg[i];
+        }
     }
 #pragma GCC unroll 4
     for (i = 0; i < nu; i++) {
