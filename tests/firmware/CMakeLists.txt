@@ -23,6 +23,12 @@ fw_unit_test(fw_test_controller test_controller.c)
 fw_unit_test(fw_test_supervisor test_supervisor.c)
 fw_unit_test(fw_test_app test_app.c)
 fw_unit_test(fw_test_hal_lcm test_hal_lcm.c)
+fw_unit_test(fw_test_rt_posix test_rt_posix.c)
+target_link_libraries(fw_test_rt_posix PRIVATE damperctl_rt_posix)
+# real-time mode: SCHED_FIFO/mlockall message and the --latency-json file (private namespace for LCM)
+add_test(NAME fw_realtime_latency_json
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/netns-run sh ${CMAKE_CURRENT_SOURCE_DIR}/rt_latency_check.sh
+          $<TARGET_FILE:damperctl-fw> ${CMAKE_CURRENT_BINARY_DIR}/rt_latency.json)
 target_link_libraries(fw_test_hal_lcm PRIVATE damperctl_fw_hal_lcm)
 
 # CLI: exit codes and messages (no LCM traffic: all exit before lcm_create).
