@@ -64,9 +64,10 @@ test: build
 	cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
 
+# RUN_ARGS: --resume keeps cases whose log, metrics and inputs are unchanged; `make run RUN_ARGS=` runs all again
+RUN_ARGS ?= --resume
 run: build
-	$(NETNS) $(PY) -m damperctl run --default
-	$(PY) -m damperctl run-report
+	$(NETNS) $(PY) -m damperctl run --default $(RUN_ARGS); rc=$$?; $(PY) -m damperctl run-report || rc=1; exit $$rc
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench

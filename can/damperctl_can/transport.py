@@ -24,31 +24,46 @@ def slip_encode(b: bytes) -> bytes:
 
 
 class SlipDecoder:
+    """The firmware's receiver (firmware/hal/uart/slip.c) in Python, byte for byte the same verdicts:
+    a frame is kept only when it is exactly WIRE_SIZE bytes with valid escapes (ESC then ESC_END or
+    ESC_ESC); an invalid escape or a frame longer than WIRE_SIZE is dropped at its END and counted
+    in ``bad``; the buffer never holds more than WIRE_SIZE bytes."""
+
     def __init__(self):
         self.buf = bytearray()
         self.esc = False
+        self.overflow = False   # too long or bad escape: drop the frame at its END
         self.bad = 0
+
+    def _put(self, c):
+        if len(self.buf) < WIRE_SIZE:
+            self.buf.append(c)
+        else:
+            self.overflow = True
 
     def feed(self, data: bytes):
         """Complete frames (bytes) found in data."""
         out = []
         for c in data:
             if c == SLIP_END:
-                if len(self.buf) == WIRE_SIZE and not self.esc:
+                if len(self.buf) == WIRE_SIZE and not self.overflow and not self.esc:
                     out.append(bytes(self.buf))
-                elif self.buf or self.esc:
-                    self.bad += 1
+                elif self.buf or self.overflow or self.esc:
+                    self.bad += 1          # an empty frame (END END) is just a separator
                 self.buf.clear()
-                self.esc = False
+                self.esc = self.overflow = False
             elif self.esc:
                 self.esc = False
-                self.buf.append(SLIP_END if c == SLIP_ESC_END else SLIP_ESC if c == SLIP_ESC_ESC else c)
-                if c not in (SLIP_ESC_END, SLIP_ESC_ESC):
-                    self.bad += 1
+                if c == SLIP_ESC_END:
+                    self._put(SLIP_END)
+                elif c == SLIP_ESC_ESC:
+                    self._put(SLIP_ESC)
+                else:
+                    self.overflow = True   # protocol violation
             elif c == SLIP_ESC:
                 self.esc = True
             else:
-                self.buf.append(c)
+                self._put(c)
         return out
 
 

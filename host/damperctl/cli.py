@@ -75,6 +75,12 @@ def cmd_design(args):
     from .synthesis.design import run_design
     d = run_design(args.file)
     print(d.summary())
+    if d.plant.model.Bg is not None:
+        # the ISO road metrics below are for vehicles; the building is driven by ground motion
+        print(f"building plant (ground-motion input): continuous closed loop stable (max real part "
+              f"{d.continuous_cl_max_real:.4g} 1/s); ISO road metrics do not apply: its response is measured "
+              "by `damperctl run scenarios/building_el_centro.yaml`")
+        return
     V = args.speed_kmh / 3.6
     p = linear_metrics(d.plant, None, [], args.iso_class, V)
     a = linear_metrics(d.plant, d.Kd, d.measurements, args.iso_class, V, dt=d.dt)
@@ -87,39 +93,62 @@ def cmd_design(args):
 
 
 def cmd_run(args):
+    """Every scenario, tolerant: a failed case (after its retry) or scenario is recorded and the
+    others go on; a summary and exit 1 at the end when anything failed (sil/runner.py)."""
     from .sil.runner import DEFAULT_SCENARIOS, run_scenario, table
     files = list(args.scenarios) + (DEFAULT_SCENARIOS if args.default else [])
     if not files:
         raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
     out = _path(args.out, "out")
+    failures = []                    # (what, reason)
+
+    def step(what, fn):
+        try:
+            return fn()
+        except DamperctlError as e:
+            print(f"damperctl: error: {what}: {e}", file=sys.stderr, flush=True)
+            failures.append((what, str(e)))
+            return None
+
     for f in files:
         path = root() / f if not Path(f).is_absolute() else f
-        res = run_scenario(path, out_root=out)
-        if not args.no_plots:
+        res = step(str(f), lambda: run_scenario(path, out_root=out, tolerant=True, resume=args.resume))
+        if res is None:
+            continue
+        failures += [(f"{res['scenario']}: {x['road']}__{x['case']}", x["reason"]) for x in res.get("failed", [])]
+        if not args.no_plots and not res.get("failed"):
             from .reports.plots import result_plots
-            result_plots(path, out, res)
+            step(f"{res['scenario']}: plots", lambda: result_plots(path, out, res))
         print(table(res))
         print(f"-> {out / res['scenario'] / 'metrics.json'}")
     if args.default:
         from .reports.semiactive import building_case_plots, mr_characterization
-        mr = mr_characterization(out / "mr_characterization")
-        print("MR damper, 2.5 Hz 1.5 cm: peak force " + ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()))
-        building_case_plots(out / "building_el_centro")
+        mr = step("MR characterisation", lambda: mr_characterization(out / "mr_characterization"))
+        if mr:
+            print("MR damper, 2.5 Hz 1.5 cm: peak force " + ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()))
+        if (out / "building_el_centro" / "metrics.json").exists():
+            step("building plots", lambda: building_case_plots(out / "building_el_centro"))
         from .reports.family import family_report
-        checks = family_report(out / "family")
+        checks = step("family report", lambda: family_report(out / "family")) or {}
         for sc, c in checks.items():
             if c:
                 print(f"{sc}: SIL vs host frequency response, worst of comfort outputs ({c['output']}), 0.5-15 Hz: "
                       f"{c['max_abs_db']:.2f} dB at {c['at_hz']:.2f} Hz ({'PASS' if c['pass'] else 'FAIL'} <= 1 dB; "
                       f"{c['notch_bins_excluded']} of {c['bins']} bins in wheelbase notches excluded)")
-        print(f"-> {out / 'family' / 'report.html'}")
+        if checks:
+            print(f"-> {out / 'family' / 'report.html'}")
+    if failures:
+        print(f"damperctl run: {len(failures)} FAILED (the other results are in {out}):", file=sys.stderr)
+        for what, why in failures:
+            print(f"  {what}: {why}", file=sys.stderr)
+        sys.exit(1)
 
 
 def cmd_tune(args):
     import yaml
     from .synthesis.tune import tune
-    limits = dict(kv.split("=") for kv in args.limit)
-    d, s, r = tune(args.file, args.comfort, {k: float(v) for k, v in limits.items()}, args.iso_class,
+    limits = _kv(args.limit, "--limit", "METRIC=MAX_RATIO")
+    d, s, r = tune(args.file, args.comfort, limits, args.iso_class,
                    args.speed_kmh, n_random=args.random, n_nm=args.iterations, seed=args.seed, spread=args.spread)
     print(f"# score {s:.4f}; ratios closed loop / passive: " +
           ", ".join(f"{k} {v}" for k, v in r.items() if k in set(args.comfort) | set(limits)))
@@ -131,7 +160,8 @@ def cmd_bench(args):
     run_bench(_path(args.out, "out", "bench"), seconds=args.seconds)
 
 
-def _kv(items, what):
+def _kv(items, what, form="CHANNEL=NUMBER"):
+    import math
     out = {}
     for s in items or []:
         k, sep, v = s.partition("=")
@@ -139,8 +169,8 @@ def _kv(items, what):
             out[k] = float(v)
         except ValueError:
             sep = ""
-        if not sep or not k:
-            raise DamperctlError(f"{what} '{s}': expected CHANNEL=NUMBER")
+        if not sep or not k or not math.isfinite(out.get(k, 0.0)):
+            raise DamperctlError(f"{what} '{s}': expected {form} (a finite number)")
     return out
 
 
@@ -170,16 +200,25 @@ def cmd_run_report(args):
 
 def cmd_check_log(args):
     from .logs.logcheck import check_log, format_report
-    reports = [check_log(p, require_run_info=not args.allow_no_run_info,
-                         expect_rate=_kv(args.expect_rate, "--expect-rate"),
-                         max_jitter_ms=_kv(args.max_jitter_ms, "--max-jitter-ms"),
-                         max_clock_step_ms=args.max_clock_step_ms) for p in args.logs]
-    for r in reports:
-        print(format_report(r))
+    rates, jitter = _kv(args.expect_rate, "--expect-rate"), _kv(args.max_jitter_ms, "--max-jitter-ms")
+    reports, errors = [], []
+    for p in args.logs:          # a file that is no log is named, the others are still checked
+        try:
+            reports.append(check_log(p, require_run_info=not args.allow_no_run_info, expect_rate=rates,
+                                     max_jitter_ms=jitter, max_clock_step_ms=args.max_clock_step_ms))
+        except DamperctlError as e:
+            errors.append(str(e))
+            print(f"damperctl: error: {e}", file=sys.stderr)
+            continue
+        print(format_report(reports[-1]))
     if args.json:
-        Path(args.json).write_text(json.dumps(reports if len(reports) > 1 else reports[0], indent=1) + "\n")
+        Path(args.json).write_text(json.dumps(reports if len(reports) > 1 else reports[0] if reports else [],
+                                              indent=1) + "\n")
     bad = [r["log"] for r in reports if not r["ok"]]
-    print(f"check-log: {len(reports) - len(bad)} of {len(reports)} logs OK")
+    print(f"check-log: {len(reports) - len(bad)} of {len(args.logs)} logs OK"
+          + (f", {len(errors)} unreadable" if errors else ""))
+    if errors:
+        sys.exit(2)
     if bad:
         sys.exit(1)
 
@@ -197,12 +236,19 @@ def cmd_replay(args):
         extra += ["--tol-abs", args.tol_abs]
     if args.no_stale_check:
         extra.append("--no-stale-check")
-    worst = 0
+    worst, errors = 0, 0
     for log in args.logs:
-        r = replay(log, *extra)
+        try:
+            r = replay(log, *extra)
+        except DamperctlError as e:
+            print(f"damperctl: error: {e}", file=sys.stderr)
+            errors += 1
+            continue
         sys.stdout.write(r.stdout)
         sys.stderr.write(r.stderr)
         worst = max(worst, r.returncode)
+    if errors:
+        sys.exit(2)
     if worst:
         sys.exit(worst)
 
@@ -293,6 +339,8 @@ def main(argv=None):
     r.add_argument("--default", action="store_true", help="run the default scenarios (make run)")
     r.add_argument("--out", help="output folder (default: out)")
     r.add_argument("--no-plots", action="store_true")
+    r.add_argument("--resume", action="store_true",
+                   help="keep cases whose log and metrics are complete and whose inputs are unchanged")
     r.set_defaults(fn=cmd_run)
     t = sub.add_parser("tune", help="search the weights of a design on the linear model (prints YAML)")
     t.add_argument("file")

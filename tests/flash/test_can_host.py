@@ -86,6 +86,21 @@ def test_wire_and_slip():
     assert d.bad == 1
 
 
+def test_slip_rejects_bad_escapes_and_bounds_its_buffer():
+    """Like firmware/hal/uart/slip.c: ESC + anything but ESC_END / ESC_ESC drops the frame at its
+    END; a frame longer than 16 bytes never grows the buffer past 16 and is dropped."""
+    w = to_wire(0x117, bytes([1, 2, 3, 4, 5, 6, 7, 8]))
+    d = SlipDecoder()
+    bad_esc = b"\xc0" + w[:4] + b"\xdb\x01" + w[5:] + b"\xc0"   # 16 bytes once decoded, bad escape
+    assert d.feed(bad_esc) == [] and d.bad == 1
+    d.feed(b"\xc0" + b"\x55" * 100000)                             # no END: bounded
+    assert len(d.buf) <= 16
+    assert d.feed(b"\xc0") == [] and d.bad == 2                      # too long: dropped
+    assert d.feed(b"\xc0\xdb\xc0") == [] and d.bad == 3              # ESC at the END
+    assert d.feed(b"\xc0\xc0\xc0") == [] and d.bad == 3              # empty frames: separators
+    assert d.feed(slip_encode(w)) == [w]                            # resynchronised
+
+
 def test_python_can_virtual_bus_transport():
     can = pytest.importorskip("can")
     from damperctl_can.transport import PythonCan

@@ -6,6 +6,7 @@ missing keys, wrong types and out-of-range values raise ``ConfigError`` naming f
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,13 +18,17 @@ from .errors import ConfigError
 def load_yaml(path) -> dict:
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as e:
-        raise ConfigError(path, "<file>", str(path), f"cannot read: {e.strerror}") from None
+        raise ConfigError(path, "<file>", str(path), f"cannot read: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(path, "<file>", str(path), f"not UTF-8 text (byte {e.start})") from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
         raise ConfigError(path, "<file>", str(path), f"not valid YAML: {e}") from None
+    except RecursionError:
+        raise ConfigError(path, "<file>", str(path), "nested too deeply") from None
     if not isinstance(data, dict):
         raise ConfigError(path, "<top>", type(data).__name__, "expected a mapping at the top level")
     return data
@@ -38,12 +43,21 @@ class Field:
     hi: float | None = None
     choices: tuple | None = None
     positive: bool = False               # strictly > 0
+    pattern: str | None = None           # strings: must match this regular expression in full
+
+
+# Ids that become file names (scenario, road, case, ...): letters, digits, _ . - ; not . or ..
+ID_PATTERN = r"(?!\.\.?$)[A-Za-z0-9_.-]{1,100}"
+ID = Field(str, pattern=ID_PATTERN)
 
 
 def check(path, prefix: str, data, spec: dict) -> dict:
     """Check mapping ``data`` against ``spec`` {key: Field}; return it with defaults filled in."""
     if not isinstance(data, dict):
         raise ConfigError(path, prefix or "<top>", data, "expected a mapping")
+    for k in data:
+        if not isinstance(k, str):
+            raise ConfigError(path, _join(prefix, repr(k)), k, "keys must be strings (quote it in the YAML)")
     unknown = sorted(set(data) - set(spec))
     if unknown:
         k = unknown[0]
@@ -77,6 +91,9 @@ def check_value(path, name, v, f: Field):
             raise ConfigError(path, name, v, f"must be >= {f.lo}")
         if f.hi is not None and v > f.hi:
             raise ConfigError(path, name, v, f"must be <= {f.hi}")
+    if f.pattern is not None and isinstance(v, str) and not re.fullmatch(f.pattern, v):
+        raise ConfigError(path, name, v, "must be 1-100 of the characters A-Z a-z 0-9 _ . - (not . or ..)"
+                          if f.pattern == ID_PATTERN else f"must match {f.pattern}")
     if f.choices is not None and v not in f.choices:
         raise ConfigError(path, name, v, f"must be one of {', '.join(map(str, f.choices))}")
     return v

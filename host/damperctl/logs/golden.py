@@ -44,7 +44,9 @@ def golden_scenarios(scenario_dir: Path | None = None):
     (controller, plant) once (scenario_dir: the project's scenarios/)."""
     scenario_dir = scenario_dir or root() / "scenarios"
     seen, out = set(), []
+    from ..sil.scenario import load_scenario
     for p in sorted(scenario_dir.glob("*.yaml")):
+        load_scenario(p)                          # a malformed scenario: a named ConfigError
         d = yaml.safe_load(p.read_text())
         cases = []
         for c in d["cases"]:
@@ -122,10 +124,42 @@ def update(golden_dir: Path | None = None, progress=True):
     return manifest
 
 
+def log_problems(log) -> list:
+    """Why a log cannot pass a replay whatever the firmware answers: a damaged file (garbage, a cut
+    event), undecodable or missing samples, fewer samples than RUN_INFO expects. [] for a whole log.
+    The TRUTH is not needed (golden logs drop it). A file that is no LCM log raises DamperctlError."""
+    from .logcheck import check_log
+    r = check_log(log, require_run_info=False, require_truth=False)
+    return r["problems"]
+
+
+class ReplayResult:
+    """damperctl-fw-replay's verdict on one log (returncode 0 pass, 1 fail, 3 stale), stdout, stderr."""
+
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
 def replay(log, *args, check=False):
-    """Run damperctl-fw-replay on one log: CompletedProcess (returncode 0 pass, 1 fail, 3 stale)."""
-    r = subprocess.run([replay_bin(), str(log), *map(str, args)], capture_output=True, text=True,
-                       env=lcmio.env_with_lcm_lib(), timeout=120)
+    """Run damperctl-fw-replay on one log: a ReplayResult (returncode 0 pass, 1 fail, 3 stale).
+    A damaged or partial log FAILS (1) before the replay runs: a replay of a part of a run cannot
+    pass. Raises DamperctlError (named) when the file is no log or the replay tool crashes."""
+    problems = log_problems(log)
+    if problems:
+        r = ReplayResult(1, f"{log}: the log is damaged or partial:\n" + "".join(f"  {p}\n" for p in problems)
+                         + "FAIL\n", "")
+    else:
+        try:
+            p = subprocess.run([replay_bin(), str(log), *map(str, args)], capture_output=True, text=True,
+                               errors="replace", env=lcmio.env_with_lcm_lib(), timeout=120)
+        except subprocess.TimeoutExpired:
+            raise DamperctlError(f"damperctl-fw-replay on {log}: no answer within 120 s") from None
+        if p.returncode not in (0, 1, 2, EXIT_STALE):
+            raise DamperctlError(f"damperctl-fw-replay crashed on {log} (exit {p.returncode}): "
+                                 f"{(p.stdout + p.stderr).strip()[-400:]}")
+        if p.returncode == 2:
+            raise DamperctlError(f"damperctl-fw-replay on {log}: {p.stderr.strip()[-400:]}")
+        r = ReplayResult(p.returncode, p.stdout, p.stderr)
     if check and r.returncode != 0:
         raise DamperctlError(f"replay of {log} failed (exit {r.returncode}):\n{r.stdout}{r.stderr}")
     return r
@@ -141,7 +175,10 @@ def check(golden_dir: Path | None = None, progress=True):
         ok = False
         lines.append(f"missing golden logs {missing}: the scenarios have cases without one; run `make golden`")
     for p in have:
-        r = replay(p, "--quiet")
+        try:
+            r = replay(p, "--quiet")
+        except DamperctlError as e:
+            r = ReplayResult(2, "", f"{e}\n")
         state = {0: "PASS", 1: "FAIL", EXIT_STALE: "STALE"}.get(r.returncode, f"ERROR {r.returncode}")
         ok &= r.returncode == 0
         msg = f"{state:5} {p.name}"

@@ -18,6 +18,7 @@ as fast as the machine lets it, so its receive rate is no property of the log.
 """
 from __future__ import annotations
 
+import math
 import struct
 
 import numpy as np
@@ -28,6 +29,10 @@ from ..sil import lcmio
 SEQ_CHANNELS = ("SENSORS", "TRUTH", "COMMANDS", "CONTROLLER_STATUS")
 _Q2 = struct.Struct(">qq")
 _Q1 = struct.Struct(">q")
+# real-time runs (see check_log): unanswered samples allowed, as a fraction and as a stretch in a row
+RT_MAX_UNANSWERED = 0.5        # two 1 kHz clocks beat: 10-20 % superseded is normal (measured 14 %)
+RT_MAX_STRETCH_S = 0.1       # [s]
+RT_MIN_STRETCH = 5           # [samples] FW_STALE_PERIODS
 
 
 def _types():
@@ -64,6 +69,15 @@ def _seq_stats(seqs, first_expected=0):
             "duplicates": duplicates, "out_of_order": out_of_order}
 
 
+def _longest_run(mask) -> int:
+    """Length of the longest run of True in a boolean array."""
+    best = cur = 0
+    for v in mask.tolist():
+        cur = cur + 1 if v else 0
+        best = max(best, cur)
+    return best
+
+
 def _timing(ts_us):
     """Receive rate and jitter of one channel from its log timestamps [us]."""
     t = np.asarray(ts_us, dtype=np.float64)
@@ -77,13 +91,16 @@ def _timing(ts_us):
             "interval_max_ms": float(np.max(dt)), "interval_p99_ms": float(np.percentile(dt, 99))}
 
 
-def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None, max_clock_step_ms=1000.0) -> dict:
+def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None, max_clock_step_ms=1000.0,
+              require_truth=True) -> dict:
     """Integrity report of one log: {"log", "ok", "problems": [...], "warnings": [...], "channels": {...}}.
 
     expect_rate {channel: Hz} (receive rate within 5 %), max_jitter_ms {channel: ms} (std of the
     receive intervals): optional limits, for real-time runs. Receive timestamps stepping back by at
-    most max_clock_step_ms are a warning (wall-clock adjustments), larger steps a problem."""
-    import lcm
+    most max_clock_step_ms are a warning (wall-clock adjustments), larger steps a problem.
+    require_truth False: a log without TRUTH (golden logs drop it) is no problem.
+    A file that is no LCM log at all raises a named DamperctlError (logfile.LogError)."""
+    from ..sil import logfile
     types = _types()
     fixed = {c: _fixed_len(t) for c, t in types.items()}
     fps = {c: t._get_packed_fingerprint() for c, t in types.items()}
@@ -92,49 +109,40 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
     run_infos, statuses = [], []
     eventnums, last_ts, backwards, back_max = [], None, 0, 0
     first_sample_event = None
-    try:
-        log = lcm.EventLog(str(path), "r")
-    except (OSError, ValueError) as e:
-        raise DamperctlError(f"{path}: cannot read as an LCM log: {e}") from None
-    try:
-        for k, ev in enumerate(log):
-            eventnums.append(ev.eventnum)
-            if last_ts is not None and ev.timestamp < last_ts:
-                backwards += 1
-                back_max = max(back_max, last_ts - ev.timestamp)
-            last_ts = ev.timestamp
-            c = ch.setdefault(ev.channel, {"n": 0, "bad": 0, "ts": [], "seq": [], "utime": [], "sample_seq": []})
-            c["n"] += 1
-            c["ts"].append(ev.timestamp)
-            data = ev.data
-            if ev.channel not in types:
-                continue
-            if data[:8] != fps[ev.channel] or (fixed[ev.channel] is not None and len(data) != fixed[ev.channel]):
+    scan = logfile.scan(path)
+    # the file itself: garbage, a cut last event, bad channel names (logfile.scan names them)
+    problems += scan.defects
+    for k, ev in enumerate(scan.events):
+        eventnums.append(ev.eventnum)
+        if last_ts is not None and ev.timestamp < last_ts:
+            backwards += 1
+            back_max = max(back_max, last_ts - ev.timestamp)
+        last_ts = ev.timestamp
+        c = ch.setdefault(ev.channel, {"n": 0, "bad": 0, "ts": [], "seq": [], "utime": [], "sample_seq": []})
+        c["n"] += 1
+        c["ts"].append(ev.timestamp)
+        data = ev.data
+        if ev.channel not in types:
+            continue
+        if data[:8] != fps[ev.channel] or (fixed[ev.channel] is not None and len(data) != fixed[ev.channel]):
+            c["bad"] += 1
+            continue
+        if ev.channel in ("RUN_INFO", "CONTROLLER_STATUS"):
+            m = logfile.decode(types[ev.channel], data)
+            if m is None:
                 c["bad"] += 1
                 continue
             if ev.channel == "RUN_INFO":
-                try:
-                    run_infos.append((k, types["RUN_INFO"].decode(data)))
-                except ValueError:
-                    c["bad"] += 1
+                run_infos.append((k, m))
                 continue
-            if ev.channel == "CONTROLLER_STATUS":
-                try:
-                    statuses.append(types["CONTROLLER_STATUS"].decode(data))
-                except ValueError:
-                    c["bad"] += 1
-                    continue
-            utime, seq = _Q2.unpack_from(data, 8)
-            c["utime"].append(utime)
-            c["seq"].append(seq)
-            if ev.channel == "COMMANDS":
-                c["sample_seq"].append(_Q1.unpack_from(data, 24)[0])
-            if ev.channel == "SENSORS" and first_sample_event is None:
-                first_sample_event = k
-    except (OSError, ValueError) as e:
-        problems.append(f"log truncated or corrupt after {len(eventnums)} events: {e}")
-    finally:
-        log.close()
+            statuses.append(m)
+        utime, seq = _Q2.unpack_from(data, 8)
+        c["utime"].append(utime)
+        c["seq"].append(seq)
+        if ev.channel == "COMMANDS":
+            c["sample_seq"].append(_Q1.unpack_from(data, 24)[0])
+        if ev.channel == "SENSORS" and first_sample_event is None:
+            first_sample_event = k
 
     report = {"log": str(path), "events": len(eventnums), "channels": {}}
     for name, c in sorted(ch.items()):
@@ -195,20 +203,49 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
     truth = set(ch.get("TRUTH", {}).get("seq", []))
     answered = set(ch.get("COMMANDS", {}).get("sample_seq", []))
     n = len(sensors)
+    # real time: the firmware steps on its own clock on the newest sample of each period (firmware/
+    # main_sil.c), so samples superseded within a period are never answered and a period without a
+    # sample repeats the last sample_seq; lockstep answers every sample exactly once
+    realtime = info is not None and info.mode == "realtime"
     if info is not None and info.expected_samples and n != info.expected_samples:
         problems.append(f"SENSORS: {n} samples, RUN_INFO expects {info.expected_samples}"
                         + (" (the end of the run is missing)" if n < info.expected_samples else ""))
-    if sensors and sensors != truth:
+    if not sensors and not (info is not None and info.expected_samples):
+        problems.append("no SENSORS messages: the log holds no run")
+    if sensors and sensors != truth and (require_truth or truth):
         problems.append(f"TRUTH: {len(sensors - truth)} samples without truth, {len(truth - sensors)} truth without sample")
     unanswered = sensors - answered
-    if unanswered:
+    if unanswered and realtime:
+        seqs = np.array(sorted(sensors), dtype=np.int64)
+        miss = np.array([q in unanswered for q in seqs.tolist()])
+        longest = _longest_run(miss)
+        limit = max(RT_MIN_STRETCH, int(RT_MAX_STRETCH_S * info.rate_hz)) if math.isfinite(info.rate_hz) else RT_MIN_STRETCH
+        frac = len(unanswered) / n
+        msg = (f"COMMANDS: {len(unanswered)} of {n} samples unanswered ({100 * frac:.2f} %), at most {longest} in a row")
+        if frac > RT_MAX_UNANSWERED or longest > limit:
+            problems.append(msg + f" (real time allows {100 * RT_MAX_UNANSWERED:g} % and {limit} in a row: the "
+                            "firmware stopped or fell behind)")
+        else:
+            warnings.append(msg + " (real time: samples superseded within a firmware period)")
+    elif unanswered:
         problems.append(f"COMMANDS: {len(unanswered)} samples unanswered (first {sorted(unanswered)[:3]})")
     orphans = answered - sensors
+    if realtime:
+        orphans.discard(-1)          # commands of missed periods before the first sample
     if orphans:
         problems.append(f"COMMANDS: {len(orphans)} commands answer samples not in the log (first {sorted(orphans)[:3]})")
     ss = _seq_stats(ch.get("COMMANDS", {}).get("sample_seq", []), first_expected=None)
-    if ss["duplicates"] or ss["out_of_order"]:
+    if ss["out_of_order"] or (ss["duplicates"] and not realtime):
         problems.append(f"COMMANDS: sample_seq {ss['duplicates']} duplicated, {ss['out_of_order']} out of order")
+    elif ss["duplicates"]:
+        warnings.append(f"COMMANDS: {ss['duplicates']} commands repeat a sample_seq (real time: periods without a "
+                        "new sample)")
+    if info is not None and info.mode == "lockstep" and sensors and (
+            not statuses or statuses[-1].last_sample_seq != max(sensors)):
+        # the firmware publishes a final status when it stops (firmware/main_sil.c), after its last command
+        got = statuses[-1].last_sample_seq if statuses else None
+        problems.append(f"CONTROLLER_STATUS: no final status after the last sample {max(sensors)} (last status "
+                        f"names sample {got}): the end of the log is missing")
     if statuses:
         last = statuses[-1]
         report["firmware_status"] = {"steps": last.steps, "rx_duplicate": last.rx_duplicate,

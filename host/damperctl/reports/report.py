@@ -31,8 +31,13 @@ class Run:
     """One log: its RUN_INFO, the time series (metrics.log_arrays + the plant state) and metrics."""
 
     def __init__(self, path, scenario_file=None):
+        from ..sil import logfile
         self.path = Path(path)
-        info = runinfo.read(self.path)
+        scan = logfile.scan(self.path)
+        if scan.defects:
+            raise DamperctlError(f"{self.path}: damaged log ({'; '.join(scan.defects[:3])}): no metrics from it "
+                                 "(damperctl check-log says more)")
+        info = runinfo.read(self.path, scan)
         if info is None:
             if scenario_file is None:
                 raise DamperctlError(f"{self.path}: no RUN_INFO (recorded before it existed?): "
@@ -42,9 +47,15 @@ class Run:
         else:
             self.legacy = False
         self.info = info
-        decoded = lcmio.read_log(self.path)
+        decoded = lcmio.read_log(scan)
         plant = info["plant_file"]
+        _check_reportable(self.path, info, decoded)
         self.arr, self.metrics = run_metrics(info["road"].get("type"), decoded, plant, info["rate_hz"])
+        bad = [k for k, v in self.metrics.items()
+               if any(isinstance(x, float) and not np.isfinite(x) for x in (v if isinstance(v, list) else [v]))]
+        if bad:
+            raise DamperctlError(f"{self.path}: metrics {', '.join(bad)} are not finite "
+                                 f"({len(decoded['TRUTH'])} truth samples): no report from this log")
         truth = sorted(decoded["TRUTH"], key=lambda m: m.seq)
         self.x = np.array([m.x[:m.n_x] for m in truth]) if truth else np.zeros((0, 0))
         del decoded
@@ -58,6 +69,54 @@ class Run:
         i = self.info
         return {"road": i["road_id"], "case": i["case_id"], "controller": i["controller"], "plant": i["plant"],
                 "log": self.path.name, "metrics": self.metrics}
+
+
+def _check_reportable(path, info, decoded):
+    """The log holds what the metrics need, consistent with the plant file in its RUN_INFO; else a
+    named DamperctlError saying why there is no report."""
+    pf = info["plant_file"]
+    outs = pf.get("outputs")
+    if not (isinstance(outs, list) and outs and all(isinstance(o, dict) and isinstance(o.get("name"), str)
+                                                    and isinstance(o.get("static"), (int, float)) for o in outs)):
+        raise DamperctlError(f"{path}: RUN_INFO plant_json has no valid 'outputs' list (name, static): "
+                             "cannot name the logged outputs")
+    names = [o["name"] for o in outs]
+    acts = pf.get("actuators", [])
+    if not (isinstance(acts, list) and all(isinstance(a, dict) for a in acts)):
+        raise DamperctlError(f"{path}: RUN_INFO plant_json 'actuators' is not a list of objects")
+    if any(a.get("type") == "mr_damper" for a in acts):
+        try:
+            bf = np.asarray(pf["Bf"], dtype=float)
+            ok = bf.ndim == 2 and bf.shape == (len(pf["dof"]), len(acts))
+        except (KeyError, TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise DamperctlError(f"{path}: RUN_INFO plant_json: an MR damper without a valid 'dof' and 'Bf' "
+                                 "(dof x actuators)")
+    if info["road"].get("type") == "earthquake":
+        need = [f"{k}{i}" for k in ("disp", "drift", "abs_acc") for i in (1, 2, 3)]
+    else:
+        need = ["body_acc"]
+    missing = [n for n in need if n not in names]
+    if missing:
+        raise DamperctlError(f"{path}: the plant file in RUN_INFO has no output {missing[0]} "
+                             f"(road type {info['road'].get('type')!r} needs {', '.join(need)})")
+    truth = decoded["TRUTH"]
+    if not truth:
+        raise DamperctlError(f"{path}: no TRUTH messages: the metrics are computed from the plant truth the "
+                             "simulator logged, and this log has none (a golden log keeps only what the replay "
+                             "needs: check it with `damperctl replay`)")
+    n_u = truth[0].n_u
+    for m in truth:
+        if (m.n_z != len(names) or m.n_u != n_u or m.n_r != truth[0].n_r or m.n_x != truth[0].n_x or not 0 <= m.n_x <= len(m.x)
+                or not 0 <= m.n_u <= len(m.force_applied) or not 0 <= m.n_r <= len(m.road)):
+            raise DamperctlError(f"{path}: TRUTH seq {m.seq} holds {m.n_z} outputs / {m.n_u} actuators, the "
+                                 f"plant file {len(names)} / {n_u}: log and RUN_INFO do not belong together")
+    seqs = {m.seq for m in decoded["SENSORS"]}
+    want = info.get("expected_samples") or 0
+    if want and len(seqs) != want:
+        raise DamperctlError(f"{path}: {len(seqs)} of the {want} samples RUN_INFO expects: a partial run "
+                             "(killed or truncated?), no metrics from it")
 
 
 def metrics_results(runs):
@@ -135,7 +194,7 @@ def hysteresis_figure(outdir: Path, name, runs, labels):
         j = next(k for k, a in enumerate(pf["actuators"]) if a.get("type") == "mr_damper")
         n = len(pf["dof"])
         bf = np.array(pf["Bf"])[:, j]
-        if r.x.shape[0] == 0 or r.arr["force"].shape[1] <= j:
+        if r.x.shape[0] == 0 or r.x.shape[1] < 2 * n or r.arr["force"].shape[1] <= j:
             continue
         x, xd = r.x[:, :n] @ bf, r.x[:, n:2 * n] @ bf
         F = -r.arr["force"][:, j]
@@ -304,6 +363,26 @@ def report(logs, out: Path, json_path=None, scenario_file=None, plots=True):
 
 # ---- damperctl run-report: out/report.html ------------------------------------------------------
 
+def _read_metrics_json(path: Path) -> dict:
+    """A scenario's metrics.json, checked for the layout the page needs; named DamperctlError else."""
+    try:
+        res = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise DamperctlError(f"{path}: not readable JSON ({e})") from None
+    runs = res.get("runs") if isinstance(res, dict) else None
+    if not isinstance(runs, list):
+        raise DamperctlError(f"{path}: expected an object with a 'runs' list")
+    for i, r in enumerate(runs):
+        if not (isinstance(r, dict) and isinstance(r.get("log"), str) and isinstance(r.get("metrics"), dict)
+                and "road" in r and "case" in r and "/" not in r["log"] and r["log"] not in ("", ".", "..")):
+            raise DamperctlError(f"{path}: runs[{i}]: expected an object with road, case, log (a file name), metrics")
+    if not isinstance(res.get("failed", []), list) or not all(isinstance(f, dict) for f in res.get("failed", [])):
+        raise DamperctlError(f"{path}: 'failed' must be a list of objects")
+    if not isinstance(res.get("rate_hz", 0), (int, float)):
+        raise DamperctlError(f"{path}: rate_hz: expected a number (got {res.get('rate_hz')!r})")
+    return res
+
+
 def run_report(out: Path | None = None, check_logs=True, progress=True):
     """One HTML page over a `make run` output directory (default: out/ of the project): per scenario
     the metrics table, its plots (time histories, frequency responses, floor responses), MR
@@ -333,8 +412,22 @@ def run_report(out: Path | None = None, check_logs=True, progress=True):
             "the logs of runs through the firmware and the simulator over LCM.</p>", *nav]
     failed = []
     for d in dirs:
-        res = json.loads((d / "metrics.json").read_text())
+        try:
+            res = _read_metrics_json(d / "metrics.json")
+        except DamperctlError as e:
+            body += [f"<h2 id='{html.escape(d.name)}'>{html.escape(d.name)}</h2>",
+                     f"<p class='fail'>{html.escape(str(e))}</p>"]
+            failed.append(str(d / "metrics.json"))
+            print(f"[run-report] {e}", file=sys.stderr, flush=True)
+            continue
         body.append(f"<h2 id='{html.escape(d.name)}'>{html.escape(res.get('scenario', d.name))}</h2>")
+        if res.get("failed"):
+            # cases the runner gave up on (sil/runner.py: retried once, then recorded with the reason)
+            body += ["<h3>Failed cases</h3>", html_table(
+                ["road", "case", "attempts", "reason"],
+                [[f.get("road"), f.get("case"), f.get("attempts"), f.get("reason")] for f in res["failed"]],
+                ["fail"] * len(res["failed"]))]
+            failed += [f"{d.name}/{f.get('road')}__{f.get('case')} (run failed)" for f in res["failed"]]
         body.append(f"<p>plant {html.escape(str(res.get('plant')))}, {res.get('rate_hz', 0):g} Hz, "
                     f"<a href='{html.escape(d.name)}/metrics.json'>metrics.json</a></p>")
         body.append(html_table(*metrics_rows(res)))
@@ -346,7 +439,10 @@ def run_report(out: Path | None = None, check_logs=True, progress=True):
                     rows.append([r["log"], "missing", "", ""])
                     cls.append("fail")
                     continue
-                c = check_log(lp, require_run_info=False)
+                try:
+                    c = check_log(lp, require_run_info=False)
+                except DamperctlError as e:
+                    c = {"ok": False, "problems": [str(e)], "warnings": [], "channels": {}}
                 rows.append([r["log"], "OK" if c["ok"] else "FAIL", c["channels"].get("SENSORS", {}).get("count", 0),
                              "; ".join(c["problems"] + c["warnings"]) or "-"])
                 cls.append("ok" if c["ok"] else "fail")
@@ -363,14 +459,23 @@ def run_report(out: Path | None = None, check_logs=True, progress=True):
         for r in res["runs"]:
             pf = root() / "sim" / "plants" / f"{r.get('plant', res.get('plant'))}.json"
             lp = d / r["log"]
-            if lp.exists() and pf.exists() and any(a.get("type") == "mr_damper"
-                                                   for a in json.loads(pf.read_text()).get("actuators", [])):
+            try:
+                acts = json.loads(pf.read_text()).get("actuators", []) if lp.exists() and pf.exists() else []
+                mr = any(a.get("type") == "mr_damper" for a in acts)
+            except (OSError, ValueError, AttributeError, TypeError):
+                mr = False                          # not a plant file: no hysteresis loop
+            if mr:
                 mr_runs.append(lp)
         if mr_runs:
             if progress:
                 print(f"[run-report] hysteresis loops from {len(mr_runs)} logs of {d.name}", file=sys.stderr, flush=True)
             scn = root() / "scenarios" / f"{d.name}.yaml"
-            runs = [Run(p, scn if scn.exists() else None) for p in mr_runs]
+            runs = []
+            for p in mr_runs:
+                try:
+                    runs.append(Run(p, scn if scn.exists() else None))
+                except DamperctlError as e:       # check-log above already flags the log
+                    print(f"[run-report] no hysteresis loop from {p.name}: {e}", file=sys.stderr, flush=True)
             for g in _groups(runs):
                 p = hysteresis_figure(d, g[0].info["road_id"], g, _labels(g))
                 if p:

@@ -68,20 +68,20 @@ def env_with_lcm_lib():
 
 
 def read_log(path):
-    """Decode a damperctl log: {channel: list of decoded messages in log order}."""
-    import lcm
+    """Decode a damperctl log: {channel: list of decoded messages in log order}. ``path``: a log file
+    or a ``logfile.scan`` of one. Messages that do not decode as their channel's type are skipped
+    (check-log counts them); a file that is no LCM log raises a named DamperctlError."""
+    from . import logfile
+    s = path if isinstance(path, logfile.Scan) else logfile.scan(path)
     m = msgs()
     types = {"SENSORS": m.sensor_sample_t, "COMMANDS": m.actuator_command_t, "TRUTH": m.plant_truth_t,
              "CONTROLLER_STATUS": m.controller_status_t}
     out = {c: [] for c in types}
-    log = lcm.EventLog(str(path), "r")
-    for ev in log:
+    for ev in s.events:
         t = types.get(ev.channel)
         if t is None:
             continue
-        try:
-            out[ev.channel].append(t.decode(ev.data))
-        except ValueError:
-            continue
-    log.close()
+        msg = logfile.decode(t, ev.data)
+        if msg is not None:
+            out[ev.channel].append(msg)
     return out

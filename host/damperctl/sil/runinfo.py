@@ -99,27 +99,36 @@ def publish_run_info(url, scn, road, case, extra_sim_args=()):
     publish(url, build(scn, road, case, extra_sim_args))
 
 
-def to_dict(m) -> dict:
+def to_dict(m, path="RUN_INFO") -> dict:
+    """RUN_INFO as a dict, with its JSON strings parsed ("road", "plant_file"); a string that is
+    not the JSON mapping it should be raises a named DamperctlError."""
     d = {k: getattr(m, k) for k in m.__slots__}
-    d["road"] = json.loads(m.road_json) if m.road_json else {}
-    d["plant_file"] = json.loads(m.plant_json) if m.plant_json else {}
+    for key, src in (("road", "road_json"), ("plant_file", "plant_json")):
+        try:
+            v = json.loads(d[src]) if d[src] else {}
+        except ValueError as e:
+            raise DamperctlError(f"{path}: RUN_INFO {src} is not JSON ({e})") from None
+        if not isinstance(v, dict):
+            raise DamperctlError(f"{path}: RUN_INFO {src} is not a JSON object (got {type(v).__name__})")
+        d[key] = v
+    if not (isinstance(d["rate_hz"], float) and math.isfinite(d["rate_hz"]) and d["rate_hz"] > 0):
+        raise DamperctlError(f"{path}: RUN_INFO rate_hz {d['rate_hz']!r} is not a positive rate")
     return d
 
 
-def read(path) -> dict | None:
-    """The RUN_INFO of a log as a dict (plus parsed "road" and "plant_file"), None if it has none."""
-    import lcm
+def read(path, scan=None) -> dict | None:
+    """The RUN_INFO of a log as a dict (plus parsed "road" and "plant_file"), None if it has none.
+    ``scan``: the log's logfile.scan when the caller has it."""
+    from . import logfile
+    s = scan if scan is not None else logfile.scan(path)
     t = lcmio.msgs().run_info_t
-    log = lcm.EventLog(str(path), "r")
-    try:
-        for ev in log:
-            if ev.channel == CHANNEL:
-                try:
-                    return to_dict(t.decode(ev.data))
-                except ValueError as e:
-                    raise DamperctlError(f"{path}: RUN_INFO does not decode ({e}): recorded with other lcmtypes?")
-    finally:
-        log.close()
+    for ev in s.events:
+        if ev.channel == CHANNEL:
+            m = logfile.decode(t, ev.data)
+            if m is None:
+                raise DamperctlError(f"{path}: RUN_INFO (event {ev.eventnum}) does not decode: corrupt, or "
+                                     "recorded with other lcmtypes")
+            return to_dict(m, path)
     return None
 
 

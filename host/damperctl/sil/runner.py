@@ -5,12 +5,15 @@ run succeeded); ``metrics.json`` is computed from the logs and written atomicall
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import os
 import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -55,16 +58,109 @@ def _stop(proc, sig=signal.SIGTERM, timeout=5.0):
         proc.wait()
 
 
-def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True, firmware_cmd=None):
+class RunFailed(DamperctlError):
+    """One run (road x case) failed: the runner retries it once, then records it as failed."""
+
+
+STOP_S = 2.0        # [s] a dead process's peers are stopped within this
+POLL_S = 0.05
+
+
+def _err(proc, n=400) -> str:
+    """The tail of a finished process's stderr (its pipe, or the file in proc.errfile)."""
+    try:
+        f = getattr(proc, "errfile", None)
+        if f is not None:
+            f.seek(0)
+            data = f.read()
+        else:
+            data = proc.stderr.read() if proc.stderr else b""
+    except (OSError, ValueError):
+        data = b""
+    text = data.decode(errors="replace") if isinstance(data, bytes) else (data or "")
+    return text.strip()[-n:]
+
+
+def _exit_text(rc) -> str:
+    if rc is not None and rc < 0:
+        try:
+            return f"killed by {signal.Signals(-rc).name}"
+        except ValueError:
+            return f"killed by signal {-rc}"
+    return f"exit {rc}"
+
+
+def _supervise(procs: dict, stem: str, timeout: float):
+    """Wait for the simulator to finish while firmware and logger keep running. When any of them
+    ends first (or the simulator fails), stop the rest at once (SIGTERM, SIGKILL after half of
+    STOP_S) and raise RunFailed naming the one that died."""
+    sim = procs["simulator"]
+    t0 = time.monotonic()
+    while True:
+        dead = [n for n, p in procs.items() if p.poll() is not None]
+        if dead == ["simulator"] and sim.returncode == 0:
+            return
+        if dead:
+            name = "simulator" if "simulator" in dead and sim.returncode != 0 else \
+                next(n for n in dead if n != "simulator") if any(n != "simulator" for n in dead) else dead[0]
+            p = procs[name]
+            t_dead = time.monotonic()
+            others = [n for n in procs if n != name and procs[n].poll() is None]
+            _stop_all({n: procs[n] for n in others}, STOP_S * 0.75)
+            took = time.monotonic() - t_dead
+            why = _err(p)
+            raise RunFailed(f"{stem}: the {name} died mid-run ({_exit_text(p.returncode)}"
+                            f"{'; its stderr: ' + why if why else ''}); stopped the "
+                            f"{' and the '.join(others) or 'others'} in {took:.2f} s")
+        if time.monotonic() - t0 > timeout:
+            _stop_all(procs, STOP_S * 0.75)
+            raise RunFailed(f"{stem}: the simulator did not finish within {timeout:.0f} s; stopped every process")
+        time.sleep(POLL_S)
+
+
+def _stop_all(procs: dict, grace: float):
+    """Signal every process at once (the logger SIGINT: it flushes its queue), SIGKILL what is
+    still running after grace seconds."""
+    for n, p in procs.items():
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, signal.SIGINT if n == "logger" else signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+    end = time.monotonic() + grace
+    for p in procs.values():
+        try:
+            p.wait(max(0.0, end - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            p.wait()
+
+
+def _keep_partial(part: Path, dst: Path) -> str:
+    """The log of a failed run, kept for a look (check-log flags it): ' (partial log: NAME)'."""
+    if part.exists():
+        part.replace(dst)
+        return f" (partial log: {dst.name})"
+    return ""
+
+
+def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True, firmware_cmd=None,
+            watch=None):
     """One lockstep (or real-time) run. Returns (log path or None, sim summary dict).
-    firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: sil/pil.py)."""
+    firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: sil/pil.py).
+    Simulator, firmware and logger are watched together: when one of them dies, the others are
+    stopped within STOP_S and RunFailed names it; the log so far stays as <stem>.partial.lcmlog.
+    watch({name: Popen}) is called once all have started (tests)."""
     url = lcmio.lcm_url(port)
     env = lcmio.env_with_lcm_lib()
     stem = f"{road['id']}__{case['id']}"
     part = outdir / f"{stem}.lcmlog.part"
     final = outdir / f"{stem}.lcmlog"
     summary = outdir / f".{stem}.summary.json"
-    log_p = fw = None
+    log_p = fw = sim = None
     try:
         if logger:
             part.unlink(missing_ok=True)
@@ -77,7 +173,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
             t0 = time.monotonic()
             while not part.exists():
                 if log_p.poll() is not None or time.monotonic() - t0 > 10:
-                    raise DamperctlError(f"logger did not start on {url}: {log_p.stderr.read().decode()[-400:]}")
+                    raise RunFailed(f"logger did not start on {url}: {_err(log_p)}")
                 time.sleep(0.02)
         from .runinfo import publish_run_info  # RUN_INFO: the log's first event says what the run is
         publish_run_info(url, scn, road, case, extra_sim_args)
@@ -89,27 +185,34 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
                    *sim_road_args(road),
                    "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps), "--lcm-url", url,
                    "--mode", scn.mode, "--summary-json", str(summary), *extra_sim_args]
-        sim = subprocess.run(sim_cmd, env=env, capture_output=True, text=True,
-                             timeout=60 + 20 * road.get("duration_s", 60.0))
+        sim_err = tempfile.TemporaryFile()        # a file, not a pipe: the simulator never blocks on it
+        sim = subprocess.Popen(sim_cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=sim_err)
+        sim.errfile = sim_err
+        procs = {"simulator": sim, "firmware": fw, **({"logger": log_p} if log_p is not None else {})}
+        if watch:
+            watch(procs)
+        try:
+            _supervise(procs, stem, timeout=60 + 20 * road.get("duration_s", 60.0))
+        except DamperctlError as e:
+            raise RunFailed(str(e) + _keep_partial(part, outdir / f"{stem}.partial.lcmlog")) from None
         if sim.returncode != 0:
-            fw_err = ""
-            if fw.poll() is not None:
-                fw_err = f"\n  firmware exited {fw.returncode}: {fw.stderr.read().decode()[-400:]}"
-            raise DamperctlError(f"simulator failed (exit {sim.returncode}) on {stem}: "
-                                 f"{sim.stderr.strip()[-600:]}{fw_err}")
+            raise RunFailed(f"simulator failed (exit {sim.returncode}) on {stem}: {_err(sim, 600)}"
+                            + _keep_partial(part, outdir / f"{stem}.partial.lcmlog"))
         _stop(fw)
         if fw.returncode not in (0, -signal.SIGTERM):
-            raise DamperctlError(f"firmware exited {fw.returncode} on {stem}: {fw.stderr.read().decode()[-400:]}")
+            raise RunFailed(f"firmware exited {fw.returncode} on {stem}: {_err(fw)}")
         if log_p is not None:
             time.sleep(0.2)  # the firmware's last status is in flight
             _stop(log_p, signal.SIGINT)
             if log_p.returncode != 0:
-                raise DamperctlError(f"logger failed on {stem}: {log_p.stderr.read().decode()[-400:]}")
+                raise RunFailed(f"logger failed on {stem}: {_err(log_p)}")
             part.replace(final)
         result = json.loads(summary.read_text())
         summary.unlink()
         return (final if logger else None), result
     finally:
+        if sim is not None and sim.poll() is None:
+            _stop(sim)
         _stop(fw)
         _stop(log_p, signal.SIGINT)
 
@@ -120,14 +223,79 @@ def write_json_atomic(path: Path, data):
     tmp.replace(path)
 
 
+def _sha256_file(p: Path) -> str:
+    st = p.stat()
+    return _sha256_cached(str(p), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _sha256_cached(p: str, mtime_ns: int, size: int) -> str:
+    h = hashlib.sha256()
+    with open(p, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+# the host code that turns a log into metrics: a change re-runs the cases (--resume)
+METRICS_SOURCES = ("sil/metrics.py", "models/comfort.py")
+
+
+def case_inputs(scn, road, case, extra_sim_args=()) -> dict:
+    """What one run depends on, {name: sha256 or value}: the case's plant file, the design's gain
+    header, the firmware and simulator binaries, the scenario entry (road, case, rate, substeps,
+    mode), the ground-motion record, the simulator options, the metric code. Stored per case
+    (<road>__<case>.case.json) for `damperctl run --resume`."""
+    pkg = Path(__file__).resolve().parents[1]
+    gains = root() / "firmware" / "gen" / f"{case['controller']}_gains.h"
+    d = {"plant_file": _sha256_file(scn.case_plant_file(case)),
+         "gains_header": _sha256_file(gains) if gains.exists() else None,
+         "firmware": _sha256_file(Path(lcmio.binary("firmware/damperctl-fw"))),
+         "simulator": _sha256_file(Path(lcmio.binary("sim/damperctl-sim"))),
+         "scenario_entry": hashlib.sha256(json.dumps(
+             {"road": {k: v for k, v in road.items() if k != "record_path"}, "case": case, "rate_hz": scn.rate_hz,
+              "substeps": scn.substeps, "mode": scn.mode, "plant": scn.plant, "sim_args": list(map(str, extra_sim_args))},
+             sort_keys=True).encode()).hexdigest(),
+         "metrics_code": hashlib.sha256(b"".join((pkg / m).read_bytes() for m in METRICS_SOURCES)).hexdigest()}
+    if road.get("record_path"):
+        d["record"] = _sha256_file(Path(road["record_path"]))
+    return d
+
+
+def _digest(inputs: dict) -> str:
+    return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
+
+
+def _resumable(outdir: Path, stem: str, digest: str):
+    """The stored run entry of a case whose log and metrics are complete and whose inputs are
+    unchanged, else None."""
+    rec_p, log = outdir / f"{stem}.case.json", outdir / f"{stem}.lcmlog"
+    try:
+        rec = json.loads(rec_p.read_text())
+        if (rec.get("digest") == digest and log.is_file() and log.stat().st_size == rec.get("log_bytes")
+                and _sha256_file(log) == rec.get("log_sha256") and isinstance(rec.get("run"), dict)
+                and isinstance(rec["run"].get("metrics"), dict)):
+            return rec["run"]
+    except (OSError, ValueError, AttributeError):
+        pass
+    return None
+
+
 def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
-                 firmware_cmd=None, extra_sim_args=(), run_extra=None, extra=None):
+                 firmware_cmd=None, extra_sim_args=(), run_extra=None, extra=None, tolerant=False, resume=False):
     """Every road x case of a scenario through firmware and simulator; metrics from the logs to
     out_root/<name or scenario>/metrics.json (written atomically at the end; out_root defaults to
     out/ of the project). Plots of the result: reports.plots.result_plots.
 
+    A run that fails (a process died, the log lost messages, a timeout) is run once more. If it
+    fails again: ``tolerant`` records it in the result's "failed" list ({road, case, controller,
+    attempts, reason}) and goes on with the other cases; else raises DamperctlError.
+    Each finished case leaves <road>__<case>.case.json beside its log (its inputs' digest, the log's
+    sha256, its metrics); ``resume`` keeps such cases instead of running them again when the log is
+    intact and the inputs (case_inputs) are unchanged.
+
     For other firmware in the loop (PIL, CAN tunnel): ``firmware_cmd(outdir)`` returns run_one's
-    firmware_cmd; ``run_extra(outdir, case)`` adds per-run data; ``extra`` top-level data."""
+    firmware_cmd; ``run_extra(outdir, case)`` adds per-run data; ``extra`` top-level data (no resume)."""
     out_root = out_root or root() / "out"
     scn = load_scenario(path)
     lcmio.check_multicast_route()
@@ -144,36 +312,67 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     outdir = out_root / name
     outdir.mkdir(parents=True, exist_ok=True)
     fw_cmd = firmware_cmd(outdir) if firmware_cmd else None
-    runs, k = [], 0
+    resume = resume and firmware_cmd is None and run_extra is None
+    runs, failed, k = [], [], 0
     total = len(scn.roads) * len(scn.cases)
     for road in scn.roads:
         for case in scn.cases:
             k += 1
             t0 = time.monotonic()
+            stem = f"{road['id']}__{case['id']}"
+            digest = _digest(case_inputs(scn, road, case, extra_sim_args)) if firmware_cmd is None else None
+            kept = _resumable(outdir, stem, digest) if resume else None
+            if kept is not None:
+                runs.append(kept)
+                if progress:
+                    print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} unchanged: kept (--resume)",
+                          file=sys.stderr, flush=True)
+                continue
+            (outdir / f"{stem}.case.json").unlink(missing_ok=True)
+            reason = None
             for attempt in (1, 2):
-                log, summ = run_one(scn, road, case, outdir, _port(k + 100 * attempt), extra_sim_args,
-                                    firmware_cmd=fw_cmd)
-                _, m = run_metrics(road["type"], lcmio.read_log(log), plant_files[case["id"]], scn.rate_hz)
-                if m["steps"] == summ["steps"]:
+                try:
+                    log, summ = run_one(scn, road, case, outdir, _port(k + 100 * attempt), extra_sim_args,
+                                        firmware_cmd=fw_cmd)
+                    _, m = run_metrics(road["type"], lcmio.read_log(log), plant_files[case["id"]], scn.rate_hz)
+                    if m["steps"] != summ["steps"]:
+                        # the log must hold every sample the simulator published: never compute
+                        # metrics from a partial log
+                        raise RunFailed(f"{log.name}: the log holds {m['steps']} of the {summ['steps']} samples "
+                                        "the simulator published (logger lost messages)")
+                    reason = None
                     break
-                # the log must hold every sample the simulator published: never compute metrics
-                # from a partial log; one retry, then fail loudly
-                msg = (f"{log.name}: the log holds {m['steps']} of the {summ['steps']} samples the "
-                       "simulator published (logger lost messages)")
-                if attempt == 2:
-                    raise DamperctlError(msg)
-                print(f"warning: {msg}; running it again", file=sys.stderr)
+                except DamperctlError as e:
+                    reason = str(e)
+                    if attempt == 1:
+                        print(f"warning: {reason}; running it again", file=sys.stderr, flush=True)
+            if reason is not None:
+                (outdir / f"{stem}.lcmlog").unlink(missing_ok=True)      # no stale log beside the failure
+                if not tolerant:
+                    raise DamperctlError(f"{stem} failed twice: {reason}")
+                failed.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
+                               "attempts": 2, "reason": reason})
+                print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} FAILED twice: {reason}",
+                      file=sys.stderr, flush=True)
+                continue
+            (outdir / f"{stem}.partial.lcmlog").unlink(missing_ok=True)  # the retry made it whole
             run = {"road": road["id"], "case": case["id"], "controller": case["controller"],
                    "plant": scn.case_plant_file(case).stem, "log": log.name, "metrics": m}
             if run_extra:
                 run.update(run_extra(outdir, case))
             runs.append(run)
+            if digest is not None:
+                write_json_atomic(outdir / f"{stem}.case.json", {
+                    "digest": digest, "inputs": case_inputs(scn, road, case, extra_sim_args),
+                    "log_bytes": log.stat().st_size, "log_sha256": _sha256_file(log), "run": run})
             if progress:
                 print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
                       f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
                       f"{m['commands_missing']} commands missing", file=sys.stderr, flush=True)
     result = {"scenario": name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
               "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
+    if failed:
+        result["failed"] = failed
     write_json_atomic(outdir / "metrics.json", result)
     return result
 

@@ -5,14 +5,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..config.errors import ConfigError
-from ..config.files import Field, check, load_yaml
+from ..config.files import ID, Field, check, load_yaml
 from ..config.root import root
 
 
 SCENARIO_SPEC = {
-    "scenario": Field(str),
+    "scenario": ID,                              # the output folder's name
     "description": Field(str, required=False, default=""),
-    "plant": Field(str),                         # plant file stem in sim/plants/
+    "plant": ID,                                 # plant file stem in sim/plants/
     "rate_hz": Field(float, lo=100.0, hi=20000.0),
     "substeps": Field(int, lo=1, hi=1000),
     "mode": Field(str, choices=("lockstep", "realtime")),
@@ -31,10 +31,10 @@ ROAD_SPECS = {
     "earthquake": {"record": Field(str), "record_dt": Field(float, positive=True),
                    "time_scale": Field(float, positive=True, hi=10.0), "units": Field(str, choices=("m/s2", "g"))},
 }
-COMMON_ROAD = {"id": Field(str), "type": Field(str, choices=tuple(ROAD_SPECS)),
+COMMON_ROAD = {"id": ID, "type": Field(str, choices=tuple(ROAD_SPECS)),
                "speed_kmh": Field(float, positive=True, hi=300.0), "duration_s": Field(float, positive=True, hi=3600.0)}
-CASE_SPEC = {"id": Field(str), "controller": Field(str),
-             "plant": Field(str, required=False, default=None)}   # per-case plant file stem (device variants)
+CASE_SPEC = {"id": ID, "controller": ID,
+             "plant": Field(str, required=False, default=None, pattern=ID.pattern)}   # per-case plant file stem (device variants)
 
 
 @dataclass
@@ -64,7 +64,7 @@ def load_scenario(path) -> Scenario:
         raise ConfigError(path, "scenario", d["scenario"], f"must equal the file name {path.stem!r}")
     roads = []
     for i, r in enumerate(d["roads"]):
-        if not isinstance(r, dict) or r.get("type") not in ROAD_SPECS:
+        if not isinstance(r, dict) or not isinstance(r.get("type"), str) or r["type"] not in ROAD_SPECS:
             raise ConfigError(path, f"roads[{i}].type", r.get("type") if isinstance(r, dict) else r,
                               f"must be one of {', '.join(ROAD_SPECS)}")
         common = dict(COMMON_ROAD)

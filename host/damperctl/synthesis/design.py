@@ -103,6 +103,8 @@ def run_design(path, overrides: dict | None = None) -> Design:
     plant = build_model(params)
     meas = d["measurements"]
     for i, m in enumerate(meas):
+        if not isinstance(m, str):
+            raise ConfigError(path, f"measurements[{i}]", m, "expected a signal name")
         if m not in plant.signals:
             raise ConfigError(path, f"measurements[{i}]", m, f"plant has no such signal (has: {', '.join(plant.signals)})")
     if meas != plant.default_sensors:
@@ -111,11 +113,13 @@ def run_design(path, overrides: dict | None = None) -> Design:
     ranges = {}
     for m in meas:
         r = d["sensor_ranges"].get(m)
-        if not (isinstance(r, list) and len(r) == 2 and all(isinstance(v, (int, float)) for v in r) and r[0] < r[1]):
+        if not (isinstance(r, list) and len(r) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                            and np.isfinite(v) for v in r) and r[0] < r[1]):
             raise ConfigError(path, f"sensor_ranges.{m}", r, "expected [min, max] with min < max")
         ranges[m] = (float(r[0]), float(r[1]))
     disc = check(path, "discretization", d["discretization"],
                  {"rate_hz": Field(float, lo=50.0, hi=100000.0), "method": Field(str, choices=("tustin", "zoh"))})
+    clipped = _check_clipped(path, d, meas)
     if d["method"] == "lqg":
         K, gamma, gopt = _lqg(path, d, plant, meas), float("nan"), float("nan")
     else:
@@ -139,8 +143,54 @@ def run_design(path, overrides: dict | None = None) -> Design:
         raise DamperctlError(f"{path}: discrete controller at {disc['rate_hz']:g} Hz does not stabilise the "
                              f"ZOH-sampled plant (spectral radius {rho:.6f})")
     return Design(d["design"], path, plant_path, plant, meas, ranges, K, Kd, dt, gamma, gopt, rho, cmax,
-                  inputs=[plant_path, path], method=d["method"], clipped=d.get("clipped"),
+                  inputs=[plant_path, path], method=d["method"], clipped=clipped,
                   known_input=d.get("known_input"))
+
+
+CLIPPED_SPEC = {"v_max": Field(float, positive=True, hi=1000.0), "plant": Field(str, required=False),
+                "force_range": Field(list, required=False)}
+
+
+def _check_clipped(path, d, meas):
+    """The `clipped` section (semi-active variants, codegen.gains.clipped_io): v_max; either the
+    design's own measured damper force (lqg known_input) or another plant with force_range."""
+    if d.get("clipped") is None:
+        return None
+    c = check(path, "clipped", d["clipped"], CLIPPED_SPEC)
+    if c["plant"] is None:
+        c.pop("plant")
+        if d.get("known_input") not in meas:
+            raise ConfigError(path, "clipped", d["clipped"], "without `plant`, the design must measure the damper "
+                              "force as its known_input (method lqg)")
+        c.pop("force_range")
+        return c
+    p = (root() / c["plant"]).resolve()
+    if not p.is_file():
+        raise ConfigError(path, "clipped.plant", c["plant"], "no such parameter file")
+    fr = c["force_range"]
+    if not (isinstance(fr, list) and len(fr) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                           and np.isfinite(v) for v in fr) and fr[0] < fr[1]):
+        raise ConfigError(path, "clipped.force_range", fr, "expected [min, max] [N] with min < max")
+    other = build_model(load_params(p))
+    want = list(meas) + ["damper_force"]
+    if other.default_sensors != want:
+        raise ConfigError(path, "clipped.plant", c["plant"],
+                          f"its sensors {other.default_sensors} must be the design's plus damper_force ({want})")
+    return c
+
+
+def _numbers(path, key, d):
+    """{name: float} of a mapping of numbers (scaling, regulated), named errors otherwise."""
+    if not isinstance(d, dict):
+        raise ConfigError(path, key, d, "expected a mapping name: number")
+    out = {}
+    for k, v in d.items():
+        if not isinstance(k, str):
+            raise ConfigError(path, f"{key}.{k!r}", k, "keys must be strings")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or not v > 0:
+            raise ConfigError(path, f"{key}.{k}", v, "expected a positive finite number")
+        out[k] = float(v)
+    return out
 
 
 def _building_discrete_radius(plant, Kd, meas, dt):
@@ -170,29 +220,33 @@ def _lqg(path, d, plant, meas):
     known = d["known_input"]
     if known is not None and known not in meas:
         raise ConfigError(path, "known_input", known, "must be one of the measurements")
-    for k in d["regulated"]:
+    regulated = _numbers(path, "regulated", d["regulated"])
+    for k in regulated:
         if k not in plant.signals:
-            raise ConfigError(path, f"regulated.{k}", d["regulated"][k], "plant has no such signal")
+            raise ConfigError(path, f"regulated.{k}", regulated[k], "plant has no such signal")
     noise = {}
     for m in meas:
         if m == known:
             continue
         v = d["sensor_noise"].get(m)
-        if not isinstance(v, (int, float)) or not v > 0:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or not v > 0:
             raise ConfigError(path, f"sensor_noise.{m}", v, "expected a positive sigma [SI]")
         noise[m] = float(v)
     try:
-        return lqg(plant, meas, known, {k: float(v) for k, v in d["regulated"].items()}, d["control_weight"],
+        return lqg(plant, meas, known, regulated, d["control_weight"],
                    d["ground_noise"], noise).K
     except DamperctlError as e:
         raise DamperctlError(f"{path}: {e}") from None
 
 
 def _hinf(path, d, plant, meas):
-    scales = {k: float(v) for k, v in d["scaling"].items()}
+    scales = _numbers(path, "scaling", d["scaling"])
     if "force" not in scales:
         raise ConfigError(path, "scaling.force", None, "missing: newtons per design unit of force")
     wts = {}
+    bad = [k for k in d["weights"] if not isinstance(k, str)]
+    if bad:
+        raise ConfigError(path, f"weights.{bad[0]!r}", bad[0], "keys must be weight names (strings)")
     for name in WEIGHT_NAMES:
         if name not in d["weights"]:
             raise ConfigError(path, f"weights.{name}", None, "missing weight")

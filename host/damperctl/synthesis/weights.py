@@ -53,7 +53,7 @@ def from_config(path, key, d):
     if not isinstance(d, dict) or "type" not in d:
         raise ConfigError(path, key, d, f"expected a mapping with 'type' (one of {', '.join(KINDS)})")
     kind = d["type"]
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise ConfigError(path, f"{key}.type", kind, f"unknown weight type (allowed: {', '.join(KINDS)})")
     fn, spec = KINDS[kind]
     args = check(path, key, {k: v for k, v in d.items() if k != "type"}, spec)
