@@ -170,6 +170,7 @@ def run_cli_isolated(argv):
     """run_cli in a forked child; a child killed by a signal gives code -signal and a 'crash' text."""
     import os
     import signal
+    import damperctl.reports.report  # noqa: F401 - imported once in the parent, not in every child
     r, w = os.pipe()
     pid = os.fork()
     if pid == 0:                       # child
@@ -278,6 +279,151 @@ def _bad_metrics(log_name, rng):
             json.dumps({**good, "failed": [{"road": "r", "case": "d", "reason": "x", "attempts": 2}]}).encode()]
 
 
+# ---- config files: raw text mutations and structural edits -------------------------------------
+
+HOSTILE = [None, True, 0, -1, 10 ** 30, 1e308, float("nan"), float("inf"), "", "x", "../../etc/x", "a/b",
+           [], [1, "a"], {}, {"type": "constant"}, {1: 2}, [[[]]], "\u00ff\u0000", 2.5, "1e3"]
+
+
+def _paths(node, prefix=()):
+    """Every (path) to a value in a parsed YAML structure."""
+    yield prefix
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _paths(v, prefix + (i,))
+
+
+def edit(data, path, op, value):
+    """A deep copy of data with the value at path replaced / deleted / given a sibling key."""
+    import copy
+    data = copy.deepcopy(data)
+    if not path:
+        return value if op == "set" else data
+    node = data
+    for k in path[:-1]:
+        node = node[k]
+    last = path[-1]
+    if op == "set":
+        node[last] = value
+    elif op == "delete":
+        del node[last]
+    elif op == "add" and isinstance(node, dict):
+        node[value if isinstance(value, (str, int, float, bool)) or value is None else "extra"] = 1
+    elif op == "add":
+        node.append(value)
+    return data
+
+
+def text_mutation(text: str, rng: random.Random) -> bytes:
+    lines = text.splitlines(keepends=True)
+    kind = rng.choice(["truncate", "delete_line", "dup_line", "flip_char", "indent", "tab", "bad_utf8", "swap",
+                       "colon", "replace_value", "bracket"])
+    if kind == "truncate":
+        return text.encode()[:rng.randrange(0, len(text))]
+    i = rng.randrange(len(lines))
+    if kind == "delete_line":
+        del lines[i]
+    elif kind == "dup_line":
+        lines.insert(i, lines[i])
+    elif kind == "flip_char":
+        b = bytearray(text.encode())
+        j = rng.randrange(len(b))
+        b[j] = rng.randrange(32, 127)
+        return bytes(b)
+    elif kind == "indent":
+        lines[i] = "   " + lines[i]
+    elif kind == "tab":
+        lines[i] = "\t" + lines[i]
+    elif kind == "bad_utf8":
+        return text.encode()[:i] + b"\xff\xfe" + text.encode()[i:]
+    elif kind == "swap" and len(lines) > 1:
+        j = rng.randrange(len(lines))
+        lines[i], lines[j] = lines[j], lines[i]
+    elif kind == "colon":
+        lines[i] = lines[i].replace(":", "", 1)
+    elif kind == "replace_value" and ":" in lines[i]:
+        k, _, _ = lines[i].partition(":")
+        lines[i] = k + ": " + rng.choice(["[1, 2]", "{a: 1}", "-1", ".nan", ".inf", "null", "yes", "'../x'",
+                                          "1e400", "[[", "0x10", "2020-01-01", "!!binary aGk=", "*x", "&x 1"]) + "\n"
+    elif kind == "bracket":
+        lines[i] = lines[i].replace("[", "", 1).replace("{", "[", 1)
+    return "".join(lines).encode()
+
+
+def config_loaders(stub_synthesis=True):
+    """{kind: (folder, loader(path))}; with stub_synthesis the design loader stops where the
+    synthesis would start (everything before it is the file's validation)."""
+    from damperctl.config.params import load_params
+    from damperctl.sil.scenario import load_scenario
+    from damperctl.synthesis import design as dmod
+
+    class Reached(Exception):
+        pass
+
+    def design(p):
+        if not stub_synthesis:
+            return dmod.run_design(p)
+        saved = dmod.hinf.synthesize, dmod._lqg
+        def stop(*a, **k):
+            raise Reached()
+        dmod.hinf.synthesize, dmod._lqg = stop, stop
+        try:
+            return dmod.run_design(p)
+        except Reached:
+            return None
+        finally:
+            dmod.hinf.synthesize, dmod._lqg = saved
+    return {"params": ("params", load_params), "design": ("designs", design), "scenario": ("scenarios", load_scenario)}
+
+
+def run_loader(loader, path):
+    """(ok or named error, traceback text or None)."""
+    from damperctl.config.errors import DamperctlError
+    try:
+        loader(path)
+        return "ok", None
+    except DamperctlError as e:
+        return f"error: {e}", None
+    except Exception:       # noqa: BLE001 - the thing under test
+        return "traceback", traceback.format_exc()
+
+
+def run_config_cases(work: Path, n=30, seed=1, stub_synthesis=True):
+    """Raw text mutations and structural edits of every params / design / scenario file; each
+    loaded by its loader. Returns [{kind, file, mutation, outcome, traceback}]."""
+    import yaml
+    rng = random.Random(seed)
+    work.mkdir(parents=True, exist_ok=True)
+    out = []
+    for kind, (folder, loader) in config_loaders(stub_synthesis).items():
+        for src in sorted((ROOT / folder).glob("*.yaml")):
+            text = src.read_text()
+            data = yaml.safe_load(text)
+            paths = list(_paths(data))
+            d = work / kind
+            d.mkdir(exist_ok=True)
+            p = d / src.name                    # the name must stay (scenario / design equal the stem)
+            for k in range(n):
+                if k % 2:
+                    p.write_bytes(text_mutation(text, rng))
+                    mut = "text"
+                else:
+                    path = rng.choice(paths)
+                    op = rng.choice(["set", "set", "delete", "add"])
+                    try:
+                        new = edit(data, path, op, rng.choice(HOSTILE))
+                        p.write_text(yaml.safe_dump(new, sort_keys=False, allow_unicode=True))
+                    except (KeyError, IndexError, TypeError, yaml.YAMLError):
+                        continue
+                    mut = f"{op} {'.'.join(map(str, path))}"
+                outcome, tb = run_loader(loader, p)
+                out.append({"kind": kind, "file": src.name, "mutation": mut, "outcome": outcome, "traceback": tb})
+    return out
+
+
 def summarize(results):
     """{(command, kind): [count, tracebacks]} and {traceback location: count}."""
     by, where = {}, {}
@@ -299,15 +445,34 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--log", action="append", default=[], help="more source logs (e.g. of a SIL run)")
     ap.add_argument("--isolate", action="store_true", help="each reader run in a forked child (survives crashes)")
+    ap.add_argument("--configs", type=int, default=0, help="also N mutations of every config file")
+    ap.add_argument("--no-logs", action="store_true", help="config files only")
     a = ap.parse_args(argv)
     global ISOLATE
     ISOLATE = a.isolate
+    import os
+    os.environ.setdefault("DAMPERCTL_ROOT", str(ROOT))
     sources = sorted((ROOT / "tests" / "golden").glob("*.lcmlog")) + [Path(p) for p in a.log]
+    total = 0
+    if a.configs:
+        with tempfile.TemporaryDirectory() as tmp:
+            cres = run_config_cases(Path(tmp), a.configs, a.seed)
+        tbs = [r for r in cres if r["traceback"]]
+        total += len(tbs)
+        print(f"{len(cres)} mutated config files loaded, {len(tbs)} tracebacks")
+        where = {}
+        for r in tbs:
+            w = f"{r['kind']}: {_where(r['traceback'])}"
+            where[w] = where.get(w, 0) + 1
+        for w, c in sorted(where.items(), key=lambda x: -x[1]):
+            print(f"  {c:5}  {w}")
+    if a.no_logs:
+        return 1 if total else 0
     with tempfile.TemporaryDirectory() as tmp:
         res = run_log_cases(sources, Path(tmp), a.n, a.seed)
     by, where = summarize(res)
-    total = sum(v[1] for v in by.values())
-    print(f"{len(res)} reader runs on mutated inputs, {total} tracebacks")
+    total += sum(v[1] for v in by.values())
+    print(f"{len(res)} reader runs on mutated inputs, {sum(v[1] for v in by.values())} tracebacks")
     for (cmd, kind), (n, t) in sorted(by.items()):
         if t:
             print(f"  {cmd:<11} {kind:<20} {t:4} of {n}")

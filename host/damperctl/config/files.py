@@ -77,6 +77,8 @@ def check(path, prefix: str, data, spec: dict) -> dict:
 def check_value(path, name, v, f: Field):
     kinds = f.kind if isinstance(f.kind, tuple) else (f.kind,)
     if float in kinds and isinstance(v, int) and not isinstance(v, bool):
+        if not is_finite_number(v):
+            raise ConfigError(path, name, v, "must be a finite number")
         v = float(v)
     if isinstance(v, bool) and bool not in kinds:
         raise ConfigError(path, name, v, f"expected {'/'.join(k.__name__ for k in kinds)}")
@@ -97,6 +99,16 @@ def check_value(path, name, v, f: Field):
     if f.choices is not None and v not in f.choices:
         raise ConfigError(path, name, v, f"must be one of {', '.join(map(str, f.choices))}")
     return v
+
+
+def is_finite_number(v) -> bool:
+    """An int or float (not bool) that is finite as a float (10**400 is not)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
 
 
 def _join(prefix, key):

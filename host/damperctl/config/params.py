@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import ConfigError
-from .files import Field, check, check_value, load_yaml
+from .files import Field, check, check_value, is_finite_number, load_yaml
 
 POS = Field(float, positive=True)
 NONNEG = Field(float, lo=0.0)
@@ -116,6 +116,9 @@ def _check_corrections(path, corrections, params):
             if not isinstance(node, dict) or part not in node:
                 raise ConfigError(path, f"corrections[{i}].key", c["key"], "names no parameter")
             node = node[part]
+        if not is_finite_number(node):
+            raise ConfigError(path, f"corrections[{i}].key", c["key"], f"names no single number (parameters.{c['key']} "
+                              f"is {node!r})")
         if float(node) != c["used"]:
             raise ConfigError(path, f"corrections[{i}].used", c["used"],
                               f"differs from parameters.{c['key']} = {node}")

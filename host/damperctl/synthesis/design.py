@@ -13,7 +13,7 @@ import control
 import numpy as np
 
 from ..config.errors import ConfigError, DamperctlError
-from ..config.files import Field, check, load_yaml
+from ..config.files import Field, check, is_finite_number, load_yaml
 from ..config.params import load_params
 from ..config.root import root
 from ..models import build_model
@@ -78,7 +78,7 @@ class Design:
 
 def _spec(raw):
     method = raw.get("method") if isinstance(raw, dict) else None
-    return {**COMMON_SPEC, **METHOD_SPECS.get(method, {})}
+    return {**COMMON_SPEC, **(METHOD_SPECS.get(method, {}) if isinstance(method, str) else {})}
 
 
 def load_design_file(path):
@@ -99,6 +99,8 @@ def run_design(path, overrides: dict | None = None) -> Design:
     plant_path = (root() / d["plant"]).resolve()
     if not plant_path.exists():
         raise ConfigError(path, "plant", d["plant"], "no such parameter file")
+    from ..config.params import VARIANT_KEYS
+    check(path, "variants", d["variants"], {k: Field(str, required=False, choices=v) for k, v in VARIANT_KEYS.items()})
     params = load_params(plant_path, overrides=d["variants"])
     plant = build_model(params)
     meas = d["measurements"]
@@ -113,33 +115,37 @@ def run_design(path, overrides: dict | None = None) -> Design:
     ranges = {}
     for m in meas:
         r = d["sensor_ranges"].get(m)
-        if not (isinstance(r, list) and len(r) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                            and np.isfinite(v) for v in r) and r[0] < r[1]):
+        if not (isinstance(r, list) and len(r) == 2 and all(is_finite_number(v) for v in r) and r[0] < r[1]):
             raise ConfigError(path, f"sensor_ranges.{m}", r, "expected [min, max] with min < max")
         ranges[m] = (float(r[0]), float(r[1]))
     disc = check(path, "discretization", d["discretization"],
                  {"rate_hz": Field(float, lo=50.0, hi=100000.0), "method": Field(str, choices=("tustin", "zoh"))})
     clipped = _check_clipped(path, d, meas)
-    if d["method"] == "lqg":
-        K, gamma, gopt = _lqg(path, d, plant, meas), float("nan"), float("nan")
-    else:
-        K, gamma, gopt = _hinf(path, d, plant, meas)
-    dt = 1.0 / disc["rate_hz"]
-    Kd = discretize_controller(K, dt, disc["method"])
-    if plant.model.Bg is not None:
-        from .lqg import building_closed_loop
-        known = d.get("known_input")
-        cl = building_closed_loop(plant, K, meas, [], known)
-        cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
-        rho = _building_discrete_radius(plant, Kd, meas, dt)
-    else:
-        from .analysis import closed_loop
-        cl = closed_loop(plant, K, meas, [])
-        cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
-        rho = spectral_radius(discrete_closed_loop(plant, Kd, meas, [], dt))
-    if cmax >= 0:
+    try:
+        if d["method"] == "lqg":
+            K, gamma, gopt = _lqg(path, d, plant, meas), float("nan"), float("nan")
+        else:
+            K, gamma, gopt = _hinf(path, d, plant, meas)
+        dt = 1.0 / disc["rate_hz"]
+        Kd = discretize_controller(K, dt, disc["method"])
+        if plant.model.Bg is not None:
+            from .lqg import building_closed_loop
+            known = d.get("known_input")
+            cl = building_closed_loop(plant, K, meas, [], known)
+            cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
+            rho = _building_discrete_radius(plant, Kd, meas, dt)
+        else:
+            from .analysis import closed_loop
+            cl = closed_loop(plant, K, meas, [])
+            cmax = float(np.max(np.real(np.linalg.eigvals(cl.A))))
+            rho = spectral_radius(discrete_closed_loop(plant, Kd, meas, [], dt))
+    except (np.linalg.LinAlgError, ValueError, ArithmeticError) as e:
+        # valid but extreme numbers (weights, scalings, noise) can break the numerics
+        raise DamperctlError(f"{path}: synthesis failed numerically ({type(e).__name__}: {e}); check the "
+                             "magnitudes of weights, scalings and noise levels") from None
+    if not np.isfinite(cmax) or cmax >= 0:
         raise DamperctlError(f"{path}: continuous closed loop unstable (max real part {cmax:g})")
-    if rho >= 1.0:
+    if not np.isfinite(rho) or rho >= 1.0:
         raise DamperctlError(f"{path}: discrete controller at {disc['rate_hz']:g} Hz does not stabilise the "
                              f"ZOH-sampled plant (spectral radius {rho:.6f})")
     return Design(d["design"], path, plant_path, plant, meas, ranges, K, Kd, dt, gamma, gopt, rho, cmax,
@@ -168,8 +174,7 @@ def _check_clipped(path, d, meas):
     if not p.is_file():
         raise ConfigError(path, "clipped.plant", c["plant"], "no such parameter file")
     fr = c["force_range"]
-    if not (isinstance(fr, list) and len(fr) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                           and np.isfinite(v) for v in fr) and fr[0] < fr[1]):
+    if not (isinstance(fr, list) and len(fr) == 2 and all(is_finite_number(v) for v in fr) and fr[0] < fr[1]):
         raise ConfigError(path, "clipped.force_range", fr, "expected [min, max] [N] with min < max")
     other = build_model(load_params(p))
     want = list(meas) + ["damper_force"]
@@ -187,7 +192,7 @@ def _numbers(path, key, d):
     for k, v in d.items():
         if not isinstance(k, str):
             raise ConfigError(path, f"{key}.{k!r}", k, "keys must be strings")
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or not v > 0:
+        if not is_finite_number(v) or not v > 0:
             raise ConfigError(path, f"{key}.{k}", v, "expected a positive finite number")
         out[k] = float(v)
     return out
@@ -229,7 +234,7 @@ def _lqg(path, d, plant, meas):
         if m == known:
             continue
         v = d["sensor_noise"].get(m)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or not v > 0:
+        if not is_finite_number(v) or not v > 0:
             raise ConfigError(path, f"sensor_noise.{m}", v, "expected a positive sigma [SI]")
         noise[m] = float(v)
     try:
