@@ -28,7 +28,7 @@ enum ExitCode : int {
   kExitRuntime = 1,          // unexpected failure (I/O, ...)
   kExitUsage = 2,            // bad option or plant file
   kExitLcm = 3,              // LCM not usable, or firmware not ready
-  kExitFirmwareStopped = 4,  // 3 consecutive command timeouts
+  kExitFirmwareStopped = 4,  // lockstep: firmware dead (no command within --command-timeout-ms)
   kExitInterrupted = 130,    // SIGINT / SIGTERM
 };
 
@@ -39,6 +39,9 @@ class UsageError : public std::runtime_error {
 };
 
 enum class RunMode { lockstep, realtime };
+
+// [m/s^2] the weight of a payload: the host models' GRAVITY (host/damperctl/models/assembly.py).
+constexpr double kVehicleGravity = 9.81;
 
 struct SimOptions {
   std::string plant_path;
@@ -53,8 +56,18 @@ struct SimOptions {
   std::uint64_t seed = 1;
   std::string dump_road_path;
   std::vector<double> sensor_noise;  // [SI] one sigma for all sensors, or one per sensor
+  // Scenario events and plant overrides (docs/INTERFACES.md, "Scenario events and overrides").
+  double payload_kg = 0.0;            // [kg] payload step (0: none)
+  double payload_t0_s = 0.0;          // [s] from the first sample at t >= t0
+  std::string payload_dof = "body";   // heave dof it sits on
+  double payload_x_m = 0.0;           // [m] forward of that dof's point (lever on "<dof>.pitch")
+  double accel_bias = 0.0;            // [m/s^2] bias step on every sensor in m/s^2
+  double accel_bias_t0_s = 0.0;       // [s]
+  std::vector<double> sensor_bias;    // [SI] constant bias, one for all sensors or one per sensor
+  double f_max = 0.0;                 // [N] > 0: every ideal_force actuator's limit
+  double mr_force_scale = 1.0;        // [-] times every MR damper's force parameters
   int wait_ready_ms = 10000;
-  int command_timeout_ms = 2000;
+  int command_timeout_ms = 1000;  // lockstep: no command (after re-sends) this long -> firmware dead
   bool progress = false;
   std::string summary_json_path;
   bool help = false;
@@ -92,6 +105,9 @@ std::string sim_options_help();
 class SimSession {
  public:
   explicit SimSession(const SimOptions& opt);  // throws UsageError / PlantFileError
+  // With the plant given (an inline plant of a batch job); opt.plant_path only names it.
+  // `road`, when given, must be make_road(opt.road) (a batch reuses roads: road_key()).
+  SimSession(const SimOptions& opt, PlantModel plant, std::shared_ptr<const Road> road = nullptr);
 
   const PlantModel& plant() const { return plant_; }
   const Road& road() const { return *road_; }
@@ -110,6 +126,9 @@ class SimSession {
   // Hold a decoded command from now on; returns false (and holds nothing new) if it is unusable.
   bool hold(const damperctl_msgs_actuator_command_t& cmd);
   void advance(std::int64_t k) { sim_->advance(time_of(k), period_s_, substeps_); }
+  // The first sample index that sees the payload / the accelerometer bias step (-1: none).
+  std::int64_t payload_step_k() const { return payload_k_; }
+  std::int64_t accel_bias_step_k() const { return accel_k_; }
 
   void fill_truth(std::int64_t k, const PlantSample& s, damperctl_msgs_plant_truth_t& m) const;
   void fill_sensors(std::int64_t k, std::int64_t utime, const float* y,
@@ -117,7 +136,7 @@ class SimSession {
 
  private:
   PlantModel plant_;
-  std::unique_ptr<Road> road_;
+  std::shared_ptr<const Road> road_;
   const EarthquakeRoad* earthquake_ = nullptr;
   double duration_s_ = 0.0;
   std::unique_ptr<PlantSimulator> sim_;
@@ -127,8 +146,26 @@ class SimSession {
   std::int64_t steps_ = 0;
   double rate_hz_ = 0.0, period_s_ = 0.0;
   int substeps_ = 1;
-  bool first_period_ = true;
+  // payload step: the plant with the payload's mass and its weight as a generalized force
+  std::int64_t payload_k_ = -1;
+  bool payload_applied_ = false;
+  PlantModel payload_plant_;
+  std::vector<double> payload_force_;
+  // sensor bias: constant, and the step on the m/s^2 sensors from sample accel_k_ on
+  std::int64_t accel_k_ = -1;
+  std::vector<double> bias_const_, bias_step_;
+  bool any_bias_ = false;
+
+  void setup(const SimOptions& opt, std::shared_ptr<const Road> road);
 };
+
+// True when the state is not finite or some |x_i| exceeds `limit` (a diverging loop).
+bool plant_diverged(const PlantSample& s, double limit);
+
+// Every field make_road() reads, as text: equal keys give equal roads.
+std::string road_key(const RoadConfig& c);
+// make_road() as a UsageError on bad parameters (the message names the road).
+std::shared_ptr<const Road> make_road_checked(const RoadConfig& c);
 
 // Writes the road under every input (t,x_m,r0,rd0,...; earthquake: and ag), one row per
 // sub-step over [0, duration).
@@ -138,6 +175,7 @@ struct RunSummary {
   std::int64_t steps = 0;
   std::int64_t commands_missing = 0;
   std::int64_t commands_invalid = 0;  // undecodable, or non-finite force
+  std::int64_t samples_resent = 0;    // lockstep: samples published again (command late or lost)
   double wall_s = 0.0;
   double sim_s = 0.0;
   double sim_step_us = -1.0;   // [us] plant compute per step (< 0: not measured)

@@ -24,15 +24,16 @@ def slip_encode(b: bytes) -> bytes:
 
 
 class SlipDecoder:
-    """The firmware's receiver (firmware/hal/uart/slip.c) in Python, byte for byte the same verdicts:
-    a frame is kept only when it is exactly WIRE_SIZE bytes with valid escapes (ESC then ESC_END or
-    ESC_ESC); an invalid escape or a frame longer than WIRE_SIZE is dropped at its END and counted
-    in ``bad``; the buffer never holds more than WIRE_SIZE bytes."""
+    """The firmware's SLIP receiver (firmware/hal/uart/slip.c), byte for byte: a frame is delivered
+    at its END only if it is exactly WIRE_SIZE bytes, with no invalid escape (ESC followed by
+    anything but ESC_END / ESC_ESC) and no escape left open; anything else is dropped and counted
+    once in ``bad`` (an empty frame, END END, is a separator). The buffer holds at most one frame
+    (compared with the C decoder: tests/flash/test_slip_differential.py)."""
 
     def __init__(self):
         self.buf = bytearray()
         self.esc = False
-        self.overflow = False   # too long or bad escape: drop the frame at its END
+        self.overflow = False  # too long or an invalid escape: drop at the END
         self.bad = 0
 
     def _put(self, c):
@@ -49,9 +50,10 @@ class SlipDecoder:
                 if len(self.buf) == WIRE_SIZE and not self.overflow and not self.esc:
                     out.append(bytes(self.buf))
                 elif self.buf or self.overflow or self.esc:
-                    self.bad += 1          # an empty frame (END END) is just a separator
+                    self.bad += 1
                 self.buf.clear()
-                self.esc = self.overflow = False
+                self.esc = False
+                self.overflow = False
             elif self.esc:
                 self.esc = False
                 if c == SLIP_ESC_END:
@@ -59,7 +61,7 @@ class SlipDecoder:
                 elif c == SLIP_ESC_ESC:
                     self._put(SLIP_ESC)
                 else:
-                    self.overflow = True   # protocol violation
+                    self.overflow = True
             elif c == SLIP_ESC:
                 self.esc = True
             else:

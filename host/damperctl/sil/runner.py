@@ -97,7 +97,8 @@ def _supervise(procs: dict, stem: str, timeout: float):
     sim = procs["simulator"]
     t0 = time.monotonic()
     while True:
-        dead = [n for n, p in procs.items() if p.poll() is not None]
+        # a firmware that ends cleanly on its own (exit 0) is not dead: the simulator decides the run
+        dead = [n for n, p in procs.items() if p.poll() is not None and not (n == "firmware" and p.returncode == 0)]
         if dead == ["simulator"] and sim.returncode == 0:
             return
         if dead:
@@ -161,9 +162,13 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     final = outdir / f"{stem}.lcmlog"
     summary = outdir / f".{stem}.summary.json"
     log_p = fw = sim = None
+    # Lockstep: the simulator sees every message of the run and writes the log itself (sim
+    # --log, event times in simulated time; docs/INTERFACES.md). Real time: damperctl-logger on the bus.
+    sim_logs = logger and scn.mode == "lockstep"
+    run_info_file = outdir / f".{stem}.run_info"
     try:
-        if logger:
-            part.unlink(missing_ok=True)
+        part.unlink(missing_ok=True)
+        if logger and not sim_logs:
             # damperctl-logger: lcm-logger's file format with an unbounded subscription queue
             # (tools/damperctl_logger.c says why), and a larger socket receive buffer
             log_url = url + "&recv_buf_size=" + str(LOGGER_RECV_BUF)
@@ -175,8 +180,13 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
                 if log_p.poll() is not None or time.monotonic() - t0 > 10:
                     raise RunFailed(f"logger did not start on {url}: {_err(log_p)}")
                 time.sleep(0.02)
-        from .runinfo import publish_run_info  # RUN_INFO: the log's first event says what the run is
-        publish_run_info(url, scn, road, case, extra_sim_args)
+        from . import runinfo  # RUN_INFO: the log's first event says what the run is
+        info = runinfo.build(scn, road, case, extra_sim_args)
+        runinfo.publish(url, info)  # on the bus too (lcm-spy, a logger beside the run)
+        log_args = []
+        if sim_logs:
+            run_info_file.write_bytes(info.encode())
+            log_args = ["--log", str(part), "--run-info", str(run_info_file)]
         fw_argv = firmware_cmd(url, case, scn) if firmware_cmd else [
             lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode]
         fw = subprocess.Popen([*_pin(LOOP_CPU), *fw_argv], env=env, start_new_session=True,
@@ -184,7 +194,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
         sim_cmd = [*_pin(LOOP_CPU), lcmio.binary("sim/damperctl-sim"), "--plant", str(scn.case_plant_file(case)),
                    *sim_road_args(road),
                    "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps), "--lcm-url", url,
-                   "--mode", scn.mode, "--summary-json", str(summary), *extra_sim_args]
+                   "--mode", scn.mode, "--summary-json", str(summary), *log_args, *extra_sim_args]
         sim_err = tempfile.TemporaryFile()        # a file, not a pipe: the simulator never blocks on it
         sim = subprocess.Popen(sim_cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=sim_err)
         sim.errfile = sim_err
@@ -206,6 +216,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
             _stop(log_p, signal.SIGINT)
             if log_p.returncode != 0:
                 raise RunFailed(f"logger failed on {stem}: {_err(log_p)}")
+        if logger:
             part.replace(final)
         result = json.loads(summary.read_text())
         summary.unlink()
@@ -215,6 +226,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
             _stop(sim)
         _stop(fw)
         _stop(log_p, signal.SIGINT)
+        run_info_file.unlink(missing_ok=True)
 
 
 def write_json_atomic(path: Path, data):
@@ -379,17 +391,12 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
 
 def table(result) -> str:
     """The metrics table of a scenario: one row per run, every metric (lists joined by '/')."""
+    from ..config.tables import text_table
     keys = []
     for r in result["runs"]:
         keys += [k for k in r["metrics"] if k not in keys]
-    fmt = lambda v: "/".join(f"{x:.4g}" for x in v) if isinstance(v, list) else (  # noqa: E731
-        str(v) if isinstance(v, int) else f"{v:.5g}")
-    cells = [[r["road"], r["case"]] + [fmt(r["metrics"].get(k, "")) if k in r["metrics"] else "-" for k in keys]
-             for r in result["runs"]]
-    head = ["road", "case"] + keys
-    widths = [max(len(str(c)) for c in col) for col in zip(head, *cells)]
-    line = lambda row: "  ".join(str(c).rjust(w) if i > 1 else str(c).ljust(w) for i, (c, w) in enumerate(zip(row, widths)))  # noqa: E731
-    return "\n".join([f"== {result['scenario']} ==", line(head)] + [line(c) for c in cells])
+    rows = [[r["road"], r["case"]] + [r["metrics"].get(k) for k in keys] for r in result["runs"]]
+    return f"== {result['scenario']} ==\n" + text_table(["road", "case"] + keys, rows, left=2)
 
 
 def watch(scenario, road_id, case_id, lcm_url: str, speed: float, out: Path):
