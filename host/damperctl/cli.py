@@ -99,14 +99,19 @@ def cmd_run(args):
     if not files:
         raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
     out = _path(args.out, "out")
-    failures = []                    # (what, reason): the run goes on, exit 1 at the end
+    from .config.errors import ConfigError
+    failures = []                    # (what, reason): the run goes on, exit 1 at the end (2: a bad file)
+    bad_files = []
 
     def step(what, fn):
         try:
             return fn()
         except DamperctlError as e:
-            print(f"damperctl: error: {what}: {e}", file=sys.stderr, flush=True)
+            msg = str(e) if str(e).startswith(what) else f"{what}: {e}"
+            print(f"damperctl: error: {msg}", file=sys.stderr, flush=True)
             failures.append((what, str(e)))
+            if isinstance(e, ConfigError):
+                bad_files.append(what)
             return None
 
     # out/run.json: what this run is (the report shows only its scenarios: reports.summary)
@@ -148,8 +153,8 @@ def cmd_run(args):
     if failures:
         print(f"damperctl run: {len(failures)} FAILED (the other results are in {out}):", file=sys.stderr)
         for what, why in failures:
-            print(f"  {what}: {why}", file=sys.stderr)
-        sys.exit(1)
+            print(f"  {why if why.startswith(what) else what + ': ' + why}", file=sys.stderr)
+        sys.exit(2 if bad_files else 1)
 
 
 def cmd_tune(args):
