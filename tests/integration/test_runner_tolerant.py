@@ -136,13 +136,14 @@ def test_resume_keeps_complete_unchanged_cases(tmp_path):
                                  capture_output=True, text=True, cwd=ROOT, timeout=300)
     r = run()
     assert r.returncode == 0, r.stderr
-    first = (out / "resume" / "metrics.json").read_bytes()
+    runs_of = lambda: json.loads((out / "resume" / "metrics.json").read_text())["runs"]  # noqa: E731 (run_id differs)
+    first = runs_of()
     logs = {q.name: q.stat().st_mtime_ns for q in (out / "resume").glob("*.lcmlog")}
     assert len(logs) == 4
     r = run()                                                        # nothing changed: all kept
     assert r.returncode == 0, r.stderr
     assert _kept(r.stderr) == ["hump_1s__hinf", "hump_1s__passive", "sine_1s__hinf", "sine_1s__passive"]
-    assert (out / "resume" / "metrics.json").read_bytes() == first
+    assert runs_of() == first
     assert {q.name: q.stat().st_mtime_ns for q in (out / "resume").glob("*.lcmlog")} == logs
     # a damaged log, a changed scenario entry: only those cases run again
     with open(out / "resume" / "hump_1s__passive.lcmlog", "ab") as f:
