@@ -30,8 +30,6 @@ import json
 import re
 from pathlib import Path
 
-import lcm
-
 from ..config.errors import DamperctlError
 from ..sil import lcmio
 
@@ -94,28 +92,26 @@ def read_events(path: Path):
     """[(channel, event timestamp [us], flattened message)] in log order, and the names used."""
     types = _types()
     raw = []
-    try:
-        log = lcm.EventLog(str(path), "r")
-    except (OSError, ValueError) as e:
-        raise DamperctlError(f"{path}: not an LCM log ({e})") from None
-    for ev in log:
-        raw.append((ev.channel, ev.timestamp, ev.data))
-    log.close()
+    from ..sil import logfile
+    scan = logfile.scan(path)           # never lcm.EventLog: see sil/logfile.py
+    if scan.defects:
+        raise DamperctlError(f"{path}: damaged log ({'; '.join(scan.defects[:3])}): not exported "
+                             "(damperctl check-log says more)")
+    raw = [(ev.channel, ev.timestamp, ev.data) for ev in scan.events]
     names = {}
     decoded = []
     for ch, ts, data in raw:
         if ch not in types:   # a channel of no damperctl type (LCM_SELF_TEST...): its bytes, base64
             decoded.append((ch, ts, {"raw_base64": base64.b64encode(data).decode()}))
             continue
-        try:
-            m = types[ch].decode(data)
-        except ValueError:
+        m = logfile.decode(types[ch], data)
+        if m is None:
             raise DamperctlError(f"{path}: a {ch} message does not decode as {types[ch].__name__} "
                                  "(log from another version of lcmtypes/?)") from None
         if ch == "RUN_INFO" and not names:
             try:
                 names = plant_names(json.loads(m.plant_json))
-            except ValueError:
+            except (ValueError, TypeError, AttributeError, KeyError, IndexError):
                 names = {}
         decoded.append((ch, ts, m))
     return [(ch, ts, m if isinstance(m, dict) else flatten(ch, m, names)) for ch, ts, m in decoded], names

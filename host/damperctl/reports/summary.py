@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..config.errors import DamperctlError
 from ..config.root import root
 from ..config.tables import cell, text_table
 from ..sil.runner import DEFAULT_SCENARIOS
@@ -19,9 +20,37 @@ from .acceptance import EXTRA_FIGURES, Figure, figures_for, holds, limits_for
 BUILDING_CASES = ("uncontrolled", "passive_off", "passive_on", "clipped_optimal", "ideal_active", "active_bracing")
 
 
+def read_metrics(path: Path) -> dict:
+    """A scenario's metrics.json, checked for the layout the page needs; named DamperctlError else."""
+    try:
+        res = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise DamperctlError(f"{path}: not readable JSON ({e})") from None
+    runs = res.get("runs") if isinstance(res, dict) else None
+    if not isinstance(runs, list):
+        raise DamperctlError(f"{path}: expected an object with a 'runs' list")
+    for i, r in enumerate(runs):
+        if not (isinstance(r, dict) and isinstance(r.get("log"), str) and isinstance(r.get("metrics"), dict)
+                and "road" in r and "case" in r and "/" not in r["log"] and r["log"] not in ("", ".", "..")):
+            raise DamperctlError(f"{path}: runs[{i}]: expected an object with road, case, log (a file name), metrics")
+    if not isinstance(res.get("failed", []), list) or not all(isinstance(f, dict) for f in res.get("failed", [])):
+        raise DamperctlError(f"{path}: 'failed' must be a list of objects")
+    if not isinstance(res.get("rate_hz", 0), (int, float)):
+        raise DamperctlError(f"{path}: rate_hz: expected a number (got {res.get('rate_hz')!r})")
+    return res
+
+
 def read_run(out: Path) -> dict | None:
     p = Path(out) / "run.json"
-    return json.loads(p.read_text()) if p.exists() else None
+    if not p.exists():
+        return None
+    try:
+        run = json.loads(p.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise DamperctlError(f"{p}: not readable JSON ({e})") from None
+    if not isinstance(run, dict) or not isinstance(run.get("scenarios", []), list):
+        raise DamperctlError(f"{p}: expected an object with a 'scenarios' list")
+    return run
 
 
 def current_dirs(out: Path):
@@ -40,7 +69,12 @@ def current_dirs(out: Path):
             if not m.exists():
                 problems.append(f"{name}: no {m} (the run stopped before it)")
                 continue
-            if json.loads(m.read_text()).get("run_id") != run.get("run_id"):
+            try:
+                res = read_metrics(m)
+            except DamperctlError as e:
+                problems.append(str(e))
+                continue
+            if res.get("run_id") != run.get("run_id"):
                 problems.append(f"{name}: {m} is from another run")
                 continue
             dirs.append(m.parent)
@@ -161,9 +195,16 @@ def build(out: Path | None = None, log_problems=()) -> dict:
     dirs, run, problems = current_dirs(out)
     rows = []
     for d in dirs:
-        r, p = scenario_rows(out, d, json.loads((d / "metrics.json").read_text()))
+        try:
+            res = read_metrics(d / "metrics.json")
+        except DamperctlError as e:
+            problems.append(str(e))
+            continue
+        r, p = scenario_rows(out, d, res)
         rows += r
         problems += p
+        problems += [f"{res.get('scenario', d.name)}: {f.get('road')}__{f.get('case')} failed "
+                     f"({f.get('attempts')} attempts): {f.get('reason')}" for f in res.get("failed", [])]
     problems += list(log_problems)
     if run is None:
         problems.insert(0, f"no {out / 'run.json'}: every scenario folder of {out} is shown, whichever run made it")
