@@ -27,7 +27,21 @@ float ss_saturate(float v, float lo, float hi)
 
 void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
 {
+    unsigned k, r = 0;
     self->gains = gains;
+    self->n_blocks2 = 0;
+    /* read only what ss_controller_check_gains will also check: the groups inside nx */
+    for (k = 0; gains != NULL && gains->groups != NULL && k < gains->n_groups; k++) {
+        const fw_row_group_t *grp = &gains->groups[k];
+        if (grp->rows != 2u || grp->col0 != r || grp->ncol != 2u || r + 2u > gains->nx) {
+            break;
+        }
+        self->n_blocks2++;
+        r += 2u;
+    }
+    self->tail1 = (gains != NULL && gains->groups != NULL && k + 1u == gains->n_groups &&
+                   r + 1u == gains->nx && gains->groups[k].rows == 1u &&
+                   gains->groups[k].col0 == r && gains->groups[k].ncol == 1u) ? 1u : 0u;
     ss_controller_reset(self);
 }
 
@@ -37,10 +51,59 @@ void ss_controller_reset(ss_controller_t *self)
     for (i = 0; i < FW_MAX_NX; i++) {
         self->x[i] = 0.0f;
     }
+    for (i = 0; i < FW_MAX_NU; i++) {
+        self->cx[i] = 0.0f; /* C x of x = 0 */
+    }
+}
+
+const float *ss_controller_state(const ss_controller_t *self)
+{
+    return self->x;
+}
+
+unsigned ss_controller_nw(const fw_gains_t *g)
+{
+    return (unsigned)g->ny + (g->anti_windup ? (unsigned)g->nu : 0u);
+}
+
+unsigned ss_controller_a_len(const fw_gains_t *g)
+{
+    unsigned k, n = 0;
+    if (g->groups == NULL) {
+        return (unsigned)g->nx * g->nx;
+    }
+    for (k = 0; k < g->n_groups; k++) {
+        n += (unsigned)g->groups[k].rows * g->groups[k].ncol;
+    }
+    return n;
+}
+
+/* NULL when the row groups tile the nx state rows and stay inside the nx columns. */
+static const char *check_groups(const fw_gains_t *g)
+{
+    unsigned k, rows = 0;
+    if (g->groups == NULL) {
+        return (g->n_groups == 0) ? NULL : "n_groups > 0 without groups";
+    }
+    for (k = 0; k < g->n_groups; k++) {
+        const fw_row_group_t *r = &g->groups[k];
+        if (r->rows < 1 || r->rows > 2) {
+            return "row group with rows not 1 or 2";
+        }
+        if (r->ncol < 1 || (unsigned)r->col0 + r->ncol > g->nx) {
+            return "row group columns outside 0..nx-1";
+        }
+        if (r->col0 < rows) {
+            return "row group reads a state row above its own (the update is in place)";
+        }
+        rows += r->rows;
+    }
+    return (rows == g->nx) ? NULL : "row groups do not cover the nx states";
 }
 
 const char *ss_controller_check_gains(const fw_gains_t *g)
 {
+    const char *why;
     unsigned i;
     if (g == NULL) {
         return "no gains";
@@ -67,8 +130,15 @@ const char *ss_controller_check_gains(const fw_gains_t *g)
         g->y_max == NULL) {
         return "D, u_min, u_max, y_min or y_max missing";
     }
-    if (g->nx > 0 && (!all_finite(g->A, (unsigned)g->nx * g->nx) ||
-                      !all_finite(g->B, (unsigned)g->nx * g->ny) ||
+    if (g->anti_windup > 1u) {
+        return "anti_windup not 0 or 1";
+    }
+    why = check_groups(g);
+    if (why != NULL) {
+        return why;
+    }
+    if (g->nx > 0 && (!all_finite(g->A, ss_controller_a_len(g)) ||
+                      !all_finite(g->B, (unsigned)g->nx * ss_controller_nw(g)) ||
                       !all_finite(g->C, (unsigned)g->nu * g->nx))) {
         return "A, B or C has a non-finite entry";
     }
@@ -94,39 +164,223 @@ bool ss_controller_test(const ss_controller_t *self)
     return ss_controller_check_gains(self->gains) == NULL;
 }
 
+/* The step's kernels are inlined into it (one call per group would cost more than a 2x2 block). */
+#if defined(__GNUC__)
+#define SS_KERNEL static inline __attribute__((always_inline))
+#else
+#define SS_KERNEL static inline
+#endif
+
+/* Two rows at once: *s0 += a0 . v, *s1 += a1 . v over n entries; each v[j] is loaded once for
+ * both rows. Unrolled by four, sums in index order. */
+SS_KERNEL void dot2(const float *a0, const float *a1, const float *v, unsigned n, float *s0,
+                    float *s1)
+{
+    float t0 = *s0, t1 = *s1;
+    unsigned j;
+    for (j = 0; j + 2u <= n; j += 2u) {
+        const float v0 = v[j], v1 = v[j + 1u];
+        t0 += a0[j] * v0;
+        t1 += a1[j] * v0;
+        t0 += a0[j + 1u] * v1;
+        t1 += a1[j + 1u] * v1;
+    }
+    if (j < n) {
+        t0 += a0[j] * v[j];
+        t1 += a1[j] * v[j];
+    }
+    *s0 = t0;
+    *s1 = t1;
+}
+
+/* One row: s + a . v over n entries, unrolled by two. */
+SS_KERNEL float dot1(const float *a, const float *v, unsigned n, float s)
+{
+    unsigned j;
+    for (j = 0; j + 2u <= n; j += 2u) {
+        s += a[j] * v[j];
+        s += a[j + 1u] * v[j + 1u];
+    }
+    if (j < n) {
+        s += a[j] * v[j];
+    }
+    return s;
+}
+
+/* cx[i] += C[i][r] * v for the nu outputs (nu a constant where inlined from step_nw) */
+SS_KERNEL void add_cx(float *cx, const float *c, unsigned nx, unsigned nu, float v)
+{
+    unsigned i;
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        cx[i] += c[i * nx] * v;
+    }
+}
+
+/* The row groups after the leading 2x2 blocks (Schur, dense, or a modal form's single 1x1 row),
+ * with run-time loop counts: not inlined, so that each specialized step stays small. */
+static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const float *x, float *xn,
+                         const float *y, const float *u, unsigned nw, unsigned nu, const float *a,
+                         const float *b, float *cx)
+{
+    const unsigned nx = g->nx, ny = g->ny;
+    const fw_row_group_t *grp = g->groups;
+    const float *c = g->C;
+    float wr[FW_MAX_NY + FW_MAX_NU], xo[FW_MAX_NX];
+    unsigned j;
+    for (j = 0; j < nw; j++) {
+        wr[j] = (j < ny) ? y[j] : u[j - ny];
+    }
+    if (grp == NULL) { /* dense A: every row reads every state, so from a copy of the old ones */
+        for (j = 0; j < nx; j++) {
+            xo[j] = x[j];
+        }
+        x = xo;
+    }
+    if (grp != NULL) {
+        grp += n2;
+    }
+    while (r < nx) {
+        unsigned rows = 2u, col0 = 0u, ncol = nx;
+        if (grp != NULL) {
+            rows = grp->rows;
+            col0 = grp->col0;
+            ncol = grp->ncol;
+            grp++;
+        } else if (r + 1u == nx) {
+            rows = 1u;
+        }
+        if (rows == 2u) {
+            float s0 = 0.0f, s1 = 0.0f;
+            dot2(a, a + ncol, &x[col0], ncol, &s0, &s1);
+            for (j = 0; j < nw; j++) {
+                s0 += b[j] * wr[j];
+                s1 += b[nw + j] * wr[j];
+            }
+            xn[r] = s0;
+            xn[r + 1u] = s1;
+            add_cx(cx, &c[r], nx, nu, s0);
+            add_cx(cx, &c[r + 1u], nx, nu, s1);
+            a += 2u * ncol;
+            b += 2u * nw;
+            r += 2u;
+        } else {
+            float s0 = dot1(a, &x[col0], ncol, 0.0f);
+            for (j = 0; j < nw; j++) {
+                s0 += b[j] * wr[j];
+            }
+            xn[r] = s0;
+            add_cx(cx, &c[r], nx, nu, s0);
+            a += ncol;
+            b += nw;
+            r += 1u;
+        }
+    }
+}
+
+/* One step, inlined per (ny, nu, nw) below: with both constants the w and output loops unroll fully
+ * and w and C x[k+1] stay in registers across all the row groups.
+ *   u = sat(cx + D y); w = [y; u] (anti-windup) or y;
+ *   x[k+1] = A x + B w by row groups (fast path: the leading 2x2 diagonal blocks), and on the way
+ *   cx = C x[k+1] for the next step. */
+SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsigned ny,
+                    const unsigned nu, const unsigned nw)
+{
+    const fw_gains_t *g = self->gains;
+    const unsigned nx = g->nx;
+    float *x = self->x, *xn = self->x; /* in place */
+    const float *a = g->A, *b = g->B, *c = g->C;
+    float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
+    /* Sum of the outputs and of C x[k+1]: not finite iff one of them or a new state is not
+     * (0 * Inf and 0 * NaN are NaN, so a state under a zero column of C is seen as well), or if
+     * the sum overflows, where the next output would be out of float range anyway. */
+    float fin = 0.0f;
+    unsigned i, j, r, n2 = self->n_blocks2;
+
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        const float s0 = ss_saturate(dot1(&g->D[i * ny], y, ny, self->cx[i]), g->u_min[i], g->u_max[i]);
+        u[i] = s0;
+        fin += s0;
+        cx[i] = 0.0f;
+    }
+#pragma GCC unroll 12
+    for (j = 0; j < FW_MAX_NY + FW_MAX_NU; j++) {
+        wr[j] = (j < ny) ? y[j] : ((j < nw) ? u[j - ny] : 0.0f); /* u: the applied (saturated) output */
+    }
+    r = 0;
+#pragma GCC unroll 2
+    for (; n2 > 0u; n2--) {
+        const float x0 = x[r], x1 = x[r + 1u];
+        float s0 = a[0] * x0, s1 = a[2] * x0;
+        s0 += a[1] * x1;
+        s1 += a[3] * x1;
+#pragma GCC unroll 12
+        for (j = 0; j < nw; j++) {
+            s0 += b[j] * wr[j];
+            s1 += b[nw + j] * wr[j];
+        }
+        xn[r] = s0;
+        xn[r + 1u] = s1;
+        add_cx(cx, &c[r], nx, nu, s0);
+        add_cx(cx, &c[r + 1u], nx, nu, s1);
+        a += 4;
+        b += 2u * nw;
+        r += 2u;
+    }
+    if (self->tail1) { /* the last 1x1 block of an odd-order modal form */
+        float s0 = a[0] * x[r];
+#pragma GCC unroll 12
+        for (j = 0; j < nw; j++) {
+            s0 += b[j] * wr[j];
+        }
+        xn[r] = s0;
+        add_cx(cx, &c[r], nx, nu, s0);
+    } else if (r < nx) {
+        float cxg[FW_MAX_NU]; /* a copy, so that cx itself never leaves registers */
+#pragma GCC unroll 4
+        for (i = 0; i < nu; i++) {
+            cxg[i] = cx[i];
+        }
+        rows_generic(g, self->n_blocks2, r, x, xn, y, u, nw, nu, a, b, cxg);
+#pragma GCC unroll 4
+        for (i = 0; i < nu; i++) {
+            cx[i] = cxg[i];
+        }
+    }
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        self->cx[i] = cx[i];
+        fin += cx[i];
+    }
+    return isfinite(fin) != 0;
+}
+
+/* anti-windup designs with 1 or 2 outputs and 1..6 measurements get a step of their own */
+#define SS_CASE(NY, NU)                                                                         \
+    case (NY) * 8u + (NU):                                                                      \
+        return step(self, y, u, NY, NU, (NY) + (NU))
+
 bool ss_controller_update(ss_controller_t *self, const float *y, float *u)
 {
     const fw_gains_t *g = self->gains;
-    const unsigned nx = g->nx, ny = g->ny, nu = g->nu;
-    float x_next[FW_MAX_NX];
-    unsigned i, j;
-    bool finite = true;
+    const unsigned ny = g->ny, nu = g->nu;
+    switch (g->anti_windup ? ny * 8u + nu : 0u) {
+        SS_CASE(1, 1);
+        SS_CASE(2, 1);
+        SS_CASE(3, 1);
+        SS_CASE(4, 1);
+        SS_CASE(5, 1);
+        SS_CASE(6, 1);
 
-    /* Indexing (not row pointers) because A, B, C may be NULL when nx == 0. */
-    for (i = 0; i < nu; i++) {
-        float acc = 0.0f;
-        for (j = 0; j < nx; j++) {
-            acc += g->C[i * nx + j] * self->x[j];
-        }
-        for (j = 0; j < ny; j++) {
-            acc += g->D[i * ny + j] * y[j];
-        }
-        u[i] = ss_saturate(acc, g->u_min[i], g->u_max[i]);
-        finite = finite && isfinite(u[i]);
+        SS_CASE(1, 2);
+        SS_CASE(2, 2);
+        SS_CASE(3, 2);
+        SS_CASE(4, 2);
+        SS_CASE(5, 2);
+        SS_CASE(6, 2);
+
+    default: /* any other design: the same step with run-time loop counts */
+        return step(self, y, u, ny, nu, ss_controller_nw(g));
     }
-    for (i = 0; i < nx; i++) {
-        float acc = 0.0f;
-        for (j = 0; j < nx; j++) {
-            acc += g->A[i * nx + j] * self->x[j];
-        }
-        for (j = 0; j < ny; j++) {
-            acc += g->B[i * ny + j] * y[j];
-        }
-        x_next[i] = acc;
-        finite = finite && isfinite(acc);
-    }
-    for (i = 0; i < nx; i++) {
-        self->x[i] = x_next[i];
-    }
-    return finite;
 }

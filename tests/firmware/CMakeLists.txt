@@ -23,6 +23,12 @@ fw_unit_test(fw_test_controller test_controller.c)
 fw_unit_test(fw_test_supervisor test_supervisor.c)
 fw_unit_test(fw_test_app test_app.c)
 fw_unit_test(fw_test_hal_lcm test_hal_lcm.c)
+fw_unit_test(fw_test_rt_posix test_rt_posix.c)
+target_link_libraries(fw_test_rt_posix PRIVATE damperctl_rt_posix)
+# real-time mode: SCHED_FIFO/mlockall message and the --latency-json file (private namespace for LCM)
+add_test(NAME fw_realtime_latency_json
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/netns-run sh ${CMAKE_CURRENT_SOURCE_DIR}/rt_latency_check.sh
+          $<TARGET_FILE:damperctl-fw> ${CMAKE_CURRENT_BINARY_DIR}/rt_latency.json)
 target_link_libraries(fw_test_hal_lcm PRIVATE damperctl_fw_hal_lcm)
 
 # CLI: exit codes and messages (no LCM traffic: all exit before lcm_create).
@@ -54,7 +60,8 @@ endif()
 
 # Golden-log regression (issue 6): every tests/golden/*.lcmlog replays bit for bit through the current
 # core and designs (damperctl-fw-replay; exit 3 = stale log: `make golden`), and an altered gain makes
-# the replay fail: A[0][0] of quarter_hinf (0.919) x (1 + 1e-6), a change of 15 float32 ulps.
+# the replay fail: the first stored entry of quarter_hinf's A (row 0 of its first 2x2 block) x (1 + 1e-6),
+# about 16 float32 ulps.
 set(FW_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../golden)
 add_test(NAME fw_golden_replay
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/golden_replay.sh all $<TARGET_FILE:damperctl-fw-replay> ${FW_GOLDEN_DIR})
