@@ -17,8 +17,8 @@ road_filter: {corner_hz: 0.1, gain: 1.0}
 # Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
 # transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
 # washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
-body_force: {f_c: 0.06347, gain: 10.45}
-accel_highpass: {f_c: 0.1303}
+body_force: {f_c: 0.1907, gain: 59.0}
+accel_highpass: {f_c: 0.1208}
 performance:
   - {signal: susp_travel_front, weight: W_zs}
   - {signal: susp_travel_rear, weight: W_zs}
@@ -27,10 +27,10 @@ performance:
   - {signal: passenger_acc_1, weight: W_zs2}
   - {signal: passenger_acc_2, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 0.3039, gain: 1.763}
-  W_zu: {type: bandpass2, f_hi: 696.0, f_lo: 662.9, gain: 1.883}
-  W_zs2: {type: bandpass2, f_hi: 18.02, f_lo: 0.6676, gain: 39.87}
-  W_u: {type: highpass1, f_c: 123.9, gain: 7.442}
-  W_n: {type: constant, gain: 1.03}
-gamma_factor: 1.829
+  W_zs: {type: lowpass2, f_c: 0.9954, gain: 0.7024}
+  W_zu: {type: bandpass2, f_hi: 1617.0, f_lo: 398.8, gain: 0.2874}
+  W_zs2: {type: bandpass2, f_hi: 19.26, f_lo: 0.778, gain: 55.52}
+  W_u: {type: highpass1, f_c: 242.4, gain: 45.02}
+  W_n: {type: constant, gain: 2.078}
+gamma_factor: 1.758
 discretization: {rate_hz: 1000.0, method: tustin}
