@@ -91,6 +91,7 @@ if(DAMPERCTL_SANITIZE)
 endif()
 
 enable_testing()
+add_subdirectory(posix)    # real-time support of the Linux loops, used by firmware/ and sim/
 add_subdirectory(firmware)
 add_subdirectory(sim)
 add_subdirectory(sil)      # where plant and firmware meet: the in-process SIL program

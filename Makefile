@@ -124,9 +124,10 @@ check-cmake: $(VENV)/.stamp firmware/gen/.stamp $(BUILD)/.deps-stamp
 	@sh tests/cmake/standalone.sh $(CURDIR) $(CURDIR)/$(BUILD)/cmake-standalone $(LCM_PREFIX)
 .PHONY: check-install check-cmake
 
+# RUN_ARGS: --resume keeps cases whose log, metrics and inputs are unchanged; `make run RUN_ARGS=` runs all again
+RUN_ARGS ?= --resume
 run: build
-	@$(NETNS) $(PY) -m damperctl run --default
-	@$(PY) -m damperctl run-report
+	@$(NETNS) $(PY) -m damperctl run --default $(RUN_ARGS); rc=$$?; $(PY) -m damperctl run-report || rc=1; exit $$rc
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench

@@ -44,6 +44,8 @@ target_link_libraries(damperctl_fw_posix PUBLIC damperctl_fw_core damperctl_fw_g
 set_target_properties(damperctl_fw_posix PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_compile_options(damperctl_fw_posix PRIVATE ${DAMPERCTL_FW_WARNINGS})
 
+# damperctl_rt_posix (SCHED_FIFO, mlockall, wake-up latency): posix/, shared with the simulator.
 add_executable(damperctl-fw main_sil.c)
-target_link_libraries(damperctl-fw PRIVATE damperctl_fw_hal_lcm damperctl_fw_posix damperctl_fw_gen damperctl_fw_core)
+target_link_libraries(damperctl-fw PRIVATE damperctl_fw_hal_lcm damperctl_fw_posix damperctl_fw_gen damperctl_fw_core
+                      damperctl_rt_posix)
 target_compile_options(damperctl-fw PRIVATE ${DAMPERCTL_FW_WARNINGS})

@@ -25,7 +25,7 @@ target_compile_options(damperctl_sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 find_package(Threads REQUIRED)
 add_executable(damperctl-sim main.cpp log_writer.cpp)
-target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared Threads::Threads)
+target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared Threads::Threads damperctl_rt_posix)
 target_compile_options(damperctl-sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 # MR damper characterisation (the device alone under an imposed stroke): CSV for plots.

@@ -76,6 +76,12 @@ def cmd_design(args):
     from .synthesis.design import run_design
     d = run_design(args.file)
     print(d.summary())
+    if d.plant.model.Bg is not None:
+        # the ISO road metrics below are for vehicles; the building is driven by ground motion
+        print(f"building plant (ground-motion input): continuous closed loop stable (max real part "
+              f"{d.continuous_cl_max_real:.4g} 1/s); ISO road metrics do not apply: its response is measured "
+              "by `damperctl run scenarios/building_el_centro.yaml`")
+        return
     V = args.speed_kmh / 3.6
     p = linear_metrics(d.plant, None, [], args.iso_class, V)
     a = linear_metrics(d.plant, d.Kd, d.measurements, args.iso_class, V, dt=d.dt)
@@ -87,58 +93,122 @@ def cmd_design(args):
 
 
 def cmd_run(args):
+    """Every scenario, tolerant: a failed case (after its retry) or scenario is recorded and the
+    others go on; a summary and exit 1 at the end when anything failed (sil/runner.py)."""
     from .sil.runner import DEFAULT_SCENARIOS, run_scenario, table
     files = list(args.scenarios) + (DEFAULT_SCENARIOS if args.default else [])
     if not files:
         raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
     out = _path(args.out, "out")
+    from .config.errors import ConfigError
+    failures = []                    # (what, reason): the run goes on, exit 1 at the end (2: a bad file)
+    bad_files = []
+
+    def step(what, fn):
+        try:
+            return fn()
+        except DamperctlError as e:
+            msg = str(e) if str(e).startswith(what) else f"{what}: {e}"
+            print(f"damperctl: error: {msg}", file=sys.stderr, flush=True)
+            failures.append((what, str(e)))
+            if isinstance(e, ConfigError):
+                bad_files.append(what)
+            return None
+
     # out/run.json: what this run is (the report shows only its scenarios: reports.summary)
     import datetime
     from .sil.runinfo import source_rev
     from .sil.scenario import load_scenario
     run_id = datetime.datetime.now().strftime("%Y%m%dT%H%M%S") + f"-{os.getpid()}"
     paths = [root() / f if not Path(f).is_absolute() else Path(f) for f in files]
+    names = [step(str(p), lambda: load_scenario(p).name) or Path(p).stem for p in paths]
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps({
         "run_id": run_id, "commit": source_rev() or None, "started": datetime.datetime.now().isoformat(timespec="seconds"),
-        "scenarios": [load_scenario(p).name for p in paths], "default": bool(args.default)}, indent=1) + "\n")
+        "scenarios": names, "default": bool(args.default)}, indent=1) + "\n")
     for path in paths:
-        res = run_scenario(path, out_root=out, extra={"run_id": run_id})
-        if not args.no_plots:
+        if any(what == str(path) for what, _ in failures):
+            continue                 # its file did not load (named above)
+        res = step(str(path), lambda: run_scenario(path, out_root=out, extra={"run_id": run_id}, tolerant=True,
+                                                   resume=args.resume))
+        if res is None:
+            continue
+        failures += [(f"{res['scenario']}: {x['road']}__{x['case']}", x["reason"]) for x in res.get("failed", [])]
+        if not args.no_plots and not res.get("failed"):
             from .reports.plots import result_plots
-            result_plots(path, out, res)
+            step(f"{res['scenario']}: plots", lambda: result_plots(path, out, res))
         if not args.default:   # make run ends with the headline table of run-report instead
             print(table(res))
             print(f"-> {out / res['scenario'] / 'metrics.json'}")
     if args.default:
         from .reports.semiactive import building_case_plots, mr_characterization
-        mr = mr_characterization(out / "mr_characterization")
-        print("[run] MR damper, 2.5 Hz 1.5 cm: peak force " +
-              ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()), file=sys.stderr)
-        building_case_plots(out / "building_el_centro")
+        mr = step("MR characterisation", lambda: mr_characterization(out / "mr_characterization"))
+        if mr:
+            print("[run] MR damper, 2.5 Hz 1.5 cm: peak force " +
+                  ", ".join(f"{v} V {s['force_peak_n']:.0f} N" for v, s in mr.items()), file=sys.stderr)
+        if (out / "building_el_centro" / "metrics.json").exists():
+            step("building plots", lambda: building_case_plots(out / "building_el_centro"))
+        from .synthesis.robustness import VEHICLE_DESIGNS, write_robustness
+        for name in VEHICLE_DESIGNS:   # before the family report, which tabulates them
+            r = step(f"robustness {name}", lambda n=name: write_robustness(root() / "designs" / f"{n}.yaml", out / "robustness"))
+            if r:
+                print(r["verdict_line"])
         from .reports.family import family_report
         print("[run] family report (frequency responses, comfort table, SIL check)", file=sys.stderr, flush=True)
-        family_report(out / "family")
+        step("family report", lambda: family_report(out / "family"))
+    if failures:
+        print(f"damperctl run: {len(failures)} FAILED (the other results are in {out}):", file=sys.stderr)
+        for what, why in failures:
+            print(f"  {why if why.startswith(what) else what + ': ' + why}", file=sys.stderr)
+        sys.exit(2 if bad_files else 1)
+
+
+def cmd_robustness(args):
+    """out/robustness/<design>.json (+ _box.csv): static stiffness, payload, bias, time constant,
+    disk margins, parameter box (synthesis.robustness)."""
+    from .synthesis.robustness import VEHICLE_DESIGNS, write_robustness
+    files = list(args.designs) or [root() / "designs" / f"{n}.yaml" for n in VEHICLE_DESIGNS]
+    out = _path(args.out, "out", "robustness")
+    for f in files:
+        r = write_robustness(f, out, n_random=args.points, seed=args.seed)
+        print(r["verdict_line"])
 
 
 def cmd_tune(args):
     import yaml
-    from .synthesis.tune import tune
-    limits = dict(kv.split("=") for kv in args.limit)
-    d, s, r = tune(args.file, args.comfort, {k: float(v) for k, v in limits.items()}, args.iso_class,
-                   args.speed_kmh, n_random=args.random, n_nm=args.iterations, seed=args.seed, spread=args.spread)
-    fmt = lambda v: "[" + ", ".join(f"{x:.4g}" for x in v) + "]" if isinstance(v, list) else f"{v:.4g}"  # noqa: E731
-    print(f"# score {s:.4f}; ratios closed loop / passive: " +
-          ", ".join(f"{k} {fmt(v)}" for k, v in r.items() if k in set(args.comfort) | set(limits)))
-    print(yaml.safe_dump({"weights": d["weights"], "gamma_factor": d["gamma_factor"]}, sort_keys=True))
+    from .synthesis.tune import TUNED_KEYS, tune
+    limits = _kv(args.limit, "--limit", "METRIC=MAX_RATIO")
+    d, s, r = tune(args.file, args.comfort, limits, args.iso_class, args.speed_kmh, n_random=args.random,
+                   n_nm=args.iterations, seed=args.seed, spread=args.spread, robust=not args.no_robust)
+    shown = set(args.comfort) | set(limits)
+    print(f"# score {s:.4f}; ratios closed loop / passive (_lf: long-wave road): " +
+          ", ".join(f"{k} {_round(v)}" for k, v in r.items()
+                    if k.removesuffix("_lf") in shown or k in ("stiffness", "tau_s", "alpha_bound", "unstable_corners")))
+    print(yaml.safe_dump(_round({k: d[k] for k in TUNED_KEYS if d.get(k) is not None}), sort_keys=True))
+
+
+def _round(v, digits=4):
+    """Tuned values to ``digits`` significant digits (nested dicts and lists)."""
+    if isinstance(v, dict):
+        return {k: _round(x, digits) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_round(x, digits) for x in v]
+    if isinstance(v, float):
+        return float(f"{v:.{digits}g}")
+    return v
 
 
 def cmd_bench(args):
-    from .sil.bench import run_bench
-    run_bench(_path(args.out, "out", "bench"), seconds=args.seconds)
+    from .sil.bench import run_bench, run_realtime_bench
+    out = _path(args.out, "out", "bench")
+    if not args.realtime_only:
+        run_bench(out, seconds=args.seconds)
+    if args.realtime_seconds > 0:
+        run_realtime_bench(out, seconds=args.realtime_seconds)
 
 
-def _kv(items, what):
+def _kv(items, what, form="CHANNEL=NUMBER"):
+    import math
     out = {}
     for s in items or []:
         k, sep, v = s.partition("=")
@@ -146,8 +216,8 @@ def _kv(items, what):
             out[k] = float(v)
         except ValueError:
             sep = ""
-        if not sep or not k:
-            raise DamperctlError(f"{what} '{s}': expected CHANNEL=NUMBER")
+        if not sep or not k or not math.isfinite(out.get(k, 0.0)):
+            raise DamperctlError(f"{what} '{s}': expected {form} (a finite number)")
     return out
 
 
@@ -178,16 +248,25 @@ def cmd_run_report(args):
 
 def cmd_check_log(args):
     from .logs.logcheck import check_log, format_report
-    reports = [check_log(p, require_run_info=not args.allow_no_run_info,
-                         expect_rate=_kv(args.expect_rate, "--expect-rate"),
-                         max_jitter_ms=_kv(args.max_jitter_ms, "--max-jitter-ms"),
-                         max_clock_step_ms=args.max_clock_step_ms) for p in args.logs]
-    for r in reports:
-        print(format_report(r))
+    rates, jitter = _kv(args.expect_rate, "--expect-rate"), _kv(args.max_jitter_ms, "--max-jitter-ms")
+    reports, errors = [], []
+    for p in args.logs:          # a file that is no log is named, the others are still checked
+        try:
+            reports.append(check_log(p, require_run_info=not args.allow_no_run_info, expect_rate=rates,
+                                     max_jitter_ms=jitter, max_clock_step_ms=args.max_clock_step_ms))
+        except DamperctlError as e:
+            errors.append(str(e))
+            print(f"damperctl: error: {e}", file=sys.stderr)
+            continue
+        print(format_report(reports[-1]))
     if args.json:
-        Path(args.json).write_text(json.dumps(reports if len(reports) > 1 else reports[0], indent=1) + "\n")
+        Path(args.json).write_text(json.dumps(reports if len(reports) > 1 else reports[0] if reports else [],
+                                              indent=1) + "\n")
     bad = [r["log"] for r in reports if not r["ok"]]
-    print(f"check-log: {len(reports) - len(bad)} of {len(reports)} logs OK")
+    print(f"check-log: {len(reports) - len(bad)} of {len(args.logs)} logs OK"
+          + (f", {len(errors)} unreadable" if errors else ""))
+    if errors:
+        sys.exit(2)
     if bad:
         sys.exit(1)
 
@@ -202,12 +281,19 @@ def cmd_replay(args):
     extra += ["--tol-ulp", str(args.tol_ulp), "--tol-abs", repr(args.tol_abs), "--max-print", str(args.max_print)]
     if args.no_stale_check:
         extra.append("--no-stale-check")
-    worst = 0
+    worst, errors = 0, 0
     for log in args.logs:
-        r = replay(log, *extra)
+        try:
+            r = replay(log, *extra)
+        except DamperctlError as e:
+            print(f"damperctl: error: {e}", file=sys.stderr)
+            errors += 1
+            continue
         sys.stdout.write(r.stdout)
         sys.stderr.write(r.stderr)
         worst = max(worst, r.returncode)
+    if errors:
+        sys.exit(2)
     if worst:
         sys.exit(worst)
 
@@ -303,7 +389,7 @@ def main(argv=None):
                                    "nearest parent holding scenarios/ and params/)")
     sub = ap.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
     _add = sub.add_parser
-    sub.add_parser = lambda *a, **k: _add(*a, formatter_class=HelpFormatter, description=k.get("help"), **k)
+    sub.add_parser = lambda *a, **k: _add(*a, **{"formatter_class": HelpFormatter, "description": k.get("help"), **k})
     g = sub.add_parser("gains", help="synthesize designs and write gain headers and plant files")
     g.add_argument("designs", nargs="*", help="design files (default: designs/*.yaml)")
     g.add_argument("--firmware-out", help="gain headers folder (default: firmware/gen)")
@@ -319,6 +405,8 @@ def main(argv=None):
     r.add_argument("--default", action="store_true", help="run the default scenarios (make run)")
     r.add_argument("--out", help="output folder (default: out)")
     r.add_argument("--no-plots", action="store_true", help="metrics only, no time-history or frequency-response plots")
+    r.add_argument("--resume", action="store_true",
+                   help="keep cases whose log and metrics are complete and whose inputs are unchanged")
     r.set_defaults(fn=cmd_run)
     t = sub.add_parser("tune", help="search the weights of a design on the linear model (prints YAML)")
     t.add_argument("file", help="design file whose weights are searched (not written: paste the printed YAML)")
@@ -327,14 +415,26 @@ def main(argv=None):
                    help="constraints METRIC=MAX_RATIO")
     t.add_argument("--iso-class", default="C", choices=list("ABCDEFGH"), help="ISO 8608 road class of the score")
     t.add_argument("--speed-kmh", type=float, default=72.0, help="vehicle speed on that road [km/h]")
-    t.add_argument("--random", type=int, default=60, help="designs tried in the random search (first phase)")
+    t.add_argument("--random", type=int, default=60, help="designs tried in the random walk (first phase)")
     t.add_argument("--iterations", type=int, default=250, help="designs evaluated by Nelder-Mead (second phase)")
-    t.add_argument("--spread", type=float, default=1.0, help="decades of the random search around the file's values")
-    t.add_argument("--seed", type=int, default=0, help="seed of the random search")
+    t.add_argument("--spread", type=float, default=1.0, help="step of the random walk from the best point so far [decades] (x 0.5, normal)")
+    t.add_argument("--seed", type=int, default=0, help="seed of the random walk")
+    t.add_argument("--no-robust", action="store_true", help="ignore the robustness limits (static stiffness, time "
+                   "constant, disk margin, accelerometer bias, parameter-box corners) while tuning")
     t.set_defaults(fn=cmd_tune)
+    rb = sub.add_parser("robustness", help="static stiffness, payload sag, accelerometer bias, slowest time constant, "
+                                           "disk margins and parameter box of vehicle designs -> out/robustness/")
+    rb.add_argument("designs", nargs="*", help="design files (default: the four vehicle H-infinity designs)")
+    rb.add_argument("--out", help="output folder (default: out/robustness)")
+    rb.add_argument("--points", type=int, default=200, help="seeded random points of the parameter box beside its 16 corners")
+    rb.add_argument("--seed", type=int, default=0, help="seed of the parameter box's random points")
+    rb.set_defaults(fn=cmd_robustness)
     b = sub.add_parser("bench", help="SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json")
     b.add_argument("--out", help="output folder (default: out/bench)")
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
+    b.add_argument("--realtime-seconds", type=float, default=60.0,
+                   help="real-time run (SCHED_FIFO) beside cyclictest -> out/bench/realtime.json (0: skip)")
+    b.add_argument("--realtime-only", action="store_true", help="only the real-time run")
     b.set_defaults(fn=cmd_bench)
     register_log_commands(sub)
     args = ap.parse_args(argv)

@@ -11,7 +11,7 @@ import yaml
 
 from damperctl.config.errors import ConfigError
 from damperctl.synthesis.design import load_design_file, run_design
-from damperctl.synthesis.tune import round_sig
+from damperctl.cli import _round as round_sig
 
 
 def test_copy_under_a_new_name_is_the_same_controller(tmp_path, root, capsys):

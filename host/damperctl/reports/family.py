@@ -163,7 +163,7 @@ def _fmt(v):
     return " / ".join(cell(x, 3) for x in v) if isinstance(v, list) else cell(v, 3)
 
 
-def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_metrics):
+def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_metrics, extra=()):
     """out/family/report.html through the package's page builder (reports.html)."""
     from .html import write_page
     b = [{"p": "Frequency responses are the host model's; time histories, SIL metrics and the frequency-response "
@@ -203,6 +203,7 @@ def write_report(outdir: Path, designs, frf_pngs, hump_pngs, table, checks, sil_
                      _fmt(q["tyre_load_rms_ratio"])])
     b.append({"table": (["design", "class", "km/h", "seat W_k passive", "seat W_k active", "body W_k passive",
                          "body W_k active", "travel ratio", "tyre load ratio"], rows)})
+    b += list(extra)
     write_page(outdir / "report.html", "damperctl vehicle family: passive vs H-infinity", b)
 
 
@@ -233,6 +234,8 @@ def family_report(outdir: Path | None = None):
         bar.update()
         (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
         (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
-        write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil)
+        from .robustness import robustness_section
+        extra = robustness_section(outdir, designs, root() / "out" / "robustness", root() / "out")
+        write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil, extra)
         bar.update()
     return checks

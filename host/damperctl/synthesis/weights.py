@@ -37,6 +37,17 @@ def highpass1(gain, f_c, ratio=100.0):
     return control.tf([gain / w, gain], [1.0 / (ratio * w), 1.0])
 
 
+def lowpass1(gain, f_c):
+    """First-order low-pass, DC gain ``gain``, corner f_c: g w / (s + w)."""
+    w = TWO_PI * f_c
+    return control.tf([gain * w], [1.0, w])
+
+
+def washout(f_c):
+    """First-order high-pass (washout) with an exact zero at DC: s / (s + w)."""
+    return control.tf([1.0, 0.0], [1.0, TWO_PI * f_c])
+
+
 KINDS = {
     "constant": (constant, {"gain": Field(float, positive=True)}),
     "bandpass2": (bandpass2, {"gain": Field(float, positive=True), "f_lo": Field(float, positive=True),
@@ -53,7 +64,7 @@ def from_config(path, key, d):
     if not isinstance(d, dict) or "type" not in d:
         raise ConfigError(path, key, d, f"expected a mapping with 'type' (one of {', '.join(KINDS)})")
     kind = d["type"]
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise ConfigError(path, f"{key}.type", kind, f"unknown weight type (allowed: {', '.join(KINDS)})")
     fn, spec = KINDS[kind]
     args = check(path, key, {k: v for k, v in d.items() if k != "type"}, spec)
