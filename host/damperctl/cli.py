@@ -131,6 +131,45 @@ def cmd_bench(args):
     run_bench(_path(args.out, "out", "bench"), seconds=args.seconds)
 
 
+def cmd_sweep(args):
+    """Robustness sweep on Dask (sil/sweep_run.py), or one point as a scenario (--write-scenario)."""
+    if args.point is not None or args.write_scenario:
+        from .sil.sweep import load_sweep
+        from .sil.sweep_point import write_point_scenario
+        if args.point is None or not args.write_scenario:
+            raise DamperctlError("--point ID and --write-scenario PATH go together")
+        p = write_point_scenario(load_sweep(args.file), args.point, args.write_scenario)
+        print(f"-> {p}\nrerun over LCM with logs: damperctl run {p} --out DIR")
+        return
+    from .sil.sweep_run import run_sweep
+    for k in ("workers", "max_points", "batch_points"):
+        v = getattr(args, k)
+        if v is not None and v < 1:
+            raise DamperctlError(f"--{k.replace('_', '-')} {v}: must be >= 1")
+    s, interrupted = run_sweep(args.file, workers=args.workers, scheduler=args.scheduler, out=args.out,
+                               max_points=args.max_points, resume=args.resume, progress=not args.no_progress,
+                               plots=not args.no_plots, batch_points=args.batch_points)
+    print(f"sweep {s['sweep']}: {s['points']} of {s['points_planned']} points, {s['ok']} ok, {s['failed']} failed "
+          f"({s['runs']} runs, {s['runs_failed']} failed{': ' + str(s['failures_by_status']) if s['runs_failed'] else ''}), "
+          f"{s['wall_s']:.1f} s, {s['runs_per_s']:.1f} runs/s on {s['workers']} workers ({s['cluster']})")
+    for d, st in s["designs"].items():
+        if st:
+            print(f"  {d}: W_k ratio median {st['median']:.3f}, p90 {st['p90']:.3f}, max {st['max']:.3f}, "
+                  f"improved on {100 * st['fraction_improved']:.1f} % of the points")
+    if s["worst"]:
+        w = s["worst"][0]
+        print(f"  worst: point {w['point']} ({w['design']}) W_k ratio {w['wk_ratio']:.3f}; rerun: {w['rerun']}")
+    out = Path(args.out) if args.out else root() / "out" / "sweeps" / s["sweep"]
+    print(f"-> {out / 'results.parquet'}, {out / 'summary.json'}, {out / 'index.html'}")
+    if interrupted:
+        sys.exit(130)
+
+
+def cmd_sweep_bench(args):
+    from .sil.sweep_bench import sweep_bench
+    sweep_bench(_path(args.out, "out", "bench"), _path(args.file, "sweeps", "quarter_robust.yaml"), args.points)
+
+
 def _kv(items, what):
     out = {}
     for s in items or []:
@@ -310,6 +349,24 @@ def main(argv=None):
     b.add_argument("--out", help="output folder (default: out/bench)")
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
     b.set_defaults(fn=cmd_bench)
+    w = sub.add_parser("sweep", help="robustness sweep of a sweeps/*.yaml file on Dask -> out/sweeps/<name>/")
+    w.add_argument("file", help="sweep file (sweeps/<name>.yaml, docs/SWEEPS.md)")
+    w.add_argument("--workers", type=int, help="LocalCluster workers (default: one per CPU)")
+    w.add_argument("--scheduler", help="tcp://HOST:PORT of a running Dask scheduler (instead of a LocalCluster)")
+    w.add_argument("--out", help="results folder (default: out/sweeps/<name>)")
+    w.add_argument("--max-points", type=int, help="only the first N points")
+    w.add_argument("--resume", action="store_true", help="skip the points whose runs are already in --out")
+    w.add_argument("--batch-points", type=int, help="points per Dask task (default: the file's batch_points)")
+    w.add_argument("--no-plots", action="store_true")
+    w.add_argument("--no-progress", action="store_true")
+    w.add_argument("--point", type=int, help="with --write-scenario: the point to write as a scenario")
+    w.add_argument("--write-scenario", metavar="PATH", help="write point --point as scenario PATH (+ its plant files)")
+    w.set_defaults(fn=cmd_sweep)
+    sb = sub.add_parser("sweep-bench", help="sweep rate serial vs Dask 1 and 2 workers -> out/bench/sweep_rate.json")
+    sb.add_argument("--file", help="sweep file (default: sweeps/quarter_robust.yaml)")
+    sb.add_argument("--points", type=int, default=150, help="points per measurement")
+    sb.add_argument("--out", help="output folder (default: out/bench)")
+    sb.set_defaults(fn=cmd_sweep_bench)
     register_log_commands(sub)
     args = ap.parse_args(argv)
     try:

@@ -58,6 +58,7 @@ def _stop(proc, sig=signal.SIGTERM, timeout=5.0):
 def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True, firmware_cmd=None):
     """One lockstep (or real-time) run. Returns (log path or None, sim summary dict).
     firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: sil/pil.py)."""
+    extra_sim_args = (*map(str, case.get("sim_args") or ()), *extra_sim_args)  # the case's own options first
     url = lcmio.lcm_url(port)
     env = lcmio.env_with_lcm_lib()
     stem = f"{road['id']}__{case['id']}"

@@ -34,7 +34,10 @@ ROAD_SPECS = {
 COMMON_ROAD = {"id": Field(str), "type": Field(str, choices=tuple(ROAD_SPECS)),
                "speed_kmh": Field(float, positive=True, hi=300.0), "duration_s": Field(float, positive=True, hi=3600.0)}
 CASE_SPEC = {"id": Field(str), "controller": Field(str),
-             "plant": Field(str, required=False, default=None)}   # per-case plant file stem (device variants)
+             "plant": Field(str, required=False, default=None),   # per-case plant file stem (device variants)
+             # a plant file path relative to the scenario file (a sweep point's car: sil/sweep_point.py)
+             "plant_file": Field(str, required=False, default=None),
+             "sim_args": Field(list, required=False, default=[])}  # extra simulator options of this case
 
 
 @dataclass
@@ -54,6 +57,8 @@ class Scenario:
         return root() / "sim" / "plants" / f"{self.plant}.json"
 
     def case_plant_file(self, case) -> Path:
+        if case.get("plant_file"):
+            return (self.path.parent / case["plant_file"]).resolve()
         return root() / "sim" / "plants" / f"{case.get('plant') or self.plant}.json"
 
 

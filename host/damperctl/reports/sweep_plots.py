@@ -1,0 +1,118 @@
+"""Plots and tables of a sweep's results (sil/sweep_run.py): each metric ratio (controlled /
+passive on the same car and road) against each axis, the CDF of the W_k ratio per design, the
+worst-case table (worst.md, and index.html with all of it)."""
+from __future__ import annotations
+
+import html
+import math
+from pathlib import Path
+
+import numpy as np
+
+
+def _finite(v):
+    return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def ratio_keys(rows):
+    keys = sorted({k for r in rows for k in r if k.startswith("ratio_")})
+    return ["wk_ratio"] + keys if any("wk_ratio" in r for r in rows) else keys
+
+
+def sweep_plots(rows, sweep, summary, out: Path) -> list:
+    """Write the PNGs, worst.md and index.html into out/; returns their names."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    design_rows = [r for r in rows if r["role"] == "design" and r["status"] == "ok"]
+    designs = [d.run for d in sweep.designs]
+    axes = list(sweep.axes)
+    written = []
+    colors = {d: f"C{i}" for i, d in enumerate(designs)}
+    for key in ratio_keys(design_rows):
+        n = len(axes)
+        ncol = min(4, n)
+        nrow = math.ceil(n / ncol)
+        fig, axs = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 2.8 * nrow), squeeze=False)
+        for i, a in enumerate(axes):
+            ax = axs[i // ncol][i % ncol]
+            for d in designs:
+                pts = [(r[a], r[key]) for r in design_rows if r["run"] == d and _finite(r.get(key))]
+                if not pts:
+                    continue
+                xs, ys = zip(*pts)
+                if isinstance(xs[0], str):
+                    cats = sorted(set(xs))
+                    pos = {c: j for j, c in enumerate(cats)}
+                    jitter = (np.arange(len(xs)) % 7 - 3) * 0.04
+                    ax.scatter([pos[x] + jitter[j] for j, x in enumerate(xs)], ys, s=4, alpha=0.4, color=colors[d],
+                               label=d)
+                    ax.set_xticks(range(len(cats)), cats)
+                else:
+                    ax.scatter(xs, ys, s=4, alpha=0.4, color=colors[d], label=d)
+            ax.axhline(1.0, color="k", lw=0.6, ls="--")
+            ax.set_xlabel(a, fontsize=8)
+            ax.tick_params(labelsize=7)
+            if i % ncol == 0:
+                ax.set_ylabel(key, fontsize=8)
+        for j in range(n, nrow * ncol):
+            axs[j // ncol][j % ncol].axis("off")
+        if len(designs) > 1:
+            axs[0][0].legend(fontsize=6, markerscale=2)
+        fig.suptitle(f"{sweep.name}: {key} (controlled / passive, same car and road) vs each axis", fontsize=10)
+        fig.tight_layout()
+        name = f"{key}_vs_axes.png"
+        fig.savefig(out / name, dpi=90)
+        plt.close(fig)
+        written.append(name)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for d in designs:
+        v = np.sort([r["wk_ratio"] for r in design_rows if r["run"] == d and _finite(r.get("wk_ratio"))])
+        if v.size:
+            ax.step(v, np.arange(1, v.size + 1) / v.size, where="post", label=f"{d} (n={v.size})", color=colors[d])
+    ax.axvline(1.0, color="k", lw=0.6, ls="--")
+    ax.set_xlabel("W_k RMS ratio, controlled / passive")
+    ax.set_ylabel("fraction of points <= x")
+    ax.set_title(f"{sweep.name}: distribution of the W_k ratio per design")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "wk_ratio_cdf.png", dpi=100)
+    plt.close(fig)
+    written.append("wk_ratio_cdf.png")
+    md, table = worst_table(summary, axes)
+    (out / "worst.md").write_text(md)
+    written.append("worst.md")
+    page = ["<!doctype html><meta charset='utf-8'><title>sweep " + html.escape(sweep.name) + "</title>",
+            f"<h1>sweep {html.escape(sweep.name)}</h1><p>{html.escape(sweep.description)}</p>",
+            f"<p>{summary['points']} points ({summary['ok']} ok, {summary['failed']} failed), {summary['runs']} runs, "
+            f"{summary['workers']} workers ({html.escape(str(summary['cluster']))})</p>",
+            "<h2>Worst points by W_k ratio</h2>", table,
+            "<h2>W_k ratio distribution</h2><img src='wk_ratio_cdf.png'>"]
+    page += [f"<h2>{html.escape(n[:-len('_vs_axes.png')])}</h2><img src='{n}'>" for n in written if n.endswith("_vs_axes.png")]
+    (out / "index.html").write_text("\n".join(page) + "\n")
+    written.append("index.html")
+    return written
+
+
+def worst_table(summary, axes):
+    """(markdown, html) of the worst points: ratios, parameters, rerun command."""
+    head = ["point", "design", "W_k ratio", "travel ratio", "tyre ratio", *axes]
+    lines, cells = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)], []
+    fmt = lambda v: f"{v:.4g}" if isinstance(v, float) else str(v)  # noqa: E731
+    for w in summary["worst"]:
+        rt = w["ratios"]
+        travel = max((v for k, v in rt.items() if k.startswith("susp_travel_rms")), default=float("nan"))
+        tyre = max((v for k, v in rt.items() if k.startswith("tyre_load_rms_ratio")), default=float("nan"))
+        row = [w["point"], w["design"], w["wk_ratio"], travel, tyre, *(w["params"][a] for a in axes)]
+        cells.append(row)
+        lines.append("| " + " | ".join(fmt(c) for c in row) + " |")
+    lines.append("")
+    lines += [f"- point {w['point']} ({w['design']}): `{w['rerun']}` then `{w['report']}`" for w in summary["worst"]]
+    tab = ["<table border=1 cellspacing=0 cellpadding=3><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head)
+           + "<th>rerun over LCM</th></tr>"]
+    for w, row in zip(summary["worst"], cells):
+        tab.append("<tr>" + "".join(f"<td>{html.escape(fmt(c))}</td>" for c in row)
+                   + f"<td><code>{html.escape(w['rerun'])}</code></td></tr>")
+    tab.append("</table>")
+    return "\n".join(lines) + "\n", "\n".join(tab)

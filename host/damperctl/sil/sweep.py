@@ -1,0 +1,614 @@
+"""Robustness sweeps (issue 10): sweep files, their points, and the runs of a batch of points.
+
+A sweep file (sweeps/<name>.yaml, docs/SWEEPS.md) names one or more designs (a scenario and the
+case of it under test), the scenario's passive case as the baseline, a base road and axes that
+vary the car and the road: a grid, or seeded Monte Carlo samples. The controller is fixed (the
+firmware's generated gains); the car varies through a plant file the host models build from the
+design's parameter file with the point's overrides, given inline to ``damperctl-sil-inproc
+--batch`` (docs/INTERFACES.md, "Batch mode"). Nothing here talks to Dask: ``run_points`` is the
+task a Dask worker runs (sil/sweep_run.py), and the serial benchmark calls it directly.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import functools
+import hashlib
+import itertools
+import json
+import math
+import os
+import subprocess
+import zlib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..config.errors import ConfigError, DamperctlError
+from ..config.files import Field, check, load_yaml
+from ..config.params import load_params
+from ..config.root import find_root, root
+from .scenario import load_scenario, sim_road_args
+
+
+@dataclass(frozen=True)
+class Axis:
+    kind: type                       # float, int or str
+    lo: float | None = None          # allowed range of the values (inclusive)
+    hi: float | None = None
+    choices: tuple | None = None
+    doc: str = ""
+
+
+# Every axis a sweep may vary. Plant axes change the plant file the host models build (both the
+# passive and the controlled car of a point); sensor axes are simulator options (sensor rows in
+# m/s^2, resp. m); road axes change the base road.
+AXES = {
+    "payload_kg": Axis(float, 0.0, 3000.0, doc="mass added to the chassis (m) [kg]; the car is loaded at rest "
+                                                "(deviations from the loaded static equilibrium; static tyre loads "
+                                                "include it)"),
+    "tyre_stiffness_scale": Axis(float, 0.2, 5.0, doc="every tyre stiffness (k_t, k_t1, k_t2) times this"),
+    "spring_scale": Axis(float, 0.2, 5.0, doc="every suspension spring (k, k1, k2) times this"),
+    "damping_scale": Axis(float, 0.0, 5.0, doc="every passive suspension damper (c, c1, c2) times this (worn: < 1)"),
+    "mr_force_scale": Axis(float, 0.05, 5.0, doc="MR damper force parameters (c0a c0b k0 c1a c1b k1 alpha_a "
+                                                 "alpha_b) times this (plants with an MR damper)"),
+    "f_max_n": Axis(float, 1.0, 1e5, doc="force limit of every ideal_force actuator [N]"),
+    "road_class": Axis(str, choices=tuple("ABCDEFGH"), doc="ISO 8608 road class"),
+    "speed_kmh": Axis(float, 1.0, 250.0, doc="vehicle speed [km/h]"),
+    "road_seed": Axis(int, 0, 2 ** 31 - 1, doc="seed of the ISO road (and of the sensor noise)"),
+    "accel_noise_mps2": Axis(float, 0.0, 10.0, doc="Gaussian noise sigma on every m/s^2 sensor [m/s^2]"),
+    "accel_bias_mps2": Axis(float, -10.0, 10.0, doc="constant bias on every m/s^2 sensor [m/s^2]"),
+    "travel_noise_m": Axis(float, 0.0, 0.05, doc="Gaussian noise sigma on every sensor in m [m]"),
+    "travel_bias_m": Axis(float, -0.05, 0.05, doc="constant bias on every sensor in m [m]"),
+}
+PLANT_AXES = ("payload_kg", "tyre_stiffness_scale", "spring_scale", "damping_scale", "mr_force_scale", "f_max_n")
+SCALED = {"tyre_stiffness_scale": ("k_t", "k_t1", "k_t2"), "spring_scale": ("k", "k1", "k2"),
+          "damping_scale": ("c", "c1", "c2")}
+MR_FORCE_KEYS = ("c0a", "c0b", "k0", "c1a", "c1b", "k1", "alpha_a", "alpha_b")
+VEHICLES = ("quarter_car", "quarter_car_passenger", "half_car", "half_car_passenger")
+
+SWEEP_SPEC = {
+    "sweep": Field(str),
+    "description": Field(str, required=False, default=""),
+    "designs": Field(list),
+    "baseline": Field(str, required=False, default="passive"),
+    "road": Field(str),
+    "duration_s": Field(float, required=False, default=None, positive=True, hi=3600.0),
+    "timeout_s": Field(float, required=False, default=120.0, positive=True, hi=3600.0),
+    "sampling": Field(str, choices=("grid", "monte_carlo")),
+    "points": Field(int, required=False, default=None, lo=1, hi=10_000_000),
+    "seed": Field(int, required=False, default=None, lo=0),
+    "batch_points": Field(int, required=False, default=20, lo=1, hi=100_000),
+    "axes": Field(dict),
+}
+DESIGN_SPEC = {"scenario": Field(str), "case": Field(str), "id": Field(str, required=False, default=None)}
+STATUS_OK = "ok"
+
+
+@dataclass
+class Run:
+    """One run of every point: a design's controlled car, or a baseline (passive) car."""
+    run: str             # row id within a point: design id, or "passive@<plant>"
+    role: str            # "design" or "baseline"
+    controller: str
+    plant: str           # plant file stem (sim/plants/<plant>.json) of the nominal car
+    params: str          # its parameter file, relative to the project root
+    baseline: str | None = None   # design runs: the run id of their passive car
+
+
+@dataclass
+class Sweep:
+    name: str
+    path: Path
+    description: str
+    sampling: str
+    n_points: int
+    seed: int | None
+    axes: dict           # name -> checked spec {"kind": uniform|normal|choice|values|value, ...}
+    runs: list           # Run, baselines first, then designs in file order
+    road: dict           # base road entry (the scenarios' road with duration_s replaced)
+    rate_hz: float
+    substeps: int
+    timeout_s: float
+    batch_points: int
+    text_sha256: str     # of the sweep file's bytes (resume checks it)
+
+    @property
+    def designs(self):
+        return [r for r in self.runs if r.role == "design"]
+
+
+def _err(path, key, value, problem):
+    return ConfigError(path, key, value, problem)
+
+
+def _check_axis_value(path, key, v, ax: Axis):
+    """One value of an axis, type- and range-checked (ConfigError names file, key, value)."""
+    if ax.kind is str:
+        if not isinstance(v, str) or v not in ax.choices:
+            raise _err(path, key, v, f"must be one of {', '.join(ax.choices)}")
+        return v
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise _err(path, key, v, f"expected a number ({ax.kind.__name__})")
+    if ax.kind is int:
+        if isinstance(v, float) and not v.is_integer():
+            raise _err(path, key, v, "expected an integer")
+        v = int(v)
+    else:
+        v = float(v)
+        if not math.isfinite(v):
+            raise _err(path, key, v, "must be finite")
+    if (ax.lo is not None and v < ax.lo) or (ax.hi is not None and v > ax.hi):
+        raise _err(path, key, v, f"out of range [{ax.lo:g}, {ax.hi:g}]")
+    return v
+
+
+def _pair(path, key, v, what="[lo, hi]"):
+    if not isinstance(v, list) or len(v) != 2:
+        raise _err(path, key, v, f"expected {what}")
+    return v
+
+
+def check_axis(path, name, spec, sampling):
+    """An axis entry of the sweep file -> {"kind": ..., ...}. Monte Carlo: {uniform: [lo, hi]},
+    {normal: [mean, std], within: [lo, hi]} (truncated normal), {choice: [v, ...]}, {value: v}.
+    Grid: [v, ...], {values: [v, ...]}, {linspace: [lo, hi, n]}, {value: v}."""
+    key = f"axes.{name}"
+    if name not in AXES:
+        raise _err(path, key, spec, f"unknown axis (known: {', '.join(AXES)})")
+    ax = AXES[name]
+    if sampling == "grid" and isinstance(spec, list):
+        spec = {"values": spec}
+    if not isinstance(spec, dict) or len(set(spec) - {"within"}) != 1:
+        allowed = ("uniform, normal (+ within), choice, value" if sampling == "monte_carlo"
+                   else "a list of values, values, linspace, value")
+        raise _err(path, key, spec, f"expected one of: {allowed}")
+    kinds = {"monte_carlo": ("uniform", "normal", "choice", "value"), "grid": ("values", "linspace", "value")}[sampling]
+    kind = next(k for k in spec if k != "within")
+    if kind not in kinds:
+        raise _err(path, f"{key}.{kind}", spec[kind], f"not a {sampling} axis kind (allowed: {', '.join(kinds)})")
+    if "within" in spec and kind != "normal":
+        raise _err(path, f"{key}.within", spec["within"], "only with normal")
+    v = spec[kind]
+    k = f"{key}.{kind}"
+    if kind == "value":
+        return {"kind": "value", "value": _check_axis_value(path, k, v, ax)}
+    if kind in ("choice", "values"):
+        if not isinstance(v, list) or not v:
+            raise _err(path, k, v, "expected a non-empty list")
+        vals = [_check_axis_value(path, f"{k}[{i}]", x, ax) for i, x in enumerate(v)]
+        if len(set(vals)) != len(vals):
+            raise _err(path, k, v, "repeated value")
+        return {"kind": kind, "values": vals}
+    if ax.kind is str:
+        raise _err(path, k, v, f"a {ax.kind.__name__} axis takes choice/values/value")
+    if kind == "linspace":
+        if not isinstance(v, list) or len(v) != 3:
+            raise _err(path, k, v, "expected [lo, hi, n]")
+        lo, hi = (_check_axis_value(path, f"{k}[{i}]", v[i], ax) for i in (0, 1))
+        n = v[2]
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise _err(path, f"{k}[2]", n, "expected a count >= 1")
+        if hi < lo or (n > 1 and hi == lo):
+            raise _err(path, k, v, "needs lo < hi (or n = 1)")
+        vals = [lo] if n == 1 else np.linspace(lo, hi, n).tolist()
+        if ax.kind is int:
+            vals = sorted({int(round(x)) for x in vals})
+        return {"kind": "values", "values": vals}
+    if kind == "uniform":
+        lo, hi = (_check_axis_value(path, f"{k}[{i}]", x, ax) for i, x in enumerate(_pair(path, k, v)))
+        if not hi > lo:
+            raise _err(path, k, v, "needs lo < hi")
+        return {"kind": "uniform", "lo": lo, "hi": hi}
+    # normal: [mean, std] truncated to `within` (default: the axis's range)
+    mean, std = _pair(path, k, v, "[mean, std]")
+    mean = _check_axis_value(path, f"{k}[0]", mean, ax)
+    if isinstance(std, bool) or not isinstance(std, (int, float)) or not std > 0 or not math.isfinite(std):
+        raise _err(path, f"{k}[1]", std, "std must be a number > 0")
+    w = spec.get("within", [ax.lo, ax.hi])
+    lo, hi = (_check_axis_value(path, f"{key}.within[{i}]", x, ax) for i, x in enumerate(_pair(path, f"{key}.within", w)))
+    if not (lo < hi and lo <= mean <= hi):
+        raise _err(path, f"{key}.within", w, f"needs lo < hi with the mean {mean:g} inside")
+    if ax.kind is int:
+        raise _err(path, k, v, "normal is for real-valued axes")
+    return {"kind": "normal", "mean": float(mean), "std": float(std), "lo": float(lo), "hi": float(hi)}
+
+
+@functools.lru_cache(maxsize=None)
+def plant_params_index(root_dir: str) -> dict:
+    """{plant file stem: parameter file (relative)} for the vehicle parameter files of params/."""
+    from ..models import build_model
+    out = {}
+    for p in sorted((Path(root_dir) / "params").glob("*.yaml")):
+        try:
+            prm = load_params(p)
+        except ConfigError:
+            continue
+        if prm.plant in VEHICLES:
+            out[build_model(prm).model.name] = str(p.relative_to(root_dir))
+    return out
+
+
+def load_sweep(path) -> Sweep:
+    path = Path(path)
+    d = check(path, "", load_yaml(path), SWEEP_SPEC)
+    if path.stem != d["sweep"]:
+        raise _err(path, "sweep", d["sweep"], f"must equal the file name {path.stem!r}")
+    sampling = d["sampling"]
+    if sampling == "monte_carlo":
+        for k in ("points", "seed"):
+            if d[k] is None:
+                raise _err(path, k, None, "missing required key (monte_carlo sampling)")
+    elif d["points"] is not None or d["seed"] is not None:
+        k = "points" if d["points"] is not None else "seed"
+        raise _err(path, k, d[k], "grid sampling has as many points as the axes' product; no points/seed")
+    if not d["axes"]:
+        raise _err(path, "axes", d["axes"], "no axes")
+    axes = {name: check_axis(path, name, spec, sampling) for name, spec in d["axes"].items()}
+    if not d["designs"]:
+        raise _err(path, "designs", d["designs"], "no designs")
+    index = plant_params_index(str(root()))
+    baselines, designs, first = {}, [], None
+    for i, e in enumerate(d["designs"]):
+        e = check(path, f"designs[{i}]", e, DESIGN_SPEC)
+        sp = root() / e["scenario"]
+        if not sp.exists():
+            raise _err(path, f"designs[{i}].scenario", e["scenario"], f"no such file ({sp})")
+        scn = load_scenario(sp)
+        cases = {c["id"]: c for c in scn.cases}
+        for key, cid in (("case", e["case"]), ("baseline", d["baseline"])):
+            if cid not in cases:
+                raise _err(path, f"designs[{i}].case" if key == "case" else "baseline", cid,
+                           f"no case of {e['scenario']} (cases: {', '.join(cases)})")
+        case, base = cases[e["case"]], cases[d["baseline"]]
+        if base["controller"] != "passive":
+            raise _err(path, "baseline", d["baseline"], f"case of {e['scenario']} is not passive")
+        if case["controller"] == "passive":
+            raise _err(path, f"designs[{i}].case", e["case"], "is the passive car: name a controlled case")
+        road = next((r for r in scn.roads if r["id"] == d["road"]), None)
+        if road is None:
+            raise _err(path, "road", d["road"], f"no road of {e['scenario']} (roads: {', '.join(r['id'] for r in scn.roads)})")
+        if road["type"] == "earthquake":
+            raise _err(path, "road", d["road"], "sweeps cover the vehicle designs (not earthquake roads)")
+        road = dict(road, duration_s=d["duration_s"] or road["duration_s"])
+        sig = (json.dumps(road, sort_keys=True), scn.rate_hz, scn.substeps)
+        if first is None:
+            first = sig
+        elif sig != first:
+            raise _err(path, f"designs[{i}].scenario", e["scenario"],
+                       "road, rate or substeps differ from the first design's: a point is one road for every design")
+        runs = []
+        for c in (base, case):
+            stem = scn.case_plant_file(c).stem
+            if stem not in index:
+                raise _err(path, f"designs[{i}].scenario", e["scenario"],
+                           f"plant {stem!r} is built by no vehicle parameter file of params/")
+            runs.append((stem, c["controller"]))
+        (b_stem, _), (d_stem, ctl) = runs
+        bid = f"passive@{b_stem}"
+        baselines.setdefault(bid, Run(bid, "baseline", "passive", b_stem, index[b_stem]))
+        did = e["id"] or ctl
+        if any(r.run == did for r in designs):
+            raise _err(path, f"designs[{i}].id", did, "duplicate design id")
+        designs.append(Run(did, "design", ctl, d_stem, index[d_stem], baseline=bid))
+    n = 1
+    for a in axes.values():
+        n *= len(a["values"]) if a["kind"] == "values" else 1
+    n_points = d["points"] if sampling == "monte_carlo" else n
+    return Sweep(d["sweep"], path, d["description"], sampling, n_points, d["seed"], axes,
+                 list(baselines.values()) + designs, road, scn.rate_hz, scn.substeps, d["timeout_s"],
+                 d["batch_points"], hashlib.sha256(path.read_bytes()).hexdigest())
+
+
+def _axis_rng(seed: int, name: str):
+    # one stream per axis (seed, crc32 of its name): adding an axis leaves the others' draws alone
+    return np.random.default_rng([seed, zlib.crc32(name.encode())])
+
+
+def axis_samples(sweep: Sweep, name: str, n: int):
+    """The first n Monte Carlo values of one axis (prefix-stable: n smaller gives a prefix)."""
+    a = sweep.axes[name]
+    ax = AXES[name]
+    if a["kind"] == "value":
+        return [a["value"]] * n
+    rng = _axis_rng(sweep.seed, name)
+    if a["kind"] == "choice":
+        idx = rng.integers(0, len(a["values"]), size=sweep.n_points)[:n]
+        return [a["values"][i] for i in idx]
+    u = rng.random(size=sweep.n_points)[:n]
+    if a["kind"] == "uniform":
+        if ax.kind is int:
+            return [int(min(a["hi"], a["lo"] + math.floor(x * (a["hi"] - a["lo"] + 1)))) for x in u]
+        return (a["lo"] + u * (a["hi"] - a["lo"])).tolist()
+    from scipy.special import ndtr, ndtri
+    lo, hi = ndtr((a["lo"] - a["mean"]) / a["std"]), ndtr((a["hi"] - a["mean"]) / a["std"])
+    x = a["mean"] + a["std"] * ndtri(lo + u * (hi - lo))   # inverse-CDF truncated normal
+    return np.clip(x, a["lo"], a["hi"]).tolist()
+
+
+def points(sweep: Sweep, max_points: int | None = None) -> list:
+    """[(point id, {axis: value})] in point id order (ids from 0). Grid: the product of the axes
+    in file order, the last axis varying fastest."""
+    n = sweep.n_points if max_points is None else min(max_points, sweep.n_points)
+    names = list(sweep.axes)
+    if sweep.sampling == "grid":
+        lists = [a["values"] if a["kind"] == "values" else [a["value"]] for a in sweep.axes.values()]
+        return [(i, dict(zip(names, combo))) for i, combo in enumerate(itertools.islice(itertools.product(*lists), n))]
+    cols = {name: axis_samples(sweep, name, n) for name in names}
+    return [(i, {name: cols[name][i] for name in names}) for i in range(n)]
+
+
+# --- the runs of a point ----------------------------------------------------------------------------
+
+def wk_sos(rate_hz: float) -> list:
+    """The W_k filter of models.comfort.wk_filter as second-order sections [b0 b1 b2 a0 a1 a2]."""
+    import scipy.signal
+    from ..models.comfort import wk_transfer
+    z, p, k = scipy.signal.bilinear_zpk(*scipy.signal.tf2zpk(*wk_transfer()), rate_hz)
+    return scipy.signal.zpk2sos(z, p, k).tolist()
+
+
+def plan(sweep: Sweep) -> dict:
+    """Everything a worker needs to run points of this sweep (plain data, small, picklable)."""
+    return {"name": sweep.name, "root": str(root()), "runs": [dataclasses.asdict(r) for r in sweep.runs],
+            "road": sweep.road, "rate_hz": sweep.rate_hz, "substeps": sweep.substeps, "timeout_s": sweep.timeout_s,
+            "axes": list(sweep.axes), "wk_sos": wk_sos(sweep.rate_hz), "binary_sha256": binary_sha256(root())}
+
+
+def inproc_binary(root_dir: Path) -> Path:
+    return Path(root_dir) / "build" / "cmake" / "sim" / "damperctl-sil-inproc"
+
+
+@functools.lru_cache(maxsize=8)
+def _sha256_of(path: str, mtime: float, size: int) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def binary_sha256(root_dir) -> str:
+    p = inproc_binary(root_dir)
+    if not p.exists():
+        raise DamperctlError(f"{p} missing: run `make build`")
+    st = p.stat()
+    return _sha256_of(str(p), st.st_mtime, st.st_size)
+
+
+def worker_root(hint: str) -> Path:
+    """The project root on this worker: $DAMPERCTL_ROOT, else the client's root when it is one here."""
+    if os.environ.get("DAMPERCTL_ROOT"):
+        return find_root()
+    return find_root(explicit=hint)
+
+
+@functools.lru_cache(maxsize=16)
+def _base_params(params_path: str):
+    return load_params(params_path)
+
+
+def variant_params(params_path: str, values: dict):
+    """The parameter set of a point: the file's values with the plant axes applied."""
+    p = _base_params(params_path)
+    v = dict(p.values)
+    if values.get("payload_kg"):
+        v["m"] += values["payload_kg"]
+    for axis, keys in SCALED.items():
+        if axis in values:
+            for k in keys:
+                if k in v:
+                    v[k] *= values[axis]
+    act = dict(p.actuator)
+    if "f_max_n" in values:
+        act["f_max"] = float(values["f_max_n"])
+    devices = copy.deepcopy(p.devices)
+    if "mr_force_scale" in values and "mr_damper" in devices:
+        for k in MR_FORCE_KEYS:
+            devices["mr_damper"][k] *= values["mr_force_scale"]
+    return dataclasses.replace(p, values=v, actuator=act, devices=devices)
+
+
+@functools.lru_cache(maxsize=64)
+def _plant_text(params_path: str, overrides: tuple) -> str:
+    from ..codegen import gains as codegen
+    from ..models import build_model
+    prm = variant_params(params_path, dict(overrides))
+    tag = hashlib.sha256(json.dumps([Path(params_path).name, overrides]).encode()).hexdigest()
+    return codegen.plant_file(build_model(prm), tag if overrides else codegen.input_hash([params_path]))
+
+
+def plant_json(root_dir, params_rel: str, values: dict) -> str:
+    """The plant file (text) of a point's car: nominal when no plant axis is set."""
+    over = tuple(sorted((k, values[k]) for k in PLANT_AXES if k in values))
+    return _plant_text(str(Path(root_dir) / params_rel), over)
+
+
+def check_nominal_plants(sweep: Sweep):
+    """The plant each run's parameter file builds must be sim/plants/<plant>.json as the build has
+    it (else the firmware's gains and the sweep's cars come from different sources)."""
+    for r in sweep.runs:
+        f = root() / "sim" / "plants" / f"{r.plant}.json"
+        if not f.exists():
+            raise DamperctlError(f"{f} missing: run `make gains`")
+        if plant_json(root(), r.params, {}) != f.read_text():
+            raise DamperctlError(f"{f} is not what {r.params} builds now: run `make gains` (and `make build`)")
+
+
+def _per_sensor(plant: dict, unit: str, value: float) -> str:
+    return ",".join(repr(float(value)) if s["unit"] == unit else "0" for s in plant["sensors"])
+
+
+def sim_args_of(plant: dict, values: dict) -> list:
+    """Simulator options of a point's sensor axes (per-sensor lists in the plant's sensor order)."""
+    noise = {"m/s^2": values.get("accel_noise_mps2", 0.0), "m": values.get("travel_noise_m", 0.0)}
+    bias = {"m/s^2": values.get("accel_bias_mps2", 0.0), "m": values.get("travel_bias_m", 0.0)}
+    out = []
+    for opt, d in (("--sensor-noise", noise), ("--sensor-bias", bias)):
+        if any(d.values()):
+            vals = [float(d.get(s["unit"], 0.0)) for s in plant["sensors"]]
+            out += [opt, ",".join(repr(v) for v in vals)]
+    return out
+
+
+def road_of(base: dict, values: dict) -> dict:
+    road = dict(base)
+    if "road_class" in values:
+        road["class"] = values["road_class"]
+    if "road_seed" in values:
+        road["seed"] = int(values["road_seed"])
+    if "speed_kmh" in values:
+        road["speed_kmh"] = float(values["speed_kmh"])
+    if road["type"] != "iso" and ({"road_class", "road_seed"} & set(values)):
+        raise DamperctlError(f"road_class / road_seed need an ISO base road (got {road['type']})")
+    return road
+
+
+def _acc_outputs(plant: dict) -> list:
+    return [o["name"] for o in plant["outputs"] if o["name"] == "body_acc" or o["name"].startswith("passenger_acc")]
+
+
+def job_of(pl: dict, run: dict, values: dict, plant_text: str, job_id) -> dict:
+    plant = json.loads(plant_text)
+    road = road_of(pl["road"], values)
+    args = [*sim_road_args(road), "--rate", repr(pl["rate_hz"]), "--substeps", str(pl["substeps"]),
+            "--controller", run["controller"], *sim_args_of(plant, values)]
+    return {"id": job_id, "args": args, "plant": plant, "timeout_s": pl["timeout_s"],
+            "filters": {"wk": {"sos": pl["wk_sos"], "outputs": _acc_outputs(plant)}}}
+
+
+def _named(names, prefix):
+    return [n for n in names if n == prefix or n.startswith(prefix + "_")]
+
+
+def _flat(out: dict, key: str, names: list, values: list, prefix: str):
+    """One metric per output: a scalar column when one output, else key_<suffix> per output."""
+    if len(values) == 1:
+        out[key] = values[0]
+    else:
+        for n, v in zip(names, values):
+            out[f"{key}_{n[len(prefix) + 1:] if n.startswith(prefix + '_') else n}"] = v
+
+
+def _num(v):
+    return float("nan") if v is None else float(v)
+
+
+def result_metrics(res: dict, plant: dict) -> dict:
+    """The vehicle metric set (sil.metrics.vehicle_metrics, same names and definitions) from a batch
+    result's statistics, lists flattened to one column per wheel / seat / actuator."""
+    outs = res["outputs"]
+    names = [o["name"] for o in plant["outputs"]]
+    static = {o["name"]: o["static"] for o in plant["outputs"]}
+    wk = res.get("filtered", {}).get("wk", {})
+    m = {"body_acc_rms": _num(outs["body_acc"]["rms"]), "body_acc_wk_rms": _num(wk.get("body_acc")),
+         "body_acc_peak": _num(outs["body_acc"]["peak"])}
+    travel, tyres = _named(names, "susp_travel"), _named(names, "tyre_load")
+    _flat(m, "susp_travel_rms", travel, [_num(outs[n]["rms"]) for n in travel], "susp_travel")
+    _flat(m, "susp_travel_peak", travel, [_num(outs[n]["peak"]) for n in travel], "susp_travel")
+    _flat(m, "tyre_load_rms_ratio", tyres, [_num(outs[n]["rms"]) / static[n] for n in tyres], "tyre_load")
+    acts = [a["name"] for a in plant["actuators"]]
+    _flat(m, "force_rms", acts, [_num(res["forces"][a]["rms"]) for a in acts] or [0.0], "")
+    if "pitch_acc" in outs:
+        m["pitch_acc_rms"] = _num(outs["pitch_acc"]["rms"])
+    seats = _named(names, "passenger_acc")
+    if seats:
+        _flat(m, "passenger_acc_rms", seats, [_num(outs[n]["rms"]) for n in seats], "passenger_acc")
+        _flat(m, "passenger_acc_wk_rms", seats, [_num(wk.get(n)) for n in seats], "passenger_acc")
+    return m
+
+
+COUNTS = ("steps", "commands_missing", "commands_invalid")
+NOT_RATIOS = {*COUNTS, "force_rms"}   # the passive car's actuator force is zero
+
+
+def wk_ratio(design: dict, base: dict) -> float:
+    """The comfort figure of a design on a point: W_k RMS controlled / passive on the same car and
+    road; the worst seat's when the plant has passengers, else the body's."""
+    seats = [k for k in design if k.startswith("passenger_acc_wk_rms")]
+    keys = seats or ["body_acc_wk_rms"]
+    return max(design[k] / base[k] if base.get(k) else float("nan") for k in keys)
+
+
+def _failed_row(row: dict, status: str, message: str) -> dict:
+    row.update(status=status, exit_code=-1, message=message)
+    return row
+
+
+def run_points(pl: dict, pts: list) -> list:
+    """The Dask task: every run of the given points through one ``damperctl-sil-inproc --batch``
+    process. Returns one row (dict) per (point, run); a run that fails is a row with its status
+    and message. Never raises for a run's failure (only when this worker cannot run at all)."""
+    rdir = worker_root(pl["root"])
+    sha = binary_sha256(rdir)
+    if sha != pl["binary_sha256"]:
+        raise DamperctlError(f"worker {os.uname().nodename}: {inproc_binary(rdir)} differs from the client's "
+                             f"build (sha256 {sha[:12]} vs {pl['binary_sha256'][:12]}): same commit, `make build`")
+    jobs, rows, plants = [], [], {}
+    for pid, values in pts:
+        for run in pl["runs"]:
+            row = {"point": pid, "run": run["run"], "role": run["role"], "controller": run["controller"],
+                   "plant": run["plant"], **{a: values[a] for a in pl["axes"]}}
+            rows.append(row)
+            try:
+                text = plant_json(rdir, run["params"], values)
+                job = job_of(pl, run, values, text, len(jobs))
+            except (DamperctlError, ConfigError, ValueError, ArithmeticError) as e:
+                _failed_row(row, "bad_point", str(e))
+                continue
+            plants[len(jobs)] = (row, job["plant"])
+            jobs.append(job)
+    env = dict(os.environ)
+    done = {}
+    if jobs:
+        text = "".join(json.dumps(j) + "\n" for j in jobs)
+        timeout = 30 + len(jobs) * (pl["timeout_s"] + 5)
+        try:
+            p = subprocess.run([str(inproc_binary(rdir)), "--batch", "-"], input=text, capture_output=True,
+                               text=True, timeout=timeout, env=env)
+            for line in p.stdout.splitlines():
+                if line.strip():
+                    r = json.loads(line)
+                    done[r["id"]] = r
+            tail = f"batch exited {p.returncode}: {p.stderr.strip()[-300:]}"
+            if p.returncode < 0:
+                # killed by a signal (the worker going down, Ctrl-C): no run failed, the task did;
+                # raising lets Dask run it again elsewhere instead of recording failed rows
+                raise DamperctlError(f"damperctl-sil-inproc --batch killed by signal {-p.returncode}")
+        except subprocess.TimeoutExpired:
+            tail = f"batch process timed out after {timeout:.0f} s"
+    for jid, (row, plant) in plants.items():
+        r = done.get(jid)
+        if r is None:
+            _failed_row(row, "error", f"no result from the batch process ({tail})")
+            continue
+        row.update(status=r["status"], exit_code=int(r["exit_code"]), message=r["message"])
+        for k in COUNTS:
+            row[k] = int(r.get(k) or 0)
+        if r["status"] == STATUS_OK:
+            row.update(result_metrics(r, plant))
+    # ratios: each design row against its baseline row of the same point
+    by = {(row["point"], row["run"]): row for row in rows}
+    for run in pl["runs"]:
+        if run["role"] != "design":
+            continue
+        for pid, _ in pts:
+            row, base = by[(pid, run["run"])], by[(pid, run["baseline"])]
+            if row["status"] != STATUS_OK or base["status"] != STATUS_OK:
+                if row["status"] == STATUS_OK:
+                    _failed_row(row, "baseline_failed", f"its passive run {run['baseline']}: {base['message']}")
+                continue
+            for k, v in list(row.items()):
+                if _is_metric(k):
+                    b = base.get(k)
+                    row[f"ratio_{k}"] = v / b if b else float("nan")
+            row["wk_ratio"] = wk_ratio(row, base)
+    return rows
+
+
+METRIC_PREFIXES = ("body_acc_", "susp_travel_", "tyre_load_", "force_rms", "pitch_acc_", "passenger_acc_")
+
+
+def _is_metric(k: str) -> bool:
+    return k.startswith(METRIC_PREFIXES) and k not in NOT_RATIOS and not k.startswith("force_rms")
