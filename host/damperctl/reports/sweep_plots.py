@@ -45,11 +45,11 @@ def sweep_plots(rows, sweep, summary, out: Path) -> list:
                     cats = sorted(set(xs))
                     pos = {c: j for j, c in enumerate(cats)}
                     jitter = (np.arange(len(xs)) % 7 - 3) * 0.04
-                    ax.scatter([pos[x] + jitter[j] for j, x in enumerate(xs)], ys, s=4, alpha=0.4, color=colors[d],
-                               label=d)
+                    ax.plot([pos[x] + jitter[j] for j, x in enumerate(xs)], ys, ".", ms=2, alpha=0.5,
+                            color=colors[d], label=d, rasterized=True)
                     ax.set_xticks(range(len(cats)), cats)
                 else:
-                    ax.scatter(xs, ys, s=4, alpha=0.4, color=colors[d], label=d)
+                    ax.plot(xs, ys, ".", ms=2, alpha=0.5, color=colors[d], label=d, rasterized=True)
             ax.axhline(1.0, color="k", lw=0.6, ls="--")
             ax.set_xlabel(a, fontsize=8)
             ax.tick_params(labelsize=7)
@@ -60,7 +60,9 @@ def sweep_plots(rows, sweep, summary, out: Path) -> list:
         if len(designs) > 1:
             axs[0][0].legend(fontsize=6, markerscale=2)
         fig.suptitle(f"{sweep.name}: {key} (controlled / passive, same car and road) vs each axis", fontsize=10)
-        fig.tight_layout()
+        h = 2.8 * nrow   # [in]: room for the title (0.4 in) and the last row's axis labels (0.5 in)
+        fig.subplots_adjust(left=0.07, right=0.99, bottom=0.5 / h, top=1 - 0.4 / h, wspace=0.25,
+                            hspace=0.45)   # fixed: tight_layout costs seconds per figure
         name = f"{key}_vs_axes.png"
         fig.savefig(out / name, dpi=90)
         plt.close(fig)

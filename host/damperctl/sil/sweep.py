@@ -357,7 +357,12 @@ def plan(sweep: Sweep) -> dict:
 
 
 def inproc_binary(root_dir: Path) -> Path:
-    return Path(root_dir) / "build" / "cmake" / "sim" / "damperctl-sil-inproc"
+    """build/cmake/sim/damperctl-sil-inproc (or build/cmake/sil/, where the packaging layout has it)."""
+    b = Path(root_dir) / "build" / "cmake"
+    for sub in ("sim", "sil"):
+        if (b / sub / "damperctl-sil-inproc").exists():
+            return b / sub / "damperctl-sil-inproc"
+    return b / "sim" / "damperctl-sil-inproc"
 
 
 @functools.lru_cache(maxsize=8)

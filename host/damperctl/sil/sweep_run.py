@@ -205,15 +205,22 @@ def run_sweep(path, workers=None, scheduler=None, out=None, max_points=None, res
     runs_per_point = len(sweep.runs)
     interrupted = False
     workers_n, where = 0, "none"
+    timing = {}
     if todo:
         pl = sw.plan(sweep)
+        t_c = time.monotonic()
         client, cluster, where = _start_cluster(workers, scheduler)
         try:
+            if cluster is not None:
+                client.wait_for_workers(len(cluster.workers), timeout=120)
             workers_n = _n_workers(client)
+            timing["cluster_start_s"] = time.monotonic() - t_c
+            t_r = time.monotonic()
             rows_new, interrupted = _run_tasks(client, pl, _chunks(todo, batch_points or sweep.batch_points),
                                                parts, progress, total=planned * runs_per_point,
                                                initial=len(done_rows), name=sweep.name)
             rows += rows_new
+            timing["runs_s"] = time.monotonic() - t_r
         finally:
             try:
                 client.close()
@@ -221,6 +228,7 @@ def run_sweep(path, workers=None, scheduler=None, out=None, max_points=None, res
                     cluster.close()
             except Exception:   # noqa: BLE001 (shutting down after Ctrl-C: nothing left to save)
                 pass
+    t_w = time.monotonic()
     rows = write_parquet(out / "results.parquet", rows, sweep)
     runs_this = len(rows) - len(done_rows)
     wall = time.monotonic() - t0
@@ -228,6 +236,8 @@ def run_sweep(path, workers=None, scheduler=None, out=None, max_points=None, res
     if plots and rows:
         from ..reports.sweep_plots import sweep_plots
         summary["plots"] = sweep_plots(rows, sweep, summary, out)
+    timing["results_and_plots_s"] = time.monotonic() - t_w
+    summary["timing"] = timing
     summary["wall_s"] = time.monotonic() - t0
     summary["runs_per_s"] = runs_this / summary["wall_s"] if summary["wall_s"] > 0 else 0.0
     from .runner import write_json_atomic
