@@ -17,7 +17,8 @@ help:
 	@echo "make run    - run the default scenarios through firmware + simulator, print the metrics table"
 	@echo "make test   - every test (host pytest, firmware CMocka, sim GoogleTest, closed loop over LCM)"
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
-	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json"
+	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json; sweep rate -> sweep_rate.json"
+	@echo "make sweep  - robustness sweep sweeps/quarter_robust.yaml on Dask -> out/sweeps/quarter_robust/ (docs/SWEEPS.md)"
 	@echo "make build  - firmware and simulator (CMake in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
@@ -70,6 +71,7 @@ run: build
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench
+	$(PY) -m damperctl sweep-bench
 	$(MAKE) --no-print-directory bench-target
 
 # --- lcm-spy (issue 6): the lcm-gen Java classes of lcmtypes/ in a jar, lcm-spy on LCM_URL -------------
@@ -97,6 +99,13 @@ spy: spy-jar
 golden: build
 	$(NETNS) $(PY) -m damperctl golden --update
 .PHONY: spy spy-jar golden
+
+# --- robustness sweeps (issue 10): sweeps/*.yaml on Dask; docs/SWEEPS.md ----------------------------
+# make sweep [SWEEP=sweeps/quarter_robust.yaml] [SWEEP_ARGS="--workers 2 | --scheduler tcp://HOST:PORT | --resume"]
+SWEEP ?= sweeps/quarter_robust.yaml
+sweep: build
+	$(PY) -m damperctl sweep $(SWEEP) $(SWEEP_ARGS)
+.PHONY: sweep
 
 clean:
 	rm -rf $(BUILD) out firmware/gen sim/plants

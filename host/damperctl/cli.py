@@ -142,13 +142,14 @@ def cmd_sweep(args):
         print(f"-> {p}\nrerun over LCM with logs: damperctl run {p} --out DIR")
         return
     from .sil.sweep_run import run_sweep
+    from .reports.sweep_plots import sweep_plots
     for k in ("workers", "max_points", "batch_points"):
         v = getattr(args, k)
         if v is not None and v < 1:
             raise DamperctlError(f"--{k.replace('_', '-')} {v}: must be >= 1")
     s, interrupted = run_sweep(args.file, workers=args.workers, scheduler=args.scheduler, out=args.out,
                                max_points=args.max_points, resume=args.resume, progress=not args.no_progress,
-                               plots=not args.no_plots, batch_points=args.batch_points)
+                               plots=None if args.no_plots else sweep_plots, batch_points=args.batch_points)
     print(f"sweep {s['sweep']}: {s['points']} of {s['points_planned']} points, {s['ok']} ok, {s['failed']} failed "
           f"({s['runs']} runs, {s['runs_failed']} failed{': ' + str(s['failures_by_status']) if s['runs_failed'] else ''}), "
           f"{s['wall_s']:.1f} s, {s['runs_per_s']:.1f} runs/s on {s['workers']} workers ({s['cluster']})")

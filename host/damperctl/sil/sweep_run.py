@@ -157,7 +157,9 @@ def summarize(rows, sweep, planned, wall_s, runs_this, workers, where, interrupt
 
 
 def run_sweep(path, workers=None, scheduler=None, out=None, max_points=None, resume=False, progress=True,
-              plots=True, batch_points=None):
+              plots=None, batch_points=None):
+    """The sweep of file ``path`` -> (summary dict, interrupted). ``plots(rows, sweep, summary, out)``
+    (reports.sweep_plots.sweep_plots: reports sit above sil) writes the plots, returns their names."""
     t0 = time.monotonic()
     sweep = sw.load_sweep(path)
     sw.check_nominal_plants(sweep)
@@ -234,8 +236,7 @@ def run_sweep(path, workers=None, scheduler=None, out=None, max_points=None, res
     wall = time.monotonic() - t0
     summary = summarize(rows, sweep, planned, wall, runs_this, workers_n, where, interrupted, out)
     if plots and rows:
-        from ..reports.sweep_plots import sweep_plots
-        summary["plots"] = sweep_plots(rows, sweep, summary, out)
+        summary["plots"] = plots(rows, sweep, summary, out)
     timing["results_and_plots_s"] = time.monotonic() - t_w
     summary["timing"] = timing
     summary["wall_s"] = time.monotonic() - t0
