@@ -36,11 +36,6 @@ class SineGround final : public Road {
   double a_, w_;
 };
 
-class FlatRoad final : public Road {
- public:
-  void sample(double, double, double& r, double& rd) const override { r = rd = 0.0; }
-};
-
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double m = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) m = std::fmax(m, std::fabs(a[i] - b[i]));

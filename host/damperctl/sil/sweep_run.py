@@ -221,6 +221,8 @@ def run_sweep(path, workers=None, scheduler=None, out=None, max_points=None, res
             rows_new, interrupted = _run_tasks(client, pl, _chunks(todo, batch_points or sweep.batch_points),
                                                parts, progress, total=planned * runs_per_point,
                                                initial=len(done_rows), name=sweep.name)
+            if interrupted:   # tasks cut short by Ctrl-C are not results: --resume runs them
+                rows_new = [r for r in rows_new if r["status"] not in RETRYABLE]
             rows += rows_new
             timing["runs_s"] = time.monotonic() - t_r
         finally:
