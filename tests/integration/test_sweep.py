@@ -296,3 +296,22 @@ def test_point_rerun_over_lcm_reproduces_the_row(work, local2, tmp_path):
         row = rows[run["case"]]
         for k in ("body_acc_wk_rms", "susp_travel_rms", "tyre_load_rms_ratio", "force_rms", "steps"):
             assert run["metrics"][k] == pytest.approx(row[k], rel=1e-5), (run["case"], k)
+
+
+def test_family_sweep_runs_every_design_against_its_passive_car():
+    s = sw.load_sweep(ROOT / "sweeps" / "family_robust.yaml")
+    pl = sw.plan(s)
+    pl["road"] = dict(pl["road"], duration_s=3.0)   # short runs: this checks the plumbing
+    rows = sw.run_points(pl, sw.points(s, 1))
+    assert [r["run"] for r in rows] == [r.run for r in s.runs] and len(rows) == 9
+    assert all(r["status"] == "ok" and r["steps"] == 3000 for r in rows), [r["message"] for r in rows]
+    by = {r["run"]: r for r in rows}
+    half = by["half_passenger_hinf"]
+    base = by["passive@half_car_passenger"]
+    seats = [half[f"passenger_acc_wk_rms_{i}"] / base[f"passenger_acc_wk_rms_{i}"] for i in (1, 2)]
+    assert half["wk_ratio"] == pytest.approx(max(seats), rel=1e-12)          # the worst seat
+    assert {"ratio_susp_travel_rms_front", "ratio_tyre_load_rms_ratio_rear"} <= set(half)
+    mr = by["quarter_hinf_clipped"]
+    assert mr["plant"] == "quarter_car_mr"
+    assert next(r.baseline for r in s.runs if r.run == "quarter_hinf_clipped") == "passive@quarter_car"
+    assert mr["wk_ratio"] == pytest.approx(mr["body_acc_wk_rms"] / by["passive@quarter_car"]["body_acc_wk_rms"])
