@@ -273,8 +273,9 @@ def test_sweep_metrics_are_the_scenario_metric_set(tmp_path):
         job = sw.job_of(pl, run, values, sw.plant_json(ROOT, run["params"], values), run["run"].replace("@", "_"))
         m = _truth_metrics(tmp_path, job, s.rate_hz)
         for k in ("body_acc_rms", "body_acc_wk_rms", "body_acc_peak", "susp_travel_rms", "susp_travel_peak",
-                  "tyre_load_rms_ratio", "force_rms", "steps", "commands_missing"):
+                  "tyre_load_rms_ratio", "force_rms", "susp_travel_final", "force_final", "steps", "commands_missing"):
             assert row[k] == pytest.approx(m[k], rel=1e-6, abs=1e-9), (run["run"], k)
+    assert "ratio_susp_travel_final" not in rows[1] and "ratio_force_rms" not in rows[1]
 
 
 def test_point_rerun_over_lcm_reproduces_the_row(work, local2, tmp_path):

@@ -29,6 +29,7 @@ from ..config.errors import ConfigError, DamperctlError
 from ..config.files import Field, check, load_yaml
 from ..config.params import load_params
 from ..config.root import find_root, root
+from .metrics import FINAL_S
 from .scenario import load_scenario, sim_road_args
 
 
@@ -479,7 +480,7 @@ def job_of(pl: dict, run: dict, values: dict, plant_text: str, job_id) -> dict:
     road = road_of(pl["road"], values)
     args = [*sim_road_args(road), "--rate", repr(pl["rate_hz"]), "--substeps", str(pl["substeps"]),
             "--controller", run["controller"], *sim_args_of(plant, values)]
-    return {"id": job_id, "args": args, "plant": plant, "timeout_s": pl["timeout_s"],
+    return {"id": job_id, "args": args, "plant": plant, "timeout_s": pl["timeout_s"], "final_s": FINAL_S,
             "filters": {"wk": {"sos": pl["wk_sos"], "outputs": _acc_outputs(plant)}}}
 
 
@@ -502,7 +503,9 @@ def _num(v):
 
 def result_metrics(res: dict, plant: dict) -> dict:
     """The vehicle metric set (sil.metrics.vehicle_metrics, same names and definitions) from a batch
-    result's statistics, lists flattened to one column per wheel / seat / actuator."""
+    result's statistics, lists flattened to one column per wheel / seat / actuator. Not (yet): the
+    ISO 2631 shock metrics (*_vdv, *_mtvv, *_crest_factor), which need statistics of the W_k
+    filtered signal the batch mode does not report (sum of a^4, peak, 1 s running RMS)."""
     outs = res["outputs"]
     names = [o["name"] for o in plant["outputs"]]
     static = {o["name"]: o["static"] for o in plant["outputs"]}
@@ -515,6 +518,9 @@ def result_metrics(res: dict, plant: dict) -> dict:
     _flat(m, "tyre_load_rms_ratio", tyres, [_num(outs[n]["rms"]) / static[n] for n in tyres], "tyre_load")
     acts = [a["name"] for a in plant["actuators"]]
     _flat(m, "force_rms", acts, [_num(res["forces"][a]["rms"]) for a in acts] or [0.0], "")
+    # signed means over the last second (sil.metrics.FINAL_S; the batch's final_s window)
+    _flat(m, "susp_travel_final", travel, [_num(outs[n]["final"]) for n in travel], "susp_travel")
+    _flat(m, "force_final", acts, [_num(res["forces"][a]["final"]) for a in acts] or [0.0], "")
     if "pitch_acc" in outs:
         m["pitch_acc_rms"] = _num(outs["pitch_acc"]["rms"])
     seats = _named(names, "passenger_acc")
@@ -612,8 +618,11 @@ def run_points(pl: dict, pts: list) -> list:
     return rows
 
 
-METRIC_PREFIXES = ("body_acc_", "susp_travel_", "tyre_load_", "force_rms", "pitch_acc_", "passenger_acc_")
+METRIC_PREFIXES = ("body_acc_", "susp_travel_", "tyre_load_", "force_", "pitch_acc_", "passenger_acc_")
 
 
 def _is_metric(k: str) -> bool:
-    return k.startswith(METRIC_PREFIXES) and k not in NOT_RATIOS and not k.startswith("force_rms")
+    """Metrics with a ratio column: not counts, not the actuator force (zero on the passive car),
+    not the signed final means (a ratio of two offsets near zero says nothing)."""
+    return (k.startswith(METRIC_PREFIXES) and k not in NOT_RATIOS and not k.startswith("force_")
+            and "_final" not in k)
