@@ -85,9 +85,10 @@ asan: $(ASAN_BUILD)/.configured
 fuzz: asan
 	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_SECONDS) $(PY)
 
+# RUN_ARGS: --resume keeps cases whose log, metrics and inputs are unchanged; `make run RUN_ARGS=` runs all again
+RUN_ARGS ?= --resume
 run: build
-	$(NETNS) $(PY) -m damperctl run --default
-	$(PY) -m damperctl run-report
+	$(NETNS) $(PY) -m damperctl run --default $(RUN_ARGS); rc=$$?; $(PY) -m damperctl run-report || rc=1; exit $$rc
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench

@@ -36,6 +36,8 @@ void usage() {
       "  --controller NAME|passive design from fw_designs[] (see --list), or passive\n"
       "  --list                    list the designs and exit\n"
       "  --truth-csv FILE          write t,x...,z...,force_applied... per step\n"
+      "  --io-csv FILE             write k,mode,y...,u... per step: the firmware's sensor input and\n"
+      "                            its float32 command, as decoded (for accuracy checks)\n"
       "  --diverge-limit X         stop when some |state| exceeds X [m, rad, m/s] (default 1000)\n\n"
       "   or: %s --batch JOBS.jsonl [--batch-out RESULTS.jsonl]\n"
       "  --batch FILE|-            one run per JSON line {\"id\", \"args\": [options above], \"plant\"?,\n"
@@ -66,7 +68,7 @@ constexpr int kExitDiverged = 5;
 // One run: options as parsed, the inproc program's own options, and where its results go.
 struct RunSpec {
   SimOptions opt;
-  std::string controller, truth_csv;
+  std::string controller, truth_csv, io_csv;
   double diverge_limit = 1e3;
   const PlantModel* plant = nullptr;      // inline plant (batch), else opt.plant_path
   const std::vector<FilterSpec>* filters = nullptr;  // batch: statistics of the truth
@@ -141,6 +143,15 @@ RunOutcome run_one(const RunSpec& spec) {
     std::fprintf(truth_file, "\n");
   }
 
+  FILE* io_file = nullptr;
+  if (!spec.io_csv.empty()) {
+    io_file = std::fopen(spec.io_csv.c_str(), "w");
+    if (!io_file) {
+      if (truth_file) std::fclose(truth_file);
+      return fail(kExitRuntime, "error", "--io-csv: cannot write '" + spec.io_csv + "'");
+    }
+  }
+
   fw_app_init(&g_app, gains);
   Ring to_fw, from_fw;
   PlantSample sample;
@@ -199,6 +210,12 @@ RunOutcome run_one(const RunSpec& spec) {
         from_fw.release();
         if (cmd_ok && command_rx.sample_seq == k) {
           answered = true;
+          if (io_file) {
+            std::fprintf(io_file, "%lld,%d", static_cast<long long>(k), command_rx.mode);
+            for (int i = 0; i < sensor_rx.n_y; ++i) std::fprintf(io_file, ",%.9g", double(sensor_rx.y[i]));
+            for (int i = 0; i < command_rx.n_u; ++i) std::fprintf(io_file, ",%.9g", double(command_rx.force[i]));
+            std::fputc('\n', io_file);
+          }
           if (!session->hold(command_rx)) ++s.commands_invalid;
         }
       }
@@ -241,6 +258,8 @@ RunOutcome run_one(const RunSpec& spec) {
   s.sim_s = static_cast<double>(s.steps) * session->period_s();
   if (truth_file && std::fclose(truth_file) != 0 && out.rc == kExitOk)
     out = fail(kExitRuntime, "error", "--truth-csv: error writing '" + spec.truth_csv + "'");
+  if (io_file && std::fclose(io_file) != 0 && out.rc == kExitOk)
+    out = fail(kExitRuntime, "error", "--io-csv: error writing '" + spec.io_csv + "'");
   return out;
 }
 
@@ -249,6 +268,7 @@ void parse_run(int argc, char** argv, RunSpec& spec, bool* list, std::string* ba
   parse_sim_options(argc, argv, spec.opt, [&](const std::string& o, ArgCursor& args) {
     if (o == "--controller") spec.controller = args.value(o);
     else if (o == "--truth-csv") spec.truth_csv = args.value(o);
+    else if (o == "--io-csv") spec.io_csv = args.value(o);
     else if (o == "--diverge-limit") {
       spec.diverge_limit = parse_number(o, args.value(o));
       if (!(spec.diverge_limit > 0.0)) throw UsageError("option --diverge-limit: must be > 0");
