@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config.errors import ConfigError, DamperctlError
-from ..config.files import Field, check, load_yaml
+from ..config.files import ID, ID_PATTERN, Field, check, load_yaml
 from ..config.params import load_params
 from ..config.root import find_root, root
 from .metrics import FINAL_S
@@ -70,7 +70,7 @@ MR_FORCE_KEYS = ("c0a", "c0b", "k0", "c1a", "c1b", "k1", "alpha_a", "alpha_b")
 VEHICLES = ("quarter_car", "quarter_car_passenger", "half_car", "half_car_passenger")
 
 SWEEP_SPEC = {
-    "sweep": Field(str),
+    "sweep": ID,
     "description": Field(str, required=False, default=""),
     "designs": Field(list),
     "baseline": Field(str, required=False, default="passive"),
@@ -83,7 +83,7 @@ SWEEP_SPEC = {
     "batch_points": Field(int, required=False, default=20, lo=1, hi=100_000),
     "axes": Field(dict),
 }
-DESIGN_SPEC = {"scenario": Field(str), "case": Field(str), "id": Field(str, required=False, default=None)}
+DESIGN_SPEC = {"scenario": Field(str), "case": ID, "id": Field(str, required=False, default=None, pattern=ID_PATTERN)}
 STATUS_OK = "ok"
 
 
