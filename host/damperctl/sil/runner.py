@@ -156,6 +156,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     Simulator, firmware and logger are watched together: when one of them dies, the others are
     stopped within STOP_S and RunFailed names it; the log so far stays as <stem>.partial.lcmlog.
     watch({name: Popen}) is called once all have started (tests)."""
+    extra_sim_args = (*map(str, case.get("sim_args") or ()), *extra_sim_args)  # the case's own options first
     url = lcmio.lcm_url(port)
     env = lcmio.env_with_lcm_lib()
     stem = f"{road['id']}__{case['id']}"

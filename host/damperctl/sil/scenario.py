@@ -47,7 +47,10 @@ EVENT_SPECS = {
     "accel_bias": {"bias_mps2": Field(float, lo=-100.0, hi=100.0), "t0_s": Field(float, lo=0.0, hi=3600.0)},
 }
 CASE_SPEC = {"id": ID, "controller": ID,
-             "plant": Field(str, required=False, default=None, pattern=ID.pattern)}   # per-case plant file stem (device variants)
+             "plant": Field(str, required=False, default=None, pattern=ID.pattern),   # per-case plant file stem (device variants)
+             # a plant file path relative to the scenario file (a sweep point's car: sil/sweep_point.py)
+             "plant_file": Field(str, required=False, default=None),
+             "sim_args": Field(list, required=False, default=[])}  # extra simulator options of this case
 
 
 @dataclass
@@ -67,6 +70,8 @@ class Scenario:
         return root() / "sim" / "plants" / f"{self.plant}.json"
 
     def case_plant_file(self, case) -> Path:
+        if case.get("plant_file"):
+            return (self.path.parent / case["plant_file"]).resolve()
         return root() / "sim" / "plants" / f"{case.get('plant') or self.plant}.json"
 
 
