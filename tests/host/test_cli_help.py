@@ -81,9 +81,11 @@ def test_messages_name_real_options():
     """Options named in the package's messages exist on one of its command lines (the simulator's and
     firmware's own options, passed through by the runner, are not messages)."""
     known = all_options()
+    other_program = re.compile(r"damperctl-[a-z-]+(\s+--[a-z0-9-]+)+")   # "damperctl-sil-inproc --batch": its own
     bad = []
     for f in (ROOT / "host" / "damperctl").rglob("*.py"):
         for s in message_strings(ast.parse(f.read_text())):
+            s = other_program.sub("", s)
             bad += [f"{f.relative_to(ROOT)}: {o}" for o in OPTION.findall(s) if o not in known]
     assert not bad, bad
 
