@@ -91,7 +91,7 @@ def float32_error(name, variants=None, workdir: Path | None = None):
     Kd, _, _, _, real = firmware_controller(d, kind)
     with tempfile.TemporaryDirectory(prefix="damperctl-acc-", dir=workdir) as td:
         io = Path(td) / "io.csv"
-        subprocess.run([lcmio.binary("sim/damperctl-sil-inproc"), "--plant", str(scn.case_plant_file(case)),
+        subprocess.run([lcmio.binary("sil/damperctl-sil-inproc"), "--plant", str(scn.case_plant_file(case)),
                         *sim_road_args(road), "--rate", repr(scn.rate_hz), "--substeps", str(scn.substeps),
                         "--controller", name, "--io-csv", str(io)],
                        check=True, capture_output=True, timeout=600, env=lcmio.env_with_lcm_lib())

@@ -358,12 +358,8 @@ def plan(sweep: Sweep) -> dict:
 
 
 def inproc_binary(root_dir: Path) -> Path:
-    """build/cmake/sim/damperctl-sil-inproc (or build/cmake/sil/, where the packaging layout has it)."""
-    b = Path(root_dir) / "build" / "cmake"
-    for sub in ("sim", "sil"):
-        if (b / sub / "damperctl-sil-inproc").exists():
-            return b / sub / "damperctl-sil-inproc"
-    return b / "sim" / "damperctl-sil-inproc"
+    """build/cmake/sil/damperctl-sil-inproc (sil/: where plant and firmware meet)."""
+    return Path(root_dir) / "build" / "cmake" / "sil" / "damperctl-sil-inproc"
 
 
 @functools.lru_cache(maxsize=8)
