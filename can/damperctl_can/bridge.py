@@ -45,9 +45,11 @@ class Bridge:
         self.cmd_seq = self.status_seq = 0
         self.steps_hi, self.steps_last = 0, 0
         self.last_answered = -1
+        self.last_command = None   # (key, encoded message) of the last command published
         self.configured = False
         self.last_status = None
-        self.counts = {"samples": 0, "commands": 0, "statuses": 0, "rejected": 0, "unmatched": 0}
+        self.counts = {"samples": 0, "commands": 0, "commands_repeated": 0, "statuses": 0, "rejected": 0,
+                       "unmatched": 0}
         self.log = log
         self.send_many = getattr(transport, "send_many", None)
         lc.subscribe("SENSORS", self.on_sensors)
@@ -102,6 +104,13 @@ class Bridge:
             self.counts["unmatched"] += 1
             return
         seq, utime = ref
+        key = (seq, cmd["mode"], cmd["n_u"], tuple(cmd["force"]), tuple(cmd["voltage"]))
+        if self.last_command is not None and self.last_command[0] == key:
+            # the firmware's answer to a repeated sample (lockstep re-send): the same command
+            # again, so the same message (same seq), as the SIL firmware does on LCM
+            self.lc.publish("COMMANDS", self.last_command[1])
+            self.counts["commands_repeated"] += 1
+            return
         msg = self.m.actuator_command_t()
         msg.utime, msg.seq, msg.sample_seq = utime, self.cmd_seq, seq
         msg.mode, msg.n_u = cmd["mode"], cmd["n_u"]
@@ -109,7 +118,9 @@ class Bridge:
         msg.voltage = (cmd["voltage"] + [0.0] * 4)[:4]
         self.cmd_seq += 1
         self.last_answered = seq
-        self.lc.publish("COMMANDS", msg.encode())
+        data = msg.encode()
+        self.last_command = (key, data)
+        self.lc.publish("COMMANDS", data)
         self.counts["commands"] += 1
 
     def on_status(self, st):

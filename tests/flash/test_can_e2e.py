@@ -52,7 +52,11 @@ def check_same_as_sil(sil, res):
         assert r["metrics"]["commands_missing"] == 0
         assert r["metrics"]["steps"] == (1500 if r["road"].startswith("hump") else 2000)
         b = r["can"]["bridge"]
-        assert b["commands"] == b["samples"] and b["rejected"] == 0 and b["unmatched"] == 0
+        # one new command per step; every sample forwarded again (re-sends, the end-of-run
+        # handshake) is answered by the firmware with the same command again
+        assert b["commands"] == r["metrics"]["steps"], b
+        assert b["commands"] + b["commands_repeated"] == b["samples"], b
+        assert b["rejected"] == 0 and b["unmatched"] == 0, b
         st = r["can"]["firmware_status"]
         assert st["RxMalformed"] == 0 and st["RxChecksumErrors"] == 0 and st["RxCounterErrors"] == 0
 

@@ -332,6 +332,62 @@ static void test_stale_counter_rejected_and_counted(void **state)
     }
 }
 
+/* Lockstep: the last complete sample sent again whole (the simulator asking again) is delivered
+ * again with the same seq, not counted as an error; other repeated counters stay stale. */
+static void test_lockstep_repeat_of_last_sample(void **state)
+{
+    fw_can_rx_t rx;
+    fw_can_frame_t f[2], g[2];
+    fw_sample_t s;
+    fw_can_config_t cfg;
+    float y[2] = {1.0f, 2.0f};
+    (void)state;
+    fw_can_rx_init(&rx);
+    assert_false(rx.lockstep); /* strict until the HAL says lockstep */
+    rx.lockstep = true;
+    fw_can_encode_sample(5, 2, y, f);
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_PART);
+    /* a frame repeated inside a sample not yet complete: stale, as in real time */
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_STALE_COUNTER);
+    assert_int_equal(fw_can_rx_frame(&rx, &f[1], 0, &s, &cfg), FW_CAN_RX_SAMPLE);
+    assert_int_equal(s.seq, 5);
+    assert_int_equal(rx.stats.counter_errors, 1);
+    /* the whole sample again: the same sample, the same seq, twice */
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_PART);
+    assert_int_equal(fw_can_rx_frame(&rx, &f[1], 0, &s, &cfg), FW_CAN_RX_SAMPLE);
+    assert_int_equal(s.seq, 5);
+    assert_float_equal(s.y[1], 2.0f, 0.0f);
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_PART);
+    assert_int_equal(fw_can_rx_frame(&rx, &f[1], 0, &s, &cfg), FW_CAN_RX_SAMPLE);
+    assert_int_equal(s.seq, 5);
+    assert_int_equal(rx.stats.counter_errors, 1);
+    assert_int_equal(rx.stats.samples, 3);
+    assert_int_equal(rx.stats.repeats, 2);
+    /* the next sample goes on from there; a repeated frame of it (not the last complete one) is stale */
+    fw_can_encode_sample(6, 2, y, g);
+    assert_int_equal(fw_can_rx_frame(&rx, &g[0], 0, &s, &cfg), FW_CAN_RX_PART);
+    assert_int_equal(fw_can_rx_frame(&rx, &g[0], 0, &s, &cfg), FW_CAN_RX_STALE_COUNTER);
+    assert_int_equal(fw_can_rx_frame(&rx, &g[1], 0, &s, &cfg), FW_CAN_RX_SAMPLE);
+    assert_int_equal(s.seq, 6);
+    /* an old sample's frames (counter 5, no longer the last) are stale again */
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_PART); /* counter differs from 6 */
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_STALE_COUNTER);
+    assert_int_equal(rx.stats.counter_errors, 3);
+    /* no sample delivered yet: a repeated counter is stale */
+    fw_can_rx_init(&rx);
+    rx.lockstep = true;
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_PART);
+    assert_int_equal(fw_can_rx_frame(&rx, &f[0], 0, &s, &cfg), FW_CAN_RX_STALE_COUNTER);
+    /* config frames never repeat */
+    {
+        fw_can_frame_t c;
+        fw_can_config_t in = {0, 0, 10, 0};
+        fw_can_encode_config(5, &in, &c);
+        assert_int_equal(fw_can_rx_frame(&rx, &c, 0, &s, &cfg), FW_CAN_RX_CONFIG);
+        assert_int_equal(fw_can_rx_frame(&rx, &c, 0, &s, &cfg), FW_CAN_RX_STALE_COUNTER);
+    }
+}
+
 static void test_corrupted_checksum_rejected_and_counted(void **state)
 {
     fw_can_rx_t rx;
@@ -484,6 +540,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_cantools_vectors),
         cmocka_unit_test(test_crc_table_matches_definition),
         cmocka_unit_test(test_stale_counter_rejected_and_counted),
+        cmocka_unit_test(test_lockstep_repeat_of_last_sample),
         cmocka_unit_test(test_corrupted_checksum_rejected_and_counted),
         cmocka_unit_test(test_sequence_from_counters),
         cmocka_unit_test(test_incomplete_and_bad_content),

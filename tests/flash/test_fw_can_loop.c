@@ -1,6 +1,7 @@
 /* The CAN HAL (hal_can.c) and the CAN firmware loop (fw_can_loop.c) over a fake frame port with a
- * fake clock: start-up heartbeat, FW_CONFIG in INIT only, lockstep answers, rejected frames counted
- * in the app, status request, and the SysTick-style real-time mode with its stale trip. */
+ * fake clock: start-up heartbeat, FW_CONFIG in INIT only, lockstep answers, a repeated sample
+ * answered (lockstep) or stale (real time), rejected frames counted in the app, status request,
+ * and the SysTick-style real-time mode with its stale trip. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -211,6 +212,73 @@ static void test_lockstep_answers_each_sample(void **state)
     }
 }
 
+/* docs/INTERFACES.md "Lockstep protocol": the last sample again (the simulator asking again, e.g.
+ * at the end of the run) is answered with the command already sent for it and a status, without
+ * stepping; not a bus error. */
+static void test_lockstep_repeated_sample_answered(void **state)
+{
+    unsigned k, n0, i;
+    fw_can_act_t first, again;
+    bool got_first = false;
+    struct damperctl_fw_status_t st;
+    struct damperctl_fw_ident_t id;
+    (void)state;
+    push_config(0, FW_CAN_CMD_CONFIGURE, FW_CAN_MODE_LOCKSTEP, "fixture_force", 0);
+    assert_true(fw_can_loop_once(&loop));
+    assert_true(fw_can_loop_once(&loop));
+    for (k = 0; k < 3; k++) {
+        push_sample((uint8_t)k, 1.0f + (float)k, 0.01f, port.now);
+        n0 = port.n_out;
+        assert_true(fw_can_loop_once(&loop));
+        for (i = n0; i < port.n_out; i++) {
+            if (k == 2 && fw_can_decode_act(&port.out[i], &first)) {
+                got_first = true;
+            }
+        }
+    }
+    assert_true(got_first);
+    assert_int_equal(app.steps, 3);
+    n0 = port.n_out;
+    push_sample(2, 3.0f, 0.01f, port.now); /* sample 2 again */
+    assert_true(fw_can_loop_once(&loop));
+    assert_int_equal(port.n_out, n0 + 1 + 4); /* the command (1 actuator), then a status */
+    assert_true(fw_can_check(&port.out[n0]));
+    assert_true(fw_can_decode_act(&port.out[n0], &again));
+    assert_int_equal(again.sample_counter, 2);
+    assert_int_equal(again.mode, first.mode);
+    assert_float_equal(again.force, first.force, 0.0f);
+    assert_true(again.counter != first.counter); /* a new frame on the bus, not a stale one */
+    status_at(n0 + 1, &st, &id);
+    assert_int_equal(st.steps, 3);
+    assert_int_equal(app.steps, 3);
+    assert_int_equal(app.rx_duplicate, 0);
+    assert_int_equal(app.rx_malformed, 0);
+    assert_int_equal(can.rx.stats.counter_errors, 0);
+    assert_int_equal(can.rx.stats.repeats, 1);
+    /* and the run goes on with the next sample */
+    push_sample(3, 1.0f, 0.01f, port.now);
+    assert_true(fw_can_loop_once(&loop));
+    assert_int_equal(app.steps, 4);
+}
+
+/* Real time: a whole sample repeated is a frozen sender: stale, rejected and counted. */
+static void test_realtime_repeated_sample_is_stale(void **state)
+{
+    unsigned k;
+    (void)state;
+    push_config(0, FW_CAN_CMD_CONFIGURE, FW_CAN_MODE_REALTIME, "fixture_force", 0);
+    assert_true(fw_can_loop_once(&loop));
+    push_sample(4, 1.0f, 0.0f, port.now + FW_PERIOD_NS / 2);
+    push_sample(4, 1.0f, 0.0f, port.now + FW_PERIOD_NS + FW_PERIOD_NS / 2);
+    for (k = 0; k < 3; k++) {
+        assert_true(fw_can_loop_once(&loop));
+    }
+    assert_int_equal(app.steps, 1);
+    assert_int_equal(can.rx.stats.counter_errors, 2);
+    assert_int_equal(can.rx.stats.repeats, 0);
+    assert_int_equal(app.rx_malformed, 2);
+}
+
 static void test_rejected_frames_counted_in_app(void **state)
 {
     fw_can_frame_t f[2];
@@ -271,6 +339,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_init_heartbeat_and_config, setup),
         cmocka_unit_test_setup(test_lockstep_answers_each_sample, setup),
+        cmocka_unit_test_setup(test_lockstep_repeated_sample_answered, setup),
+        cmocka_unit_test_setup(test_realtime_repeated_sample_is_stale, setup),
         cmocka_unit_test_setup(test_rejected_frames_counted_in_app, setup),
         cmocka_unit_test_setup(test_realtime_fixed_rate_and_stale, setup),
     };

@@ -239,8 +239,12 @@ static fw_can_rx_result_t rx_sensor(fw_can_rx_t *self, unsigned k, const sensor_
         self->last_seq = (int64_t)s->counter;
         self->have_seq = true;
     } else {
-        /* counter delta mod 16; 0 gives the same seq: the app counts a duplicate */
-        self->last_seq += (int64_t)((s->counter - (uint8_t)(self->last_seq & 0xF)) & 0xFu);
+        /* counter delta mod 16; 0 gives the same seq (a repeat: the app answers it again) */
+        const uint8_t delta = (uint8_t)((s->counter - (uint8_t)(self->last_seq & 0xF)) & 0xFu);
+        if (delta == 0u) {
+            self->stats.repeats++;
+        }
+        self->last_seq += (int64_t)delta;
     }
     sample->utime = utime_us;
     sample->seq = self->last_seq;
@@ -274,7 +278,8 @@ fw_can_rx_result_t fw_can_rx_frame(fw_can_rx_t *self, const fw_can_frame_t *f, i
         return FW_CAN_RX_BAD_CHECKSUM;
     }
     counter = (uint8_t)(f->data[1] & 0x0Fu); /* cross-checked with the unpacked field below */
-    if (self->last_counter[slot] == (int8_t)counter) {
+    if (self->last_counter[slot] == (int8_t)counter &&
+        !(self->lockstep && slot != 0u && self->have_seq && counter == (uint8_t)(self->last_seq & 0xF))) {
         self->stats.counter_errors++;
         return FW_CAN_RX_STALE_COUNTER;
     }

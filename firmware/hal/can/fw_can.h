@@ -91,6 +91,7 @@ typedef struct {
     uint32_t incomplete;         /* samples dropped because a frame of a newer sample came first */
     uint32_t ignored;            /* frames with IDs not received by the firmware */
     uint32_t samples;            /* complete samples delivered */
+    uint32_t repeats;            /* of these: the last sample again (lockstep re-send), not an error */
 } fw_can_rx_stats_t;
 
 #define FW_CAN_RX_IDS (1u + FW_CAN_N_SENSOR)   /* config + sensors */
@@ -106,6 +107,12 @@ typedef struct {
      * so seq mod 16 is always the frame counter (commands echo it as SampleCounter) */
     bool have_seq;
     int64_t last_seq;
+    /* Lockstep (set by the HAL from the mode; false after init): a sensor frame repeating its
+     * counter is taken when that counter is the one of the last complete sample, so the whole
+     * last sample sent again (the simulator asking again, docs/INTERFACES.md "Lockstep protocol")
+     * is delivered again with the same seq and the app answers it with its last command. Any
+     * other repeated counter (and every one in real time) is stale: rejected and counted. */
+    bool lockstep;
     fw_can_rx_stats_t stats;
 } fw_can_rx_t;
 

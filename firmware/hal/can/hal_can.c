@@ -49,6 +49,7 @@ static hal_rx_t can_receive(void *ctx, fw_sample_t *sample, int64_t timeout_ns)
         if (got == 0) {
             return HAL_RX_TIMEOUT;
         }
+        self->rx.lockstep = self->mode == FW_CAN_MODE_LOCKSTEP;
         r = fw_can_rx_frame(&self->rx, &f, self->port.now_ns(self->port.ctx) / 1000, sample, &self->config);
         if (r == FW_CAN_RX_SAMPLE) {
             return HAL_RX_SAMPLE;
