@@ -260,13 +260,19 @@ def _hinf(path, d, plant, meas):
         if name not in d["weights"]:
             raise ConfigError(path, f"weights.{name}", None, "missing weight")
         wts[name] = W.from_config(path, f"weights.{name}", d["weights"][name])
-    unknown = set(d["weights"]) - set(WEIGHT_NAMES)
-    if unknown:
-        k = sorted(unknown)[0]
-        raise ConfigError(path, f"weights.{k}", d["weights"][k], f"unknown weight (allowed: {', '.join(WEIGHT_NAMES)})")
+    # beside the thesis's five, a design may name more performance weights (e.g. W_zs_rear: a rear
+    # stroke weighted apart from the front one); each must be used by a performance entry
+    extra = sorted(k for k in d["weights"] if k not in WEIGHT_NAMES)
+    for k in extra:
+        if not (k.startswith("W_") and k[2:].replace("_", "").isalnum()):
+            raise ConfigError(path, f"weights.{k}", d["weights"][k], "a weight name is W_<letters, digits, _>")
+        if not any(isinstance(p, dict) and p.get("weight") == k for p in d["performance"]):
+            raise ConfigError(path, f"weights.{k}", d["weights"][k], "unused: no performance entry names this weight")
+        wts[k] = W.from_config(path, f"weights.{k}", d["weights"][k])
+    names = WEIGHT_NAMES + tuple(extra)
     perf = []
     for i, p in enumerate(d["performance"]):
-        p = check(path, f"performance[{i}]", p, {"signal": Field(str), "weight": Field(str, choices=WEIGHT_NAMES)})
+        p = check(path, f"performance[{i}]", p, {"signal": Field(str), "weight": Field(str, choices=names)})
         if p["signal"] not in plant.signals:
             raise ConfigError(path, f"performance[{i}].signal", p["signal"], "plant has no such signal")
         perf.append((p["signal"], wts[p["weight"]]))
