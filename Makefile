@@ -1,14 +1,22 @@
 # damperctl: `make run` (the thesis scenarios through firmware and simulator) and `make test`.
 SHELL := /bin/bash
+# no "Entering/Leaving directory" from the make that cmake --build runs
+MAKEFLAGS += --no-print-directory
 VENV := .venv
 PY := $(VENV)/bin/python
-SITE := $(VENV)/lib/python3.11/site-packages
+# the lcm wheel's prefix (its site-packages folder: lib/liblcm.so, lib/lcm/cmake/lcmConfig.cmake,
+# share/java), asked from the venv's Python when a recipe needs it: no Python version written here
+LCM_PREFIX = $(shell $(PY) -c 'import lcm, pathlib; print(pathlib.Path(lcm.__file__).resolve().parents[1])')
 LCM_GEN := $(VENV)/bin/lcm-gen
 BUILD := build
 CMAKE_BUILD := $(BUILD)/cmake
+# CMakePresets.json: dev = Release, every warning an error
+CMAKE_PRESET ?= dev
 LCMGEN_DIR := $(BUILD)/lcmgen
 JOBS ?= 2
 NETNS := scripts/netns-run
+# one progress line per step
+STEP := @printf '%-13s %s\n'
 
 .PHONY: all venv deps lcmgen gains build test run bench clean help asan fuzz
 all: build
@@ -17,80 +25,114 @@ help:
 	@echo "make run    - run the default scenarios through firmware + simulator, print the metrics table"
 	@echo "make test   - every test (host pytest, firmware CMocka, sim GoogleTest, closed loop over LCM)"
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
-	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json"
+	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json; sweep rate -> sweep_rate.json"
+	@echo "make sweep  - robustness sweep sweeps/quarter_robust.yaml on Dask -> out/sweeps/quarter_robust/ (docs/SWEEPS.md)"
 	@echo "make fuzz   - every libFuzzer harness (tests/fuzz) for FUZZ_SECONDS (default 300) each, in build/asan"
-	@echo "make build  - firmware and simulator (CMake in build/cmake)"
+	@echo "make build  - firmware, simulator, SIL (cmake --preset dev in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
 	@echo "make flash  - Cortex-M4F (STM32F407) image with size report; make pil - that code under QEMU in the loop"
+	@echo "make check-install - pip install . into a fresh venv, damperctl --version and design (CI)"
+	@echo "make check-cmake   - the stand-alone CMake build of a fresh folder, only the lcm prefix given (CI)"
+	@echo "(make quiet: one line per step, tool output in build/*.log; CMAKE_PRESET=default: warnings not errors)"
 
 $(VENV)/.stamp: requirements.txt pyproject.toml
 	@command -v python3 >/dev/null || { echo "python3 (>= 3.10) is needed"; exit 1; }
-	python3 -m venv $(VENV)
-	$(VENV)/bin/pip install -q --disable-pip-version-check -r requirements.txt
-	$(VENV)/bin/pip install -q --disable-pip-version-check --no-deps -e .
-	touch $@
+	$(STEP) '[venv]' '$(VENV): pip install -r requirements.txt (pinned) and the damperctl package'
+	@python3 -m venv $(VENV)
+	@$(VENV)/bin/pip install -q --disable-pip-version-check -r requirements.txt
+	@$(VENV)/bin/pip install -q --disable-pip-version-check --no-deps -e .
+	@touch $@
 venv: $(VENV)/.stamp
 
 $(BUILD)/.deps-stamp: scripts/setup-deps.sh
-	scripts/setup-deps.sh
+	$(STEP) '[deps]' 'Debian packages (scripts/setup-deps.sh)'
+	@scripts/setup-deps.sh
 	@mkdir -p $(BUILD) && touch $@
 deps: $(BUILD)/.deps-stamp
 
+# Python bindings for the host (build/lcmgen/py); the C bindings are made by CMake (lcm_wrap_types)
 LCM_TYPES := $(wildcard lcmtypes/*.lcm)
 $(LCMGEN_DIR)/.stamp: $(LCM_TYPES) $(VENV)/.stamp
-	rm -rf $(LCMGEN_DIR) && mkdir -p $(LCMGEN_DIR)/c $(LCMGEN_DIR)/cpp $(LCMGEN_DIR)/py
-	$(LCM_GEN) -c --c-no-pubsub --c-cpath $(LCMGEN_DIR)/c --c-hpath $(LCMGEN_DIR)/c \
-	  -x --cpp-std c++11 --cpp-hpath $(LCMGEN_DIR)/cpp -p --ppath $(LCMGEN_DIR)/py $(LCM_TYPES)
-	touch $@
+	$(STEP) '[lcmgen]' 'lcm-gen -p lcmtypes/*.lcm -> $(LCMGEN_DIR)/py'
+	@rm -rf $(LCMGEN_DIR)/py && mkdir -p $(LCMGEN_DIR)/py
+	@$(LCM_GEN) -p --ppath $(LCMGEN_DIR)/py $(LCM_TYPES)
+	@touch $@
 lcmgen: $(LCMGEN_DIR)/.stamp
 
 GAIN_INPUTS := $(wildcard params/*.yaml designs/*.yaml) $(shell find host/damperctl -name '*.py' 2>/dev/null)
-firmware/gen/.stamp: $(GAIN_INPUTS) $(VENV)/.stamp
-	$(PY) -m damperctl gains
-	touch $@
-gains: $(VENV)/.stamp
-	$(PY) -m damperctl gains
+define run_gains
+	$(STEP) '[gains]' 'damperctl gains -> firmware/gen/, sim/plants/ (log: $(BUILD)/gains.log)'
+	@mkdir -p $(BUILD) && $(PY) -m damperctl gains >$(BUILD)/gains.log 2>&1 || { cat $(BUILD)/gains.log; exit 1; }
 	@touch firmware/gen/.stamp
+endef
+firmware/gen/.stamp: $(GAIN_INPUTS) $(VENV)/.stamp
+	$(run_gains)
+gains: $(VENV)/.stamp
+	$(run_gains)
 
-$(CMAKE_BUILD)/.configured: CMakeLists.txt $(BUILD)/.deps-stamp $(LCMGEN_DIR)/.stamp firmware/gen/.stamp
-	cmake -S . -B $(CMAKE_BUILD) -DCMAKE_BUILD_TYPE=Release \
-	  -DLCM_INCLUDE_DIR=$(abspath $(SITE)/include) -DLCM_LIBRARY=$(abspath $(SITE)/lib/liblcm.so) \
-	  -DLCMGEN_DIR=$(abspath $(LCMGEN_DIR)) -DFW_GEN_DIR=$(abspath firmware/gen) >/dev/null
-	touch $@
-build: $(CMAKE_BUILD)/.configured
-	cmake --build $(CMAKE_BUILD) -j $(JOBS)
+$(CMAKE_BUILD)/.configured: CMakeLists.txt CMakePresets.json $(BUILD)/.deps-stamp $(VENV)/.stamp firmware/gen/.stamp
+	$(STEP) '[configure]' 'cmake --preset $(CMAKE_PRESET) -B $(CMAKE_BUILD) -DCMAKE_PREFIX_PATH=<lcm wheel> (log: $(BUILD)/configure.log)'
+	@cmake --preset $(CMAKE_PRESET) -S . -B $(CMAKE_BUILD) -DCMAKE_PREFIX_PATH=$(LCM_PREFIX) \
+	  -DDAMPERCTL_PYTHON=$(abspath $(PY)) >$(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
+	@touch $@
+build: $(CMAKE_BUILD)/.configured $(LCMGEN_DIR)/.stamp
+	$(STEP) '[build]' 'cmake --build $(CMAKE_BUILD) -j $(JOBS) (log: $(BUILD)/build.log)'
+	@cmake --build $(CMAKE_BUILD) -j $(JOBS) >$(BUILD)/build.log 2>&1 || \
+	  { grep -E -B2 -A8 'error|Error [0-9]' $(BUILD)/build.log | head -120; echo "build failed: $(BUILD)/build.log"; exit 1; }
+	@grep -E 'warning:' $(BUILD)/build.log | sort -u || true
 
 test: build asan
-	cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
-	$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
-	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_TEST_SECONDS) $(PY)
-	cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
+	$(STEP) '[ctest]' 'firmware (CMocka), sim (GoogleTest), CLI, golden replay, flash, stand-alone CMake'
+	@cd $(CMAKE_BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(STEP) '[pytest]' 'tests/host tests/integration tests/flash'
+	@$(NETNS) $(PY) -m pytest -q tests/host tests/integration tests/flash
+	$(STEP) '[fuzz]' 'every libFuzzer harness for $(FUZZ_TEST_SECONDS) s ($(ASAN_BUILD))'
+	@scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_TEST_SECONDS) $(PY)
+	$(STEP) '[ctest-asan]' 'the ctest suite again under ASan + UBSan ($(ASAN_BUILD))'
+	@cd $(ASAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '$(ASAN_CTEST_EXCLUDE)'
 
 # --- sanitizers and fuzzing (issue 11): clang, ASan + UBSan, libFuzzer in a second build folder -------
 ASAN_BUILD := $(BUILD)/asan
 FUZZ_SECONDS ?= 300
 FUZZ_TEST_SECONDS ?= 5
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# not under the sanitizers: the Cortex-M builds and QEMU (target code, not host code)
-ASAN_CTEST_EXCLUDE := fw_core_cortex_m4|fw_target_
-$(ASAN_BUILD)/.configured: CMakeLists.txt $(BUILD)/.deps-stamp $(LCMGEN_DIR)/.stamp firmware/gen/.stamp
-	CC=clang CXX=clang++ cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDAMPERCTL_SANITIZE=ON \
-	  -DLCM_INCLUDE_DIR=$(abspath $(SITE)/include) -DLCM_LIBRARY=$(abspath $(SITE)/lib/liblcm.so) \
-	  -DLCMGEN_DIR=$(abspath $(LCMGEN_DIR)) -DFW_GEN_DIR=$(abspath firmware/gen) >/dev/null
-	touch $@
+# not under the sanitizers: the Cortex-M builds and QEMU (target code, not host code), and the
+# stand-alone CMake check (it configures its own gcc build)
+ASAN_CTEST_EXCLUDE := fw_core_cortex_m4|fw_target_|cmake_standalone
+$(ASAN_BUILD)/.configured: CMakeLists.txt CMakePresets.json $(BUILD)/.deps-stamp $(VENV)/.stamp $(LCMGEN_DIR)/.stamp firmware/gen/.stamp
+	$(STEP) '[configure]' 'clang, ASan + UBSan: cmake --preset $(CMAKE_PRESET) -B $(ASAN_BUILD) -DDAMPERCTL_SANITIZE=ON (log: $(BUILD)/configure-asan.log)'
+	@CC=clang CXX=clang++ cmake --preset $(CMAKE_PRESET) -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DDAMPERCTL_SANITIZE=ON -DCMAKE_PREFIX_PATH=$(LCM_PREFIX) -DDAMPERCTL_PYTHON=$(abspath $(PY)) \
+	  >$(BUILD)/configure-asan.log 2>&1 || { cat $(BUILD)/configure-asan.log; exit 1; }
+	@touch $@
 asan: $(ASAN_BUILD)/.configured
-	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	$(STEP) '[build-asan]' 'cmake --build $(ASAN_BUILD) -j $(JOBS) (log: $(BUILD)/build-asan.log)'
+	@cmake --build $(ASAN_BUILD) -j $(JOBS) >$(BUILD)/build-asan.log 2>&1 || \
+	  { grep -E -B2 -A8 'error|Error [0-9]' $(BUILD)/build-asan.log | head -120; echo "build failed: $(BUILD)/build-asan.log"; exit 1; }
+	@grep -E 'warning:' $(BUILD)/build-asan.log | sort -u || true
 fuzz: asan
 	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_SECONDS) $(PY)
+
+# CI (.ci/run): pip install . into a fresh venv (the dependencies pyproject.toml declares), then
+# damperctl --version and damperctl design from the project folder; and the full stand-alone CMake
+# build of a fresh folder with only the lcm prefix given.
+check-install: $(VENV)/.stamp
+	$(STEP) '[check-install]' 'pip install . into a fresh venv; damperctl --version / design'
+	@DAMPERCTL_CHECK_INSTALL=1 $(PY) -m pytest -q tests/install
+check-cmake: $(VENV)/.stamp firmware/gen/.stamp $(BUILD)/.deps-stamp
+	$(STEP) '[check-cmake]' 'cmake -S . -B $(BUILD)/cmake-standalone -DCMAKE_PREFIX_PATH=<lcm wheel>; full build'
+	@sh tests/cmake/standalone.sh $(CURDIR) $(CURDIR)/$(BUILD)/cmake-standalone $(LCM_PREFIX)
+.PHONY: check-install check-cmake
 
 # RUN_ARGS: --resume keeps cases whose log, metrics and inputs are unchanged; `make run RUN_ARGS=` runs all again
 RUN_ARGS ?= --resume
 run: build
-	$(NETNS) $(PY) -m damperctl run --default $(RUN_ARGS); rc=$$?; $(PY) -m damperctl run-report || rc=1; exit $$rc
+	@$(NETNS) $(PY) -m damperctl run --default $(RUN_ARGS); rc=$$?; $(PY) -m damperctl run-report || rc=1; exit $$rc
 
 bench: build
 	$(NETNS) $(PY) -m damperctl bench
+	$(PY) -m damperctl sweep-bench
 	$(MAKE) --no-print-directory bench-target
 
 # --- lcm-spy (issue 6): the lcm-gen Java classes of lcmtypes/ in a jar, lcm-spy on LCM_URL -------------
@@ -98,7 +140,7 @@ bench: build
 # LCM runs inside scripts/netns-run (a private namespace): lcm-spy sees what SPY_WITH runs there.
 # Headless: xvfb-run -a -s "-screen 0 1360x850x24" make spy ... (docs/LCM_TOOLS.md).
 LCM_URL ?= udpm://239.255.76.67:7667?ttl=0
-LCM_JAVA := $(SITE)/share/java
+LCM_JAVA = $(LCM_PREFIX)/share/java
 SPY_JAR := $(LCMGEN_DIR)/damperctl_msgs.jar
 SPY_PROBE_JAR := $(LCMGEN_DIR)/damperctl_spy_probe.jar
 $(SPY_JAR): $(LCMGEN_DIR)/.stamp
@@ -118,6 +160,13 @@ spy: spy-jar
 golden: build
 	$(NETNS) $(PY) -m damperctl golden --update
 .PHONY: spy spy-jar golden
+
+# --- robustness sweeps (issue 10): sweeps/*.yaml on Dask; docs/SWEEPS.md ----------------------------
+# make sweep [SWEEP=sweeps/quarter_robust.yaml] [SWEEP_ARGS="--workers 2 | --scheduler tcp://HOST:PORT | --resume"]
+SWEEP ?= sweeps/quarter_robust.yaml
+sweep: build
+	$(PY) -m damperctl sweep $(SWEEP) $(SWEEP_ARGS)
+.PHONY: sweep
 
 clean:
 	rm -rf $(BUILD) out firmware/gen sim/plants

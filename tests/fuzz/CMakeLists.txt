@@ -1,7 +1,7 @@
 # slip-dump (every build): the firmware's SLIP decoder over stdin, for the C-vs-Python comparison.
 add_executable(slip-dump slip_dump.c)
 target_link_libraries(slip-dump PRIVATE damperctl_fw_hal_uart)
-target_compile_options(slip-dump PRIVATE -Wall -Wextra -Werror)
+target_compile_options(slip-dump PRIVATE ${DAMPERCTL_WARNINGS})
 
 # libFuzzer harnesses (DAMPERCTL_SANITIZE build, build/asan): `make test` runs each for a few
 # seconds, `make fuzz` for FUZZ_SECONDS (scripts/fuzz-run).
@@ -9,7 +9,7 @@ if(DAMPERCTL_SANITIZE)
   function(fuzz_target name)
     add_executable(${name} ${ARGN})
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-    target_compile_options(${name} PRIVATE -fsanitize=fuzzer -Wall -Wextra -Werror)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${DAMPERCTL_WARNINGS})
   endfunction()
   fuzz_target(fuzz_sensor_decode fuzz_sensor_decode.c)
   target_link_libraries(fuzz_sensor_decode PRIVATE damperctl_fw_hal_lcm damperctl_fw_gen damperctl_fw_core

@@ -15,7 +15,7 @@ from damperctl.config.root import root
 from damperctl.models.comfort import wk_filter, wk_transfer
 from damperctl.sil import lcmio
 
-INPROC = "sim/damperctl-sil-inproc"
+INPROC = "sil/damperctl-sil-inproc"
 G = 9.81
 
 

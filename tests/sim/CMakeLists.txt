@@ -12,7 +12,7 @@ foreach(name plant_file road integrator session devices ground)
   target_link_libraries(sim_${name}_test PRIVATE damperctl_sim GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(sim_${name}_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}"
                              DAMPERCTL_GROUND_MOTION="${DAMPERCTL_GROUND_MOTION}")
-  target_compile_options(sim_${name}_test PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(sim_${name}_test PRIVATE ${DAMPERCTL_WARNINGS})
   gtest_discover_tests(sim_${name}_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
 endforeach()
 
@@ -21,14 +21,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_executable(sim_scenario_test test_scenario.cpp)
 target_link_libraries(sim_scenario_test PRIVATE damperctl_sim GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(sim_scenario_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}")
-target_compile_options(sim_scenario_test PRIVATE -Wall -Wextra -Werror)
+target_compile_options(sim_scenario_test PRIVATE ${DAMPERCTL_WARNINGS})
 gtest_discover_tests(sim_scenario_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
 
 # A stand-in firmware for the lockstep protocol tests over LCM.
 add_executable(sim_fake_fw fake_fw.cpp)
 target_include_directories(sim_fake_fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
 target_link_libraries(sim_fake_fw PRIVATE damperctl_msgs_c lcm_shared)
-target_compile_options(sim_fake_fw PRIVATE -Wall -Wextra -Werror)
+target_compile_options(sim_fake_fw PRIVATE ${DAMPERCTL_WARNINGS})
 
 # Command line (no LCM): plant file errors exit 2 naming the key; --dump-road rows.
 add_test(NAME sim_cli_plant_error
@@ -60,6 +60,6 @@ if(TARGET damperctl_fw_gen)
   target_link_libraries(sim_antiwindup_test PRIVATE damperctl_sim damperctl_fw_gen damperctl_fw_core GTest::gtest_main
                         nlohmann_json::nlohmann_json)
   target_compile_definitions(sim_antiwindup_test PRIVATE DAMPERCTL_PLANTS="${CMAKE_SOURCE_DIR}/sim/plants")
-  target_compile_options(sim_antiwindup_test PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(sim_antiwindup_test PRIVATE ${DAMPERCTL_WARNINGS})
   gtest_discover_tests(sim_antiwindup_test TEST_PREFIX "sim." DISCOVERY_MODE PRE_TEST)
 endif()

@@ -16,6 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..config.progress import Progress  # noqa: E402
 from ..config.root import root  # noqa: E402
 from ..config.tables import cell  # noqa: E402
 from ..models.statespace import road_frequency_response  # noqa: E402
@@ -210,26 +211,31 @@ def family_report(outdir: Path | None = None):
     outdir = outdir or root() / "out" / "family"
     outdir.mkdir(parents=True, exist_ok=True)
     designs, frf_pngs, hump_pngs, checks, sil = [], [], [], {}, {}
-    for sc, dname in FAMILY.items():
-        d = run_design(root() / "designs" / f"{dname}.yaml")
-        designs.append(d)
-        frf_pngs.append(frf_figure(outdir, d))
-        plant_path = root() / "sim" / "plants" / f"{d.plant.model.name}.json"
-        plant_file = json.loads(plant_path.read_text())
-        hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
-        comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
-            or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
-        checks[sc] = sil_frf_check(sc, d, plant_file, comfort, outdir.parent)
-        mpath = outdir.parent / sc / "metrics.json"
-        if mpath.exists():
-            runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
-            p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))
-            if p and a:
-                sil[sc] = {"ratio": ratios(a, p)}
-    table = comfort_table(designs)
-    (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
-    (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
-    from .robustness import robustness_section
-    extra = robustness_section(outdir, designs, root() / "out" / "robustness", root() / "out")
-    write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil, extra)
+    # steps: per scenario (synthesis + figures + SIL check), then the comfort table, then the page
+    with Progress(len(FAMILY) + 2, "family report", unit="steps") as bar:
+        for sc, dname in FAMILY.items():
+            d = run_design(root() / "designs" / f"{dname}.yaml")
+            designs.append(d)
+            frf_pngs.append(frf_figure(outdir, d))
+            plant_path = root() / "sim" / "plants" / f"{d.plant.model.name}.json"
+            plant_file = json.loads(plant_path.read_text())
+            hump_pngs.append(hump_positions_figure(outdir, sc, plant_file))
+            comfort = [s for s in ("passenger_acc", "passenger_acc_1", "passenger_acc_2") if s in d.plant.signals] \
+                or [s for s in ("body_acc", "pitch_acc") if s in d.plant.signals]
+            checks[sc] = sil_frf_check(sc, d, plant_file, comfort, outdir.parent)
+            mpath = outdir.parent / sc / "metrics.json"
+            if mpath.exists():
+                runs = {(r["road"], r["case"]): r["metrics"] for r in json.loads(mpath.read_text())["runs"]}
+                p, a = runs.get(("iso_C_72kmh", "passive")), runs.get(("iso_C_72kmh", "hinf"))
+                if p and a:
+                    sil[sc] = {"ratio": ratios(a, p)}
+            bar.update()
+        table = comfort_table(designs)
+        bar.update()
+        (outdir / "comfort_table.json").write_text(json.dumps(table, indent=1) + "\n")
+        (outdir / "frf_check.json").write_text(json.dumps(checks, indent=1) + "\n")
+        from .robustness import robustness_section
+        extra = robustness_section(outdir, designs, root() / "out" / "robustness", root() / "out")
+        write_report(outdir, designs, frf_pngs, hump_pngs, table, checks, sil, extra)
+        bar.update()
     return checks

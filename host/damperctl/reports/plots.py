@@ -25,6 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy.signal  # noqa: E402
 
+from ..config.progress import Progress  # noqa: E402
 from ..config.root import root  # noqa: E402
 from ..models.comfort import wk_filter  # noqa: E402
 from ..sil import lcmio  # noqa: E402
@@ -256,9 +257,17 @@ CAPTIONS = {
 
 
 def scenario_plots(scn, outdir, plant_files, runs):
+    # progress steps: read each log, one figure set per road, the frequency response (re-runs the synthesis)
+    steps = len(runs) + len({r["road"] for r in runs}) + (1 if scn.frequency_response else 0)
+    with Progress(steps, f"plots {scn.name}", unit="steps") as bar:
+        return _scenario_plots(scn, outdir, plant_files, runs, bar)
+
+
+def _scenario_plots(scn, outdir, plant_files, runs, bar):
     arrays, entries = {}, []
     for r in runs:
         arrays.setdefault(r["road"], {})[r["case"]] = log_arrays(lcmio.read_log(outdir / r["log"]), plant_files[r["case"]])
+        bar.update()
     roads = {r["id"]: r for r in scn.roads}
     for road_id, by_case in arrays.items():
         road = roads[road_id]
@@ -269,12 +278,14 @@ def scenario_plots(scn, outdir, plant_files, runs):
         if road["type"] == "earthquake":
             p = floors_figure(outdir, road_id, by_case, "abs_acc", title)
             entries.append({"png": p.name, "caption": "Floor absolute accelerations, one axis per floor"})
+        bar.update()
     fr = scn.frequency_response
     if fr:
         if fr["road"] not in arrays:
             entries.append({"missing": "frequency response", "why": f"no run on road {fr['road']}"})
         else:
             entries.append(frf_entry(scn, outdir, arrays, fr))
+        bar.update()
     write_figures(outdir, entries)
     return entries
 

@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 from ..config.errors import DamperctlError
+from ..config.progress import Progress
 from ..config.root import root
 from . import lcmio
 from .metrics import run_metrics
@@ -155,6 +156,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
     Simulator, firmware and logger are watched together: when one of them dies, the others are
     stopped within STOP_S and RunFailed names it; the log so far stays as <stem>.partial.lcmlog.
     watch({name: Popen}) is called once all have started (tests)."""
+    extra_sim_args = (*map(str, case.get("sim_args") or ()), *extra_sim_args)  # the case's own options first
     url = lcmio.lcm_url(port)
     env = lcmio.env_with_lcm_lib()
     stem = f"{road['id']}__{case['id']}"
@@ -327,6 +329,13 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     resume = resume and firmware_cmd is None and run_extra is None
     runs, failed, k = [], [], 0
     total = len(scn.roads) * len(scn.cases)
+    bar = Progress(total, name, unit="runs", lines=False) if progress else None  # one line per case above it
+
+    def say(msg):   # a line above the bar (or on stderr without one)
+        if bar:
+            bar.write(msg)
+        else:
+            print(msg, file=sys.stderr, flush=True)
     for road in scn.roads:
         for case in scn.cases:
             k += 1
@@ -337,8 +346,9 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
             if kept is not None:
                 runs.append(kept)
                 if progress:
-                    print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} unchanged: kept (--resume)",
-                          file=sys.stderr, flush=True)
+                    say(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} unchanged: kept (--resume)")
+                if bar:
+                    bar.update()
                 continue
             (outdir / f"{stem}.case.json").unlink(missing_ok=True)
             reason = None
@@ -357,15 +367,16 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
                 except DamperctlError as e:
                     reason = str(e)
                     if attempt == 1:
-                        print(f"warning: {reason}; running it again", file=sys.stderr, flush=True)
+                        say(f"warning: {reason}; running it again")
             if reason is not None:
                 (outdir / f"{stem}.lcmlog").unlink(missing_ok=True)      # no stale log beside the failure
                 if not tolerant:
                     raise DamperctlError(f"{stem} failed twice: {reason}")
                 failed.append({"road": road["id"], "case": case["id"], "controller": case["controller"],
                                "attempts": 2, "reason": reason})
-                print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} FAILED twice: {reason}",
-                      file=sys.stderr, flush=True)
+                say(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} FAILED twice: {reason}")
+                if bar:
+                    bar.update()
                 continue
             (outdir / f"{stem}.partial.lcmlog").unlink(missing_ok=True)  # the retry made it whole
             run = {"road": road["id"], "case": case["id"], "controller": case["controller"],
@@ -378,9 +389,13 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
                     "digest": digest, "inputs": case_inputs(scn, road, case, extra_sim_args),
                     "log_bytes": log.stat().st_size, "log_sha256": _sha256_file(log), "run": run})
             if progress:
-                print(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
-                      f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
-                      f"{m['commands_missing']} commands missing", file=sys.stderr, flush=True)
+                say(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
+                    f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
+                    f"{m['commands_missing']} commands missing")
+            if bar:
+                bar.update()
+    if bar:
+        bar.close()
     result = {"scenario": name, "plant": scn.plant, "plant_sha256": plant_file["input_sha256"],
               "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
     if failed:

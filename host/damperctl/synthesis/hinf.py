@@ -25,7 +25,7 @@ accelerometer, hence no steady force from a bias or slow drift.
 
 SB10AD is run first with gamma bisection (job=4 at each trial, bounded start) to estimate
 gamma_opt, then at ``gamma_factor`` x gamma_opt: a suboptimal, well conditioned controller that
-float32 firmware can carry (MODELS.md section 3). Closed loop convention: positive feedback, u = K y.
+float32 firmware can carry (docs/DESIGN_NOTES.md). Closed loop convention: positive feedback, u = K y.
 """
 from __future__ import annotations
 

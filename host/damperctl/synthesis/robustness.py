@@ -315,10 +315,7 @@ def write_robustness(design_path, out_dir, n_random=N_RANDOM, seed=0):
     return r
 
 
-def _progress(total, desc):
-    """A tqdm bar on stderr, or None where tqdm is not installed."""
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return None
-    return tqdm(total=total, desc=desc, unit="car", leave=False)
+def _progress(total, desc, unit="car"):
+    """A progress bar on stderr (config.progress: tqdm on a terminal, plain lines elsewhere)."""
+    from ..config.progress import Progress
+    return Progress(total, desc, unit=unit)

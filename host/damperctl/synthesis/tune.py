@@ -114,15 +114,16 @@ def tune(path, comfort, limits, road_class="C", speed_kmh=72.0, n_random=60, n_n
     des0 = run_design(path)
     V = speed_kmh / 3.6
     passive = tuple(linear_metrics(des0.plant, None, [], road_class, V, nf=600, n_min=n) for n in (None, LONG_WAVE_N_MIN))
-    bar = R._progress(n_random + 1 + n_nm, f"tune {des0.name}")
-    best = [math.inf, x0]
+    # one bar over both phases (random walk, then Nelder-Mead), the phase and best score beside it
+    bar = R._progress(n_random + 1 + n_nm, f"tune {des0.name}", unit="designs")
+    best, phase = [math.inf, x0], ["random walk"]
 
     def f(x):
         v = score(path, apply(d0, paths, 10 ** x), comfort, limits, road_class, V, passive, robust)[0]
         if v < best[0]:
             best[:] = [v, np.array(x, dtype=float)]
         if bar:
-            bar.set_postfix(best=f"{best[0]:.4f}")
+            bar.postfix(f"{phase[0]}, best {best[0]:.4f}")
             bar.update()
         return v
 
@@ -131,6 +132,7 @@ def tune(path, comfort, limits, road_class="C", speed_kmh=72.0, n_random=60, n_n
         f(x0)
         for _ in range(n_random):   # a random walk: steps of ~spread/2 decades from the best point so far
             f(best[1] + rng.normal(0.0, spread / 2, size=len(x0)))
+        phase[0] = "Nelder-Mead"
         scipy.optimize.minimize(f, best[1], method="Nelder-Mead", options={"maxfev": n_nm, "xatol": 1e-3, "fatol": 1e-4})
     except KeyboardInterrupt:
         pass
