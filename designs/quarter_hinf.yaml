@@ -1,8 +1,10 @@
-# H-infinity mixed-sensitivity design for the quarter car (thesis ch. 4, weight structure of 4.1).
-# Tuned with `damperctl tune` (see docs/DESIGN_NOTES.md) so that on an ISO 8608 class C road at
-# 72 km/h the sampled loop (1 kHz) predicts W_k body acceleration RMS 0.67 x passive with
-# suspension travel RMS 0.86 x and tyre load RMS 1.085 x passive (acceptance through the
-# firmware: <= 0.70, <= 1.0, <= 1.1). W_k and tyre load trade against each other here.
+# H-infinity mixed-sensitivity design for the quarter car (thesis ch. 4, weight structure of 4.1,
+# plus the robustness additions below). Tuned with `damperctl tune designs/quarter_hinf.yaml
+# --limit susp_travel_rms=0.95 tyre_load_rms_ratio=1.09` (robust by default; docs/DESIGN_NOTES.md).
+# Sampled loop (1 kHz), ISO 8608 class C at 72 km/h: W_k 0.665, travel 0.92, tyre load 1.09 x
+# passive, the same on the long-wave road (0.001 cycles/m); static stiffness 1.30 x passive,
+# slowest closed-loop time constant 1.78 s, zero DC gain from the accelerometer.
+# Through the firmware (SIL): W_k 0.673, travel 0.88, tyre 1.08; long-wave road travel 0.97.
 design: quarter_hinf
 description: quarter car, measured body acceleration + suspension deflection, one actuator
 plant: params/quarter_car.yaml

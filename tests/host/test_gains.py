@@ -35,10 +35,15 @@ def test_hash_follows_inputs(tmp_path, root):
 
 
 def test_discrete_check_rejects_too_slow_a_rate(tmp_path, root):
-    """At 30 Hz the discrete controller cannot hold the 12 Hz wheel hop: the check must say so."""
+    """The discrete check must be able to fail: without its robustness additions (body force,
+    accelerometer washout) the quarter-car design leans on a near-cancellation that a 60 Hz
+    controller cannot hold; the shipped robust design still stabilises the car at 60 Hz."""
     text = (root / "designs" / "quarter_hinf.yaml").read_text().replace("rate_hz: 1000.0", "rate_hz: 60.0")
     p = tmp_path / "quarter_hinf.yaml"
     p.write_text(text)
+    assert run_design(p).discrete_radius < 1.0
+    bare = "\n".join(line for line in text.splitlines() if not line.startswith(("body_force:", "accel_highpass:")))
+    p.write_text(bare + "\n")
     with pytest.raises(DamperctlError, match="does not stabilise the ZOH-sampled plant"):
         run_design(p)
 
