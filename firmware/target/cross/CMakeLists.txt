@@ -59,6 +59,12 @@ add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core
 # -fno-tree-loop-distribute-patterns: the zeroing of 1..3 unused outputs stays a few stores, not a
 # call to the byte-wise memset of mini_libc.c.
 target_compile_options(t_core PRIVATE ${STRICT} -ffp-contract=fast -fno-tree-loop-distribute-patterns)
+# The processor-in-the-loop image is compared with SIL bit for bit (tests/flash: the x86 host build
+# rounds every multiply and add): the same core sources without contraction (-ffp-contract=off).
+add_library(t_core_exact OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/ss_controller.c
+  ${FW}/core/supervisor.c ${FW}/hal/can/fw_can.c ${FW}/hal/can/hal_can.c ${FW}/hal/can/fw_can_loop.c
+  ${CAN_GEN}/damperctl.h)
+target_compile_options(t_core_exact PRIVATE ${STRICT} -ffp-contract=off -fno-tree-loop-distribute-patterns)
 add_library(t_uart OBJECT ${FW}/hal/uart/slip.c ${FW}/hal/uart/uart_can_port.c ${CAN_GEN}/damperctl.h)
 target_compile_options(t_uart PRIVATE ${STRICT})
 # generated code: the generators' style, -Wall -Wextra -Werror
@@ -97,7 +103,7 @@ target_include_directories(damperctl_stm32f407 PRIVATE ${T}/stm32f407)
 fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
   SOURCES ${T}/common/target_main.c ${T}/mps2_an386/board_mps2.c ${T}/mps2_an386/semihost.c
           ${T}/mps2_an386/vectors_mps2.c
-  OBJECTS t_core t_uart t_gen t_rt
+  OBJECTS t_core_exact t_uart t_gen t_rt
   DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP)
 target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
 
