@@ -17,8 +17,8 @@ road_filter: {corner_hz: 0.1, gain: 1.0}
 # Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
 # transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
 # washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
-body_force: {f_c: 0.4731, gain: 8.267}
-accel_highpass: {f_c: 0.4002}
+body_force: {f_c: 0.3171, gain: 15.75}
+accel_highpass: {f_c: 0.2447}
 performance:
   - {signal: susp_travel_front, weight: W_zs}
   - {signal: susp_travel_rear, weight: W_zs_rear}   # the rear stroke weighted apart (its own trade with comfort)
@@ -27,11 +27,11 @@ performance:
   - {signal: body_acc, weight: W_zs2}
   - {signal: pitch_acc, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 0.6308, gain: 0.9715}
-  W_zs_rear: {type: lowpass2, f_c: 0.6447, gain: 3.342}
-  W_zu: {type: bandpass2, f_hi: 6064.0, f_lo: 583.9, gain: 1.024}
-  W_zs2: {type: bandpass2, f_hi: 18.99, f_lo: 1.958, gain: 47.07}
-  W_u: {type: highpass1, f_c: 12.23, gain: 87.83}
-  W_n: {type: constant, gain: 0.4659}
-gamma_factor: 1.0
+  W_zs: {type: lowpass2, f_c: 0.6171, gain: 0.8836}
+  W_zs_rear: {type: lowpass2, f_c: 0.7043, gain: 4.409}
+  W_zu: {type: bandpass2, f_hi: 12600.0, f_lo: 526.5, gain: 0.887}
+  W_zs2: {type: bandpass2, f_hi: 20.24, f_lo: 2.198, gain: 33.6}
+  W_u: {type: highpass1, f_c: 5.465, gain: 34.11}
+  W_n: {type: constant, gain: 0.6134}
+gamma_factor: 2.38
 discretization: {rate_hz: 1000.0, method: tustin}
