@@ -51,7 +51,9 @@ def apply(d, paths, x):
         node = d
         for p in path[:-1]:
             node = node[p]
-        node[path[-1]] = float(v)
+        # 4 significant digits, as printed: the design scored is the one a user pastes (an
+        # H-infinity synthesis can be sensitive to the last digits of its weights)
+        node[path[-1]] = float(f"{float(v):.4g}")
     d["gamma_factor"] = max(1.0, d["gamma_factor"])
     for w in d["weights"].values():
         if "f_lo" in w and "f_hi" in w and w["f_hi"] <= w["f_lo"]:
