@@ -17,8 +17,8 @@ road_filter: {corner_hz: 0.1, gain: 1.0}
 # Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
 # transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
 # washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
-body_force: {f_c: 0.2247, gain: 142.4}
-accel_highpass: {f_c: 0.1333}
+body_force: {f_c: 0.1806, gain: 105.3}
+accel_highpass: {f_c: 0.1143}
 performance:
   - {signal: susp_travel_front, weight: W_zs}
   - {signal: susp_travel_rear, weight: W_zs}
@@ -27,10 +27,10 @@ performance:
   - {signal: passenger_acc_1, weight: W_zs2}
   - {signal: passenger_acc_2, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 0.8111, gain: 1.548}
-  W_zu: {type: bandpass2, f_hi: 1676.0, f_lo: 135.4, gain: 0.5961}
-  W_zs2: {type: bandpass2, f_hi: 71.58, f_lo: 0.5839, gain: 115.5}
-  W_u: {type: highpass1, f_c: 214.8, gain: 86.02}
-  W_n: {type: constant, gain: 2.278}
-gamma_factor: 1.665
+  W_zs: {type: lowpass2, f_c: 1.52, gain: 1.397}
+  W_zu: {type: bandpass2, f_hi: 1260.0, f_lo: 206.0, gain: 0.2997}
+  W_zs2: {type: bandpass2, f_hi: 59.49, f_lo: 0.6899, gain: 105.0}
+  W_u: {type: highpass1, f_c: 242.9, gain: 65.27}
+  W_n: {type: constant, gain: 1.951}
+gamma_factor: 2.377
 discretization: {rate_hz: 1000.0, method: tustin}
