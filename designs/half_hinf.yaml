@@ -17,8 +17,8 @@ road_filter: {corner_hz: 0.1, gain: 1.0}
 # Robustness additions (docs/DESIGN_NOTES.md "Robust designs"): a body force per corner (payload, load
 # transfer) through W_F = g / (s/w + 1) [kN] whose weighted stroke forbids cancelling the spring, and a
 # washout s / (s + w) on every accelerometer inside the design (zero DC gain from accelerometers).
-body_force: {f_c: 0.3171, gain: 15.75}
-accel_highpass: {f_c: 0.2447}
+body_force: {f_c: 0.2214, gain: 12.68}
+accel_highpass: {f_c: 0.2838}
 performance:
   - {signal: susp_travel_front, weight: W_zs}
   - {signal: susp_travel_rear, weight: W_zs_rear}   # the rear stroke weighted apart (its own trade with comfort)
@@ -27,11 +27,11 @@ performance:
   - {signal: body_acc, weight: W_zs2}
   - {signal: pitch_acc, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 0.6171, gain: 0.8836}
-  W_zs_rear: {type: lowpass2, f_c: 0.7043, gain: 4.409}
-  W_zu: {type: bandpass2, f_hi: 12600.0, f_lo: 526.5, gain: 0.887}
-  W_zs2: {type: bandpass2, f_hi: 20.24, f_lo: 2.198, gain: 33.6}
-  W_u: {type: highpass1, f_c: 5.465, gain: 34.11}
-  W_n: {type: constant, gain: 0.6134}
-gamma_factor: 2.38
+  W_zs: {type: lowpass2, f_c: 0.3921, gain: 0.9771}
+  W_zs_rear: {type: lowpass2, f_c: 0.7316, gain: 5.314}
+  W_zu: {type: bandpass2, f_hi: 11870.0, f_lo: 314.4, gain: 0.51}
+  W_zs2: {type: bandpass2, f_hi: 24.28, f_lo: 2.651, gain: 62.34}
+  W_u: {type: highpass1, f_c: 7.167, gain: 39.17}
+  W_n: {type: constant, gain: 0.7571}
+gamma_factor: 2.297
 discretization: {rate_hz: 1000.0, method: tustin}
