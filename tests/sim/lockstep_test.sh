@@ -40,15 +40,17 @@ grep -Eq '"samples_resent": [1-9]' "$tmp/s2.json" || fail "run 2: nothing re-sen
 grep -Eq 'repeated [1-9]' "$tmp/fw2" || fail "run 2: the firmware saw no repeated sample: $(cat "$tmp/fw2")"
 
 # 3. Firmware goes silent after 100 samples: re-sent for --command-timeout-ms, then exit 4.
+# (1.5 s: long enough that a fake firmware descheduled on a loaded machine is not taken for dead
+# before sample 100; the run still ends well inside the 5 s bound below.)
 url='udpm://239.255.76.67:7703?ttl=0'
 "$fw" --lcm-url "$url" --stop-after 100 --idle-exit-ms 1000 & fw_pid=$!
 t0=$(date +%s%N)
-"$sim" $common --duration 1 --lcm-url "$url" --command-timeout-ms 300 --summary-json "$tmp/s3.json" 2>"$tmp/err3"
+"$sim" $common --duration 1 --lcm-url "$url" --command-timeout-ms 1500 --summary-json "$tmp/s3.json" 2>"$tmp/err3"
 rc=$?
 t1=$(date +%s%N)
 wait "$fw_pid"; fw_pid=
 [ $rc -eq 4 ] || fail "run 3: exit $rc, expected 4"
-grep -q 'firmware dead (no COMMANDS for sample 100 within 300 ms' "$tmp/err3" || fail "run 3: $(cat "$tmp/err3")"
+grep -q 'firmware dead (no COMMANDS for sample 100 within 1500 ms' "$tmp/err3" || fail "run 3: $(cat "$tmp/err3")"
 grep -q '"steps": 100,' "$tmp/s3.json" || fail "run 3: steps: $(cat "$tmp/s3.json")"
 [ $(( (t1 - t0) / 1000000 )) -lt 5000 ] || fail "run 3: took $(( (t1 - t0) / 1000000 )) ms"
 
