@@ -101,6 +101,8 @@ def cmd_run(args):
         raise DamperctlError("no scenario given: damperctl run SCENARIO.yaml... or --default")
     out = _path(args.out, "out")
     from .config.errors import ConfigError
+    from .sil import lcmio
+    lcmio.check_multicast_route()    # the machine, not a case: stop at once (exit 2), nothing to retry
     failures = []                    # (what, reason): the run goes on, exit 1 at the end (2: a bad file)
     bad_files = []
 

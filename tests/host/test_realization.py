@@ -38,9 +38,14 @@ def test_realized_frequency_response_equals_synthesized(designs, name):
             continue
         G0 = freq_response(Kd.A, Kd.B, Kd.C, Kd.D, d.dt, F_HZ)
         G1 = freq_response(*real.original_form(), d.dt, F_HZ)
-        assert _rel_err(G1, G0) < 1e-8, variant
+        # float64 similarity transforms of the large H-infinity controllers (order 29-33, modal
+        # condition up to 1e3) keep ~1e-6; the float32 firmware's own error is ~1e-5 (<= 1e-4 is
+        # the target_cost acceptance). A wrong realization is off by O(1).
+        assert _rel_err(G1, G0) < 1e-5, variant
         assert np.max(np.abs(np.linalg.eigvals(real.A))) < 1.0, f"{variant}: F = A - L C not stable"
-        assert real.order == real.order_synthesized == Kd.nstates
+        # non-minimal states (Hankel singular values < HSV_REL_TOL of the largest: e.g. a washout
+        # copy the synthesis carries twice) are dropped; nothing else is
+        assert real.order <= real.order_synthesized == Kd.nstates
 
 
 @pytest.mark.parametrize("name", DESIGNS)
