@@ -68,6 +68,9 @@ def load_params(path, overrides: dict | None = None) -> PlantParams:
     d = check(path, "", raw, top)
     spec = PLANT_PARAMETERS[d["plant"]]
     params = d["parameters"]
+    for k in params:
+        if not isinstance(k, str):
+            raise ConfigError(path, f"parameters.{k!r}", params[k], "keys must be parameter names (strings)")
     unknown = sorted(set(params) - set(spec))
     if unknown:
         raise ConfigError(path, f"parameters.{unknown[0]}", params[unknown[0]],
