@@ -5,6 +5,8 @@ missing keys, wrong types and out-of-range values raise ``ConfigError`` naming f
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
 import re
 from dataclasses import dataclass
@@ -113,3 +115,20 @@ def is_finite_number(v) -> bool:
 
 def _join(prefix, key):
     return f"{prefix}.{key}" if prefix else str(key)
+
+
+def file_sha256(path) -> str:
+    """sha256 (hex) of a file's bytes, cached on (path, mtime, size): runs and sweeps hash the same
+    binaries and plant files many times."""
+    p = Path(path)
+    st = p.stat()
+    return _sha256_cached(str(p), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _sha256_cached(p: str, mtime_ns: int, size: int) -> str:
+    h = hashlib.sha256()
+    with open(p, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()

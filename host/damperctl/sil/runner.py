@@ -5,7 +5,6 @@ run succeeded); ``metrics.json`` is computed from the logs and written atomicall
 """
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
 import os
@@ -18,6 +17,7 @@ import time
 from pathlib import Path
 
 from ..config.errors import DamperctlError
+from ..config.files import file_sha256
 from ..config.progress import Progress
 from ..config.root import root
 from . import lcmio
@@ -237,18 +237,6 @@ def write_json_atomic(path: Path, data):
     tmp.replace(path)
 
 
-def _sha256_file(p: Path) -> str:
-    st = p.stat()
-    return _sha256_cached(str(p), st.st_mtime_ns, st.st_size)
-
-
-@functools.lru_cache(maxsize=64)
-def _sha256_cached(p: str, mtime_ns: int, size: int) -> str:
-    h = hashlib.sha256()
-    with open(p, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 # the host code that turns a log into metrics: a change re-runs the cases (--resume)
@@ -262,17 +250,17 @@ def case_inputs(scn, road, case, extra_sim_args=()) -> dict:
     (<road>__<case>.case.json) for `damperctl run --resume`."""
     pkg = Path(__file__).resolve().parents[1]
     gains = root() / "firmware" / "gen" / f"{case['controller']}_gains.h"
-    d = {"plant_file": _sha256_file(scn.case_plant_file(case)),
-         "gains_header": _sha256_file(gains) if gains.exists() else None,
-         "firmware": _sha256_file(Path(lcmio.binary("firmware/damperctl-fw"))),
-         "simulator": _sha256_file(Path(lcmio.binary("sim/damperctl-sim"))),
+    d = {"plant_file": file_sha256(scn.case_plant_file(case)),
+         "gains_header": file_sha256(gains) if gains.exists() else None,
+         "firmware": file_sha256(Path(lcmio.binary("firmware/damperctl-fw"))),
+         "simulator": file_sha256(Path(lcmio.binary("sim/damperctl-sim"))),
          "scenario_entry": hashlib.sha256(json.dumps(
              {"road": {k: v for k, v in road.items() if k != "record_path"}, "case": case, "rate_hz": scn.rate_hz,
               "substeps": scn.substeps, "mode": scn.mode, "plant": scn.plant, "sim_args": list(map(str, extra_sim_args))},
              sort_keys=True).encode()).hexdigest(),
          "metrics_code": hashlib.sha256(b"".join((pkg / m).read_bytes() for m in METRICS_SOURCES)).hexdigest()}
     if road.get("record_path"):
-        d["record"] = _sha256_file(Path(road["record_path"]))
+        d["record"] = file_sha256(Path(road["record_path"]))
     return d
 
 
@@ -287,7 +275,7 @@ def _resumable(outdir: Path, stem: str, digest: str):
     try:
         rec = json.loads(rec_p.read_text())
         if (rec.get("digest") == digest and log.is_file() and log.stat().st_size == rec.get("log_bytes")
-                and _sha256_file(log) == rec.get("log_sha256") and isinstance(rec.get("run"), dict)
+                and file_sha256(log) == rec.get("log_sha256") and isinstance(rec.get("run"), dict)
                 and isinstance(rec["run"].get("metrics"), dict)):
             return rec["run"]
     except (OSError, ValueError, AttributeError):
@@ -387,7 +375,7 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
             if digest is not None:
                 write_json_atomic(outdir / f"{stem}.case.json", {
                     "digest": digest, "inputs": case_inputs(scn, road, case, extra_sim_args),
-                    "log_bytes": log.stat().st_size, "log_sha256": _sha256_file(log), "run": run})
+                    "log_bytes": log.stat().st_size, "log_sha256": file_sha256(log), "run": run})
             if progress:
                 say(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
                     f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config.errors import ConfigError, DamperctlError
-from ..config.files import ID, ID_PATTERN, Field, check, load_yaml
+from ..config.files import ID, ID_PATTERN, Field, check, file_sha256, load_yaml
 from ..config.params import load_params
 from ..config.root import find_root, root
 from .metrics import FINAL_S
@@ -362,21 +362,11 @@ def inproc_binary(root_dir: Path) -> Path:
     return Path(root_dir) / "build" / "cmake" / "sil" / "damperctl-sil-inproc"
 
 
-@functools.lru_cache(maxsize=8)
-def _sha256_of(path: str, mtime: float, size: int) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def binary_sha256(root_dir) -> str:
     p = inproc_binary(root_dir)
     if not p.exists():
         raise DamperctlError(f"{p} missing: run `make build`")
-    st = p.stat()
-    return _sha256_of(str(p), st.st_mtime, st.st_size)
+    return file_sha256(p)
 
 
 def worker_root(hint: str) -> Path:

@@ -226,10 +226,6 @@ def box_points(n_random=N_RANDOM, seed=0):
     return pts
 
 
-def _worst(v):
-    return max(v) if isinstance(v, list) else v
-
-
 def parameter_box(plant, Kd, sensors, dt, n_random=N_RANDOM, seed=0, progress=None):
     """Stability and W_k ratio of the fixed controller over the parameter box (module doc)."""
     key = comfort_signal(plant)
