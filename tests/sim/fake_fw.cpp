@@ -62,7 +62,8 @@ void on_sensors(const lcm_recv_buf_t* rbuf, const char*, void* user) {
     f->dropped = true;
     return;
   }
-  if (f->stop_after >= 0 && f->answered >= f->stop_after) return;
+  // silent from sample seq stop_after on (by seq: a re-sent sample answered twice must not count twice)
+  if (f->stop_after >= 0 && s.seq >= f->stop_after) return;
   damperctl_msgs_actuator_command_t c{};
   c.utime = s.utime;
   c.seq = f->answered;
