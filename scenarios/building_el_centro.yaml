@@ -6,6 +6,7 @@ plant: building_mr_damper
 rate_hz: 1000.0
 substeps: 10
 mode: lockstep
+truth_decimation: 1             # the state every period: the report draws the MR hysteresis from it
 roads:
   - {id: el_centro, type: earthquake, record: data/ground_motion/elcentro_ns_1940.txt, record_dt: 0.02,
      time_scale: 0.2, units: m/s2, duration_s: 12.0}

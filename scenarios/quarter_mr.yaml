@@ -7,6 +7,7 @@ plant: quarter_car
 rate_hz: 1000.0
 substeps: 10
 mode: lockstep
+truth_decimation: 1             # the state every period: the report draws the MR hysteresis from it
 roads:
   - {id: hump_70kmh, type: hump, speed_kmh: 70.0, duration_s: 5.0, height_m: 0.01, length_m: 0.10, start_s: 1.0}
   - {id: iso_C_72kmh, type: iso, class: C, speed_kmh: 72.0, duration_s: 60.0, seed: 8608, fade_in_m: 20.0}

@@ -24,7 +24,7 @@ target_link_libraries(damperctl_sim
 target_compile_options(damperctl_sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 
 find_package(Threads REQUIRED)
-add_executable(damperctl-sim main.cpp log_writer.cpp)
+add_executable(damperctl-sim main.cpp log_writer.cpp period_log.cpp)
 target_link_libraries(damperctl-sim PRIVATE damperctl_sim lcm_shared Threads::Threads damperctl_rt_posix)
 target_compile_options(damperctl-sim PRIVATE ${DAMPERCTL_SIM_WARNINGS})
 

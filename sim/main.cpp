@@ -12,6 +12,7 @@
 
 #include "lcm_util.hpp"
 #include "log_writer.hpp"
+#include "period_log.hpp"
 #include "plant_file.hpp"
 #include "sim_app.hpp"
 
@@ -61,8 +62,13 @@ void usage() {
       "  --resend-ms MS            lockstep: publish a sample again when its command is MS late;\n"
       "                            the interval doubles up to 100 ms (default 2)\n"
       "  --log FILE                lockstep: write the run's log (LCM log format, event times in\n"
-      "                            simulated time): RUN_INFO, TRUTH, SENSORS, the command that\n"
-      "                            answered each sample, every CONTROLLER_STATUS heard\n"
+      "                            simulated time): RUN_INFO, every CONTROLLER_STATUS heard, and\n"
+      "                            per period the sample sent, the command that answered it and\n"
+      "                            the plant outputs, in PERIODS blocks (period_block_t), with the\n"
+      "                            TRUTH (full state) every --truth-decimation periods\n"
+      "  --log-block-periods N     periods per PERIODS block (default 100; 0: one SENSORS, COMMANDS\n"
+      "                            and TRUTH event per period instead, ~10x larger)\n"
+      "  --truth-decimation N      log the TRUTH of every N-th period (default 1: every period)\n"
       "  --run-info FILE           with --log: an encoded run_info_t, the log's first event\n"
       "  --max-speed F             lockstep at most F x real time (0 = unlimited; a logger must keep up)\n"
       "  --rt-priority P           realtime: SCHED_FIFO priority 1..99 and locked memory (default %d;\n"
@@ -90,8 +96,10 @@ struct Outbox {
 
 class LcmRun {
  public:
-  LcmRun(const SimOptions& opt, SimSession& session, lcm_t* lcm, LogWriter* log)
-      : opt_(opt), session_(session), lcm_(lcm), fd_(lcm_get_fileno(lcm)), log_(log) {
+  LcmRun(const SimOptions& opt, SimSession& session, lcm_t* lcm, LogWriter* log, PeriodLog* periods,
+         int truth_decimation)
+      : opt_(opt), session_(session), lcm_(lcm), fd_(lcm_get_fileno(lcm)), log_(log), periods_(periods),
+        truth_decimation_(truth_decimation) {
     inbox_.realtime = opt.mode == RunMode::realtime;
   }
 
@@ -110,6 +118,8 @@ class LcmRun {
     lcm_subscription_t* sub = lcm_subscribe(lcm_, "COMMANDS", on_command, this);
     const double wall0 = monotonic_s();
     const int rc = opt_.mode == RunMode::lockstep ? lockstep(summary) : realtime(summary);
+    // a run cut short keeps the periods so far (the last one may be unanswered)
+    if (periods_) periods_->flush(log_ts_);
     summary.wall_s = monotonic_s() - wall0;
     summary.sim_s = static_cast<double>(summary.steps) * session_.period_s();
     summary.commands_invalid += inbox_.undecodable;
@@ -136,7 +146,8 @@ class LcmRun {
       // samples) and answers to older samples are dropped by sample_seq
       in->latest = msg;
       in->matched = true;
-      if (self->log_) self->log_->write(self->log_ts_, "COMMANDS", rbuf->data, rbuf->data_size);
+      if (self->periods_) self->periods_->command(msg, self->log_ts_);
+      else if (self->log_) self->log_->write(self->log_ts_, "COMMANDS", rbuf->data, rbuf->data_size);
     }
   }
 
@@ -193,8 +204,9 @@ class LcmRun {
     sensors_len_ = ns;
     compute_s_ += monotonic_s() - c0;
     if (log_) {
-      log_->write(log_ts_, "TRUTH", out_.truth.data(), static_cast<std::size_t>(nt));
-      log_->write(log_ts_, "SENSORS", out_.sensors.data(), static_cast<std::size_t>(ns));
+      if (k % truth_decimation_ == 0) log_->write(log_ts_, "TRUTH", out_.truth.data(), static_cast<std::size_t>(nt));
+      if (periods_) periods_->sample(out_.sensor_msg, out_.truth_msg);
+      else log_->write(log_ts_, "SENSORS", out_.sensors.data(), static_cast<std::size_t>(ns));
     }
     return lcm_publish(lcm_, "TRUTH", out_.truth.data(), static_cast<unsigned>(nt)) == 0 &&
            lcm_publish(lcm_, "SENSORS", out_.sensors.data(), static_cast<unsigned>(ns)) == 0;
@@ -238,6 +250,7 @@ class LcmRun {
       pace(k + 1, wall0);
     }
     s.sim_step_us = 1e6 * compute_s_ / static_cast<double>(n);
+    if (periods_) periods_->flush(log_ts_);  // before the final status: event times stay in order
     if (log_) {
       // End of run: the firmware's status after the last sample belongs in the log. Asked for
       // by publishing the last sample again (the firmware answers a repeated sample with the
@@ -322,6 +335,8 @@ class LcmRun {
   int fd_;
   double compute_s_ = 0.0;  // [s] plant, sensors and encoding, without LCM calls
   LogWriter* log_;
+  PeriodLog* periods_;           // lockstep log in PERIODS blocks (nullptr: per-period events)
+  int truth_decimation_;         // log the TRUTH of every N-th period
   std::int64_t log_ts_ = 0;      // [us] simulated time: the timestamp of the events logged now
   int sensors_len_ = 0;          // encoded length of the current SENSORS (re-sent as is)
   std::int64_t resent_ = 0;
@@ -343,6 +358,7 @@ int main(int argc, char** argv) {
   std::string latency_json;
   long long resend_ms = 2;
   std::string log_path, run_info_path;
+  long long block_periods = 100, truth_decimation = 1;
   try {
     parse_sim_options(argc, argv, opt, [&](const std::string& o, ArgCursor& args) {
       if (o == "--max-speed") {
@@ -367,6 +383,18 @@ int main(int argc, char** argv) {
       }
       if (o == "--log") {
         log_path = args.value(o);
+        return true;
+      }
+      if (o == "--log-block-periods") {
+        block_periods = parse_integer(o, args.value(o));
+        if (block_periods < 0 || block_periods > kMaxBlockPeriods)
+          throw UsageError("option --log-block-periods: must be 0.." + std::to_string(kMaxBlockPeriods));
+        return true;
+      }
+      if (o == "--truth-decimation") {
+        truth_decimation = parse_integer(o, args.value(o));
+        if (truth_decimation < 1 || truth_decimation > 1000000)
+          throw UsageError("option --truth-decimation: must be 1..1000000");
         return true;
       }
       if (o == "--run-info") {
@@ -468,10 +496,13 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  std::unique_ptr<PeriodLog> periods;
+  if (log && block_periods > 0) periods = std::make_unique<PeriodLog>(*log, static_cast<int>(block_periods));
+
   RunSummary summary;
   int rc;
   {
-    LcmRun run(opt, *session, lcm, log.get());
+    LcmRun run(opt, *session, lcm, log.get(), periods.get(), static_cast<int>(truth_decimation));
     run.max_speed_ = max_speed;
     run.resend_ms_ = static_cast<int>(resend_ms);
     rc = run.run(summary, run_info);

@@ -424,7 +424,7 @@ static logged_cmd_t *find_cmd(logged_cmd_t *cmds, long n, int64_t sample_seq)
 typedef struct {
     bytes_t *sensors;
     logged_cmd_t *cmds;
-    long n_sensors, cap_sensors, n_cmds, cap_cmds, n_status, n_other, undecodable;
+    long n_sensors, cap_sensors, n_cmds, cap_cmds, n_status, n_other, n_periods, undecodable;
     damperctl_msgs_controller_status_t last_status;
     bool have_status;
     run_info_t ri;
@@ -508,6 +508,8 @@ static bool collect_event(collected_t *c, const char *path, int64_t eventnum, co
         if (c->have_status) damperctl_msgs_controller_status_t_decode_cleanup(&c->last_status);
         c->last_status = st;
         c->have_status = true;
+    } else if (strcmp(channel, "PERIODS") == 0) {
+        c->n_periods++; /* period_block_t: a block log, read expanded (damperctl replay) */
     } else {
         c->n_other++;
     }
@@ -588,6 +590,11 @@ static int replay(const options_t *optp, collected_t *c)
     if (fw_app_check_gains(gains) != NULL || !fw_app_init(&app, gains)) {
         fprintf(stderr, "damperctl-fw-replay: design '%s' rejected by the core: %s\n", controller,
                 fw_app_check_gains(gains) ? fw_app_check_gains(gains) : "invalid");
+        return EXIT_USAGE;
+    }
+    if (n_sensors == 0 && c->n_periods > 0) {
+        fprintf(stderr, "damperctl-fw-replay: %s stores its periods in %ld PERIODS blocks (a simulator-written run "
+                "log): replay it with `damperctl replay`, which expands them\n", opt.log_path, c->n_periods);
         return EXIT_USAGE;
     }
     if (n_sensors == 0) {

@@ -70,20 +70,10 @@ def expected_logs(scenario_dir: Path | None = None):
 
 
 def filter_log(src: Path, dst: Path, keep=KEEP) -> int:
-    """Copy the events of the kept channels (same timestamps, renumbered); returns the count."""
-    import lcm
-    tmp = dst.with_suffix(".lcmlog.part")
-    tmp.unlink(missing_ok=True)
-    n = 0
-    r, w = lcm.EventLog(str(src), "r"), lcm.EventLog(str(tmp), "w", overwrite=True)
-    for ev in r:
-        if ev.channel in keep:
-            w.write_event(ev.timestamp, ev.channel, ev.data)
-            n += 1
-    r.close()
-    w.close()
-    tmp.replace(dst)
-    return n
+    """Copy the events of the kept channels, PERIODS blocks expanded (same timestamps, renumbered:
+    damperctl-fw-replay reads one event per message); returns the count."""
+    from ..sil.logfile import write_expanded
+    return write_expanded(src, dst, keep)
 
 
 def update(golden_dir: Path | None = None, progress=True):
@@ -149,11 +139,20 @@ def replay(log, *args, check=False):
         r = ReplayResult(1, f"{log}: the log is damaged or partial:\n" + "".join(f"  {p}\n" for p in problems)
                          + "FAIL\n", "")
     else:
-        try:
-            p = subprocess.run([replay_bin(), str(log), *map(str, args)], capture_output=True, text=True,
-                               errors="replace", env=lcmio.env_with_lcm_lib(), timeout=120)
-        except subprocess.TimeoutExpired:
-            raise DamperctlError(f"damperctl-fw-replay on {log}: no answer within 120 s") from None
+        from ..sil.logfile import PERIODS, scan, write_expanded
+        with tempfile.TemporaryDirectory(prefix="damperctl-replay-") as tmp:
+            feed = log
+            if any(ev.channel == PERIODS for ev in scan(log, expand_blocks=False).events):
+                # a block log (sim --log): damperctl-fw-replay reads one event per message
+                feed = Path(tmp) / Path(log).name
+                write_expanded(log, feed)
+            try:
+                p = subprocess.run([replay_bin(), str(feed), *map(str, args)], capture_output=True, text=True,
+                                   errors="replace", env=lcmio.env_with_lcm_lib(), timeout=120)
+            except subprocess.TimeoutExpired:
+                raise DamperctlError(f"damperctl-fw-replay on {log}: no answer within 120 s") from None
+        if feed != log:   # name the user's log, not the expanded copy
+            p.stdout, p.stderr = p.stdout.replace(str(feed), str(log)), p.stderr.replace(str(feed), str(log))
         if p.returncode not in (0, 1, 2, EXIT_STALE):
             raise DamperctlError(f"damperctl-fw-replay crashed on {log} (exit {p.returncode}): "
                                  f"{(p.stdout + p.stderr).strip()[-400:]}")

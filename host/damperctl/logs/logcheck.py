@@ -39,7 +39,8 @@ RT_MIN_STRETCH = 5           # [samples] FW_STALE_PERIODS
 def _types():
     m = lcmio.msgs()
     return {"SENSORS": m.sensor_sample_t, "COMMANDS": m.actuator_command_t, "TRUTH": m.plant_truth_t,
-            "CONTROLLER_STATUS": m.controller_status_t, "RUN_INFO": m.run_info_t}
+            "CONTROLLER_STATUS": m.controller_status_t, "RUN_INFO": m.run_info_t,
+            "PERIODS": m.period_block_t}
 
 
 def _fixed_len(t):
@@ -113,12 +114,14 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
     scan = logfile.scan(path)
     # the file itself: garbage, a cut last event, bad channel names (logfile.scan names them)
     problems += scan.defects
-    for k, ev in enumerate(scan.events):
-        eventnums.append(ev.eventnum)
-        if last_ts is not None and ev.timestamp < last_ts:
+    # file order: event numbers and timestamps as written (PERIODS blocks are expanded in scan.events)
+    for eventnum, ts in scan.file_events:
+        eventnums.append(eventnum)
+        if last_ts is not None and ts < last_ts:
             backwards += 1
-            back_max = max(back_max, last_ts - ev.timestamp)
-        last_ts = ev.timestamp
+            back_max = max(back_max, last_ts - ts)
+        last_ts = ts
+    for k, ev in enumerate(scan.events):
         c = ch.setdefault(ev.channel, {"n": 0, "bad": 0, "ts": [], "seq": [], "utime": [], "sample_seq": []})
         c["n"] += 1
         c["ts"].append(ev.timestamp)
@@ -128,13 +131,16 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
         if data[:8] != fps[ev.channel] or (fixed[ev.channel] is not None and len(data) != fixed[ev.channel]):
             c["bad"] += 1
             continue
-        if ev.channel in ("RUN_INFO", "CONTROLLER_STATUS"):
+        if ev.channel in ("RUN_INFO", "CONTROLLER_STATUS", "PERIODS"):
             m = logfile.decode(types[ev.channel], data)
             if m is None:
                 c["bad"] += 1
                 continue
             if ev.channel == "RUN_INFO":
                 run_infos.append((k, m))
+                continue
+            if ev.channel == "PERIODS":   # a block left unexpanded: scan.defects says why
+                c["bad"] += 1
                 continue
             statuses.append(m)
         utime, seq = _Q2.unpack_from(data, 8)
@@ -145,7 +151,7 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
         if ev.channel == "SENSORS" and first_sample_event is None:
             first_sample_event = k
 
-    report = {"log": str(path), "events": len(eventnums), "channels": {}}
+    report = {"log": str(path), "events": len(eventnums), "period_blocks": scan.blocks, "channels": {}}
     for name, c in sorted(ch.items()):
         r = {"count": c["n"], "undecodable": c["bad"], **_timing(c["ts"])}
         if c["bad"]:
@@ -274,7 +280,8 @@ def assert_log_ok(path, **kw) -> dict:
 
 
 def format_report(r) -> str:
-    lines = [f"{r['log']}: {'OK' if r['ok'] else 'FAIL'} ({r['events']} events)"]
+    blocks = f", {r['period_blocks']} PERIODS blocks expanded" if r.get("period_blocks") else ""
+    lines = [f"{r['log']}: {'OK' if r['ok'] else 'FAIL'} ({r['events']} events in the file{blocks})"]
     if "run_info" in r:
         i = r["run_info"]
         lines.append(f"  run: {i['scenario']} / {i['road']} / {i['case']} ({i['controller']}, {i['mode']}, "

@@ -55,8 +55,11 @@ class Run:
         if bad:
             raise DamperctlError(f"{self.path}: metrics {', '.join(bad)} are not finite "
                                  f"({len(decoded['TRUTH'])} truth samples): no report from this log")
+        # the plant state where the log has it: every truth_decimation-th period of a block log
         truth = sorted(decoded["TRUTH"], key=lambda m: m.seq)
-        self.x = np.array([m.x[:m.n_x] for m in truth]) if truth else np.zeros((0, 0))
+        full = [(i, m) for i, m in enumerate(truth) if m.n_x > 0]
+        self.x = np.array([m.x[:m.n_x] for _, m in full]) if full else np.zeros((0, 0))
+        self.x_index = np.array([i for i, _ in full], dtype=int)   # rows of self.arr with a state
         del decoded
 
     @property
@@ -106,8 +109,9 @@ def _check_reportable(path, info, decoded):
                              "simulator logged, and this log has none (a golden log keeps only what the replay "
                              "needs: check it with `damperctl replay`)")
     n_u = truth[0].n_u
+    n_x = max(m.n_x for m in truth)     # 0: a period of a PERIODS block without its state
     for m in truth:
-        if (m.n_z != len(names) or m.n_u != n_u or m.n_r != truth[0].n_r or m.n_x != truth[0].n_x or not 0 <= m.n_x <= len(m.x)
+        if (m.n_z != len(names) or m.n_u != n_u or m.n_r != truth[0].n_r or m.n_x not in (0, n_x) or not 0 <= m.n_x <= len(m.x)
                 or not 0 <= m.n_u <= len(m.force_applied) or not 0 <= m.n_r <= len(m.road)):
             raise DamperctlError(f"{path}: TRUTH seq {m.seq} holds {m.n_z} outputs / {m.n_u} actuators, the "
                                  f"plant file {len(names)} / {n_u}: log and RUN_INFO do not belong together")
@@ -198,7 +202,7 @@ def hysteresis_figure(outdir: Path, name, runs, labels):
         if r.x.shape[0] == 0 or r.x.shape[1] < 2 * n or r.arr["force"].shape[1] <= j:
             continue
         x, xd = r.x[:, :n] @ bf, r.x[:, n:2 * n] @ bf
-        F = -r.arr["force"][:, j]
+        F = -r.arr["force"][r.x_index, j]
         col = case_color(r.info["case_id"])
         axes[0].plot(1e3 * x, F, lw=0.5, color=col, label=lab)
         axes[1].plot(1e3 * xd, F, lw=0.5, color=col, label=lab)

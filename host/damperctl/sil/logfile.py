@@ -7,6 +7,13 @@ Here each of those is a named *defect* of the scan, and the events before and af
 
 File format (lcm/eventlog.c), big-endian: per event the sync word 0xEDA1DA01, int64 event number,
 int64 timestamp [us], int32 channel length, int32 data length, the channel name, the data.
+
+A lockstep run log (written by the simulator) stores its periods in PERIODS blocks
+(lcmtypes/period_block_t.lcm): :func:`scan` expands each block back into the TRUTH, SENSORS and
+COMMANDS events of its periods, so every reader sees one stream whatever the log's layout. The
+SENSORS and COMMANDS are the bytes that were on the wire; a period's TRUTH is the logged TRUTH
+event where there is one (every --truth-decimation periods), else rebuilt from the block (outputs,
+road, forces and power as float32, no state: n_x = 0).
 """
 from __future__ import annotations
 
@@ -48,14 +55,17 @@ class Scan:
     defects: list = field(default_factory=list)   # named problems of the file itself
     cut: bool = False                               # the last event is incomplete
     trailing: int = 0                               # bytes of garbage after the last event
+    file_events: list = field(default_factory=list)  # [(eventnum, timestamp)] of the file, in file order
+    blocks: int = 0                                 # PERIODS blocks expanded into events
 
     @property
     def ok(self):
         return not self.defects
 
 
-def scan(path) -> Scan:
-    """All events of the log at path and the defects of the file. Raises LogError (a named error)
+def scan(path, expand_blocks=True) -> Scan:
+    """All events of the log at path and the defects of the file, PERIODS blocks expanded (see the
+    module doc; expand_blocks False: the events as in the file). Raises LogError (a named error)
     when the file cannot be read or holds no event header at all."""
     path = Path(path)
     try:
@@ -123,6 +133,90 @@ def scan(path) -> Scan:
     if not s.events and buf:
         raise LogError(f"{path}: not an LCM log ({n} bytes, no event found: "
                        f"{'; '.join(s.defects[:2]) or 'no sync word'})")
+    s.file_events = [(ev.eventnum, ev.timestamp) for ev in s.events]
+    if expand_blocks and any(ev.channel == PERIODS for ev in s.events):
+        expand(s)
+    return s
+
+
+PERIODS = "PERIODS"
+_SEQ = struct.Struct(">qq")   # utime, seq after the 8-byte fingerprint (every damperctl stream type)
+# period_block_t limits (lcmtypes/period_block_t.lcm) and the fixed arrays of the per-period types
+_BLOCK_LIMITS = {"n_y": 8, "n_c": 4, "n_z": 16, "n_r": 4, "n_u": 4}
+
+
+def _pad(values, n):
+    v = [float(x) for x in values]
+    return v + [0.0] * (n - len(v))
+
+
+def _block_problem(b):
+    """Why a decoded period_block_t cannot be expanded, or None."""
+    if not 1 <= b.n <= 10000:
+        return f"n = {b.n} periods (1..10000)"
+    for k, hi in _BLOCK_LIMITS.items():
+        if not 0 <= getattr(b, k) <= hi:
+            return f"{k} = {getattr(b, k)} (0..{hi})"
+    bad = [u for u in b.command_n_u if not 0 <= u <= b.n_c]
+    if bad:
+        return f"command_n_u {bad[0]} outside 0..n_c = {b.n_c}"
+    return None
+
+
+def expand(s: Scan) -> Scan:
+    """Replaces every PERIODS block of s.events by its periods' TRUTH, SENSORS, COMMANDS events (the
+    order a per-period log has; event number and offset: the block's, timestamp: the sample's
+    utime). A logged TRUTH event of a period in a block moves into that period. A block that does
+    not decode or breaks its limits stays as it is (check-log counts it undecodable) and is named
+    in s.defects."""
+    from .lcmio import msgs
+    m = msgs()
+    blocks, truth_at = {}, {}
+    for i, ev in enumerate(s.events):
+        if ev.channel == PERIODS:
+            b = decode(m.period_block_t, ev.data)
+            why = "does not decode as period_block_t" if b is None else _block_problem(b)
+            if why:
+                s.defects.append(f"PERIODS event {ev.eventnum} at offset {ev.offset}: {why}")
+            else:
+                blocks[i] = b
+        elif ev.channel == "TRUTH" and len(ev.data) >= 24:
+            truth_at.setdefault(_SEQ.unpack_from(ev.data, 8)[1], i)
+    covered = {b.seq + k for b in blocks.values() for k in range(b.n)}
+    moved = {i for q, i in truth_at.items() if q in covered}
+    out = []
+    for i, ev in enumerate(s.events):
+        if i in moved:
+            continue
+        b = blocks.get(i)
+        if b is None:
+            out.append(ev)
+            continue
+        for k in range(b.n):
+            seq, ut = b.seq + k, b.sample_utime[k]
+            j = truth_at.get(seq)
+            if j is not None:
+                truth = s.events[j].data
+            else:
+                t = m.plant_truth_t()
+                t.utime, t.seq, t.n_x = ut, seq, 0
+                t.n_z, t.z = b.n_z, _pad(b.z[k], 16)
+                t.n_r, t.road = b.n_r, _pad(b.road[k], 4)
+                t.n_u, t.force_applied, t.power = b.n_u, _pad(b.force_applied[k], 4), _pad(b.power[k], 4)
+                truth = t.encode()
+            out.append(Event(ev.eventnum, ut, "TRUTH", truth, ev.offset))
+            y = m.sensor_sample_t()
+            y.utime, y.seq, y.n_y, y.y = ut, seq, b.n_y, _pad(b.y[k], 8)
+            out.append(Event(ev.eventnum, ut, "SENSORS", y.encode(), ev.offset))
+            if b.command_seq[k] >= 0:
+                c = m.actuator_command_t()
+                nu = b.command_n_u[k]
+                c.utime, c.seq, c.sample_seq, c.mode, c.n_u = b.command_utime[k], b.command_seq[k], seq, \
+                    b.command_mode[k], nu
+                c.force, c.voltage = _pad(b.force[k], 4), _pad(b.voltage[k], 4)
+                out.append(Event(ev.eventnum, ut, "COMMANDS", c.encode(), ev.offset))
+    s.events = out
+    s.blocks = len(blocks)
     return s
 
 
@@ -132,3 +226,26 @@ def decode(t, data):
         return t.decode(data)
     except DECODE_ERRORS:
         return None
+
+
+def write_expanded(src, dst, keep=None) -> int:
+    """Copies the log at src to dst with its PERIODS blocks expanded (one event per message, the
+    layout of a per-period log; timestamps kept, events renumbered), only the channels in keep
+    (None: all). Written to dst.part first, then renamed. Returns the events written. Raises
+    DamperctlError naming the file when src is damaged: an expanded copy of it would hide that."""
+    import lcm
+    s = scan(src)
+    if s.defects:
+        raise DamperctlError(f"{src}: damaged log ({'; '.join(s.defects[:3])}): not copied")
+    dst = Path(dst)
+    tmp = dst.with_name(dst.name + ".part")
+    tmp.unlink(missing_ok=True)
+    w = lcm.EventLog(str(tmp), "w", overwrite=True)
+    n = 0
+    for ev in s.events:
+        if keep is None or ev.channel in keep:
+            w.write_event(ev.timestamp, ev.channel, ev.data)
+            n += 1
+    w.close()
+    tmp.replace(dst)
+    return n

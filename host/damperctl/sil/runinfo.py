@@ -120,7 +120,7 @@ def read(path, scan=None) -> dict | None:
     """The RUN_INFO of a log as a dict (plus parsed "road" and "plant_file"), None if it has none.
     ``scan``: the log's logfile.scan when the caller has it."""
     from . import logfile
-    s = scan if scan is not None else logfile.scan(path)
+    s = scan if scan is not None else logfile.scan(path, expand_blocks=False)
     t = lcmio.msgs().run_info_t
     for ev in s.events:
         if ev.channel == CHANNEL:

@@ -188,7 +188,8 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
         log_args = []
         if sim_logs:
             run_info_file.write_bytes(info.encode())
-            log_args = ["--log", str(part), "--run-info", str(run_info_file)]
+            log_args = ["--log", str(part), "--run-info", str(run_info_file),
+                        "--truth-decimation", str(scn.truth_decimation)]
         fw_argv = firmware_cmd(url, case, scn) if firmware_cmd else [
             lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode]
         fw = subprocess.Popen([*_pin(LOOP_CPU), *fw_argv], env=env, start_new_session=True,
@@ -240,7 +241,7 @@ def write_json_atomic(path: Path, data):
 
 
 # the host code that turns a log into metrics: a change re-runs the cases (--resume)
-METRICS_SOURCES = ("sil/metrics.py", "models/comfort.py")
+METRICS_SOURCES = ("sil/metrics.py", "models/comfort.py", "sil/logfile.py")
 
 
 def case_inputs(scn, road, case, extra_sim_args=()) -> dict:
@@ -256,7 +257,8 @@ def case_inputs(scn, road, case, extra_sim_args=()) -> dict:
          "simulator": file_sha256(Path(lcmio.binary("sim/damperctl-sim"))),
          "scenario_entry": hashlib.sha256(json.dumps(
              {"road": {k: v for k, v in road.items() if k != "record_path"}, "case": case, "rate_hz": scn.rate_hz,
-              "substeps": scn.substeps, "mode": scn.mode, "plant": scn.plant, "sim_args": list(map(str, extra_sim_args))},
+              "substeps": scn.substeps, "mode": scn.mode, "plant": scn.plant, "sim_args": list(map(str, extra_sim_args)),
+              "truth_decimation": scn.truth_decimation},
              sort_keys=True).encode()).hexdigest(),
          "metrics_code": hashlib.sha256(b"".join((pkg / m).read_bytes() for m in METRICS_SOURCES)).hexdigest()}
     if road.get("record_path"):

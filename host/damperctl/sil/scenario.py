@@ -19,7 +19,11 @@ SCENARIO_SPEC = {
     "roads": Field(list),
     "cases": Field(list),
     "frequency_response": Field(dict, required=False, default=None),
+    # log the full plant state (TRUTH) every N-th period; outputs, forces, samples and commands are
+    # logged every period regardless (PERIODS blocks, docs/LCM_TOOLS.md "Run logs")
+    "truth_decimation": Field(int, required=False, default=None, lo=1, hi=1000000),
 }
+TRUTH_DECIMATION = 50   # default: the state at 20 Hz of a 1 kHz run; a 60 s run's log ~4 MB
 ROAD_SPECS = {
     "hump": {"height_m": Field(float, positive=True, hi=0.5), "length_m": Field(float, positive=True, hi=50.0),
              "start_s": Field(float, lo=0.0, hi=100.0)},
@@ -64,6 +68,7 @@ class Scenario:
     roads: list
     cases: list
     frequency_response: dict | None
+    truth_decimation: int = TRUTH_DECIMATION
 
     @property
     def plant_file(self) -> Path:
@@ -120,7 +125,8 @@ def load_scenario(path) -> Scenario:
                                                     "f_lo": Field(float, positive=True), "f_hi": Field(float, positive=True)})
         if fr["road"] not in [r["id"] for r in roads]:
             raise ConfigError(path, "frequency_response.road", fr["road"], "names no road of this scenario")
-    scn = Scenario(d["scenario"], path, d["plant"], d["rate_hz"], d["substeps"], d["mode"], roads, cases, fr)
+    scn = Scenario(d["scenario"], path, d["plant"], d["rate_hz"], d["substeps"], d["mode"], roads, cases, fr,
+                   d["truth_decimation"] or TRUTH_DECIMATION)
     _check_events_against_plants(path, scn)
     return scn
 
