@@ -140,11 +140,10 @@ def test_check_log_passes_on_every_sil_log(runs):
 
 
 def _events(path):
-    import lcm
-    log = lcm.EventLog(str(path), "r")
-    ev = [(e.timestamp, e.channel, bytes(e.data)) for e in log]
-    log.close()
-    return ev
+    """The log's events one per message (PERIODS blocks expanded): the layout of a real-time log,
+    which the doctoring below works on; block logs are doctored in test_period_blocks.py."""
+    from damperctl.sil.logfile import scan
+    return [(e.timestamp, e.channel, e.data) for e in scan(path).events]
 
 
 def _write(path, events):

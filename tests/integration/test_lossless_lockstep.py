@@ -47,11 +47,17 @@ LOSSY_NS = ("ip link set lo up && ip route add 224.0.0.0/4 dev lo && "
 
 
 def _events(path):
-    log = lcm.EventLog(str(path), "r")
-    try:
-        return [(e.eventnum, e.timestamp, e.channel, bytes(e.data)) for e in log]
-    finally:
-        log.close()
+    """The log's events, PERIODS blocks expanded into the periods' TRUTH, SENSORS, COMMANDS."""
+    from damperctl.sil.logfile import scan
+    s = scan(path)
+    assert s.blocks > 0 and not s.defects, s.defects
+    return [(e.eventnum, e.timestamp, e.channel, e.data) for e in s.events]
+
+
+def _file_events(path):
+    """(eventnum, timestamp, channel) as in the file."""
+    from damperctl.sil.logfile import scan
+    return [(e.eventnum, e.timestamp, e.channel) for e in scan(path, expand_blocks=False).events]
 
 
 def _run(tmp, name, port, lossy=False):
@@ -78,11 +84,12 @@ def test_sim_log_holds_every_message_in_simulated_time(clean_run):
     evs = _events(clean_run["log"])
     m = lcmio.msgs()
     n = 2000
-    assert [e[0] for e in evs] == list(range(len(evs)))             # event numbers consecutive
+    raw = _file_events(clean_run["log"])
+    assert [e[0] for e in raw] == list(range(len(raw)))             # event numbers consecutive
     assert evs[0][2] == "RUN_INFO" and evs[0][1] == 0                # first, at t = 0
     assert m.run_info_t.decode(evs[0][3]).expected_samples == n
-    ts = [e[1] for e in evs]
-    assert ts == sorted(ts)
+    ts = [e[1] for e in raw]
+    assert ts == sorted(ts)                                          # the file's times never go back
     by = {c: [e for e in evs if e[2] == c] for c in ("TRUTH", "SENSORS", "COMMANDS", "CONTROLLER_STATUS")}
     for c in ("TRUTH", "SENSORS", "COMMANDS"):
         assert len(by[c]) == n, c
@@ -106,7 +113,7 @@ def test_logplayer_replays_at_real_speed(clean_run, tmp_path):
     url = lcmio.lcm_url(unique_port(6))
     lc = lcm.LCM(url)
     got = []
-    lc.subscribe("SENSORS", lambda c, d: got.append(time.monotonic()))
+    lc.subscribe("PERIODS", lambda c, d: got.append(time.monotonic()))   # 100 periods a block
     p = subprocess.Popen([lcmio.lcm_bin("lcm-logplayer"), "--lcm-url", url, str(clean_run["log"])],
                          env=lcmio.env_with_lcm_lib(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
@@ -117,9 +124,9 @@ def test_logplayer_replays_at_real_speed(clean_run, tmp_path):
         if p.poll() is None:
             p.kill()
         p.wait()
-    assert len(got) > 1900                                           # loopback, nothing else on it
+    assert len(got) >= 19                                            # 20 blocks; loopback, nothing else on it
     span = got[-1] - got[0]
-    assert abs(span - 1.999) < 0.2, f"2 s of SENSORS played in {span:.3f} s"
+    assert abs(span - 1.9) < 0.19, f"1.9 s of PERIODS blocks played in {span:.3f} s"
 
 
 def test_ten_percent_loss_same_result(clean_run, tmp_path):
