@@ -104,6 +104,7 @@ def cmd_run(args):
     from .sil import lcmio
     lcmio.check_multicast_route()    # the machine, not a case: stop at once (exit 2), nothing to retry
     failures = []                    # (what, reason): the run goes on, exit 1 at the end (2: a bad file)
+    retries = []                     # (what, reason of the first attempt) of cases that passed on the retry
     bad_files = []
 
     def step(what, fn):
@@ -136,6 +137,7 @@ def cmd_run(args):
         if res is None:
             continue
         failures += [(f"{res['scenario']}: {x['road']}__{x['case']}", x["reason"]) for x in res.get("failed", [])]
+        retries += [(f"{res['scenario']}: {x['road']}__{x['case']}", x["reason"]) for x in res.get("retried", [])]
         if not args.no_plots and not res.get("failed"):
             from .reports.plots import result_plots
             step(f"{res['scenario']}: plots", lambda: result_plots(path, out, res))
@@ -158,6 +160,10 @@ def cmd_run(args):
         from .reports.family import family_report
         print("[run] family report (frequency responses, comfort table, SIL check)", file=sys.stderr, flush=True)
         step("family report", lambda: family_report(out / "family"))
+    if retries:
+        print(f"damperctl run: {len(retries)} cases passed only on their retry:", file=sys.stderr)
+        for what, why in retries:
+            print(f"  {what}: first attempt: {why}", file=sys.stderr)
     if failures:
         print(f"damperctl run: {len(failures)} FAILED (the other results are in {out}):", file=sys.stderr)
         for what, why in failures:

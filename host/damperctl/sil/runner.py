@@ -291,8 +291,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     out_root/<name or scenario>/metrics.json (written atomically at the end; out_root defaults to
     out/ of the project). Plots of the result: reports.plots.result_plots.
 
-    A run that fails (a process died, the log lost messages, a timeout) is run once more. If it
-    fails again: ``tolerant`` records it in the result's "failed" list ({road, case, controller,
+    A run that fails (a process died, the log lost messages, a timeout) is run once more (listed
+    in the result's "retried": {road, case, reason of the first failure}). If it fails again: ``tolerant`` records it in the result's "failed" list ({road, case, controller,
     attempts, reason}) and goes on with the other cases; else raises DamperctlError.
     Each finished case leaves <road>__<case>.case.json beside its log (its inputs' digest, the log's
     sha256, its metrics); ``resume`` keeps such cases instead of running them again when the log is
@@ -317,7 +317,7 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     outdir.mkdir(parents=True, exist_ok=True)
     fw_cmd = firmware_cmd(outdir) if firmware_cmd else None
     resume = resume and firmware_cmd is None and run_extra is None
-    runs, failed, k = [], [], 0
+    runs, failed, retried, k = [], [], [], 0
     total = len(scn.roads) * len(scn.cases)
     bar = Progress(total, name, unit="runs", lines=False) if progress else None  # one line per case above it
 
@@ -352,6 +352,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
                         # metrics from a partial log
                         raise RunFailed(f"{log.name}: the log holds {m['steps']} of the {summ['steps']} samples "
                                         "the simulator published (logger lost messages)")
+                    if attempt == 2:   # the first attempt failed: say so in metrics.json
+                        retried.append({"road": road["id"], "case": case["id"], "reason": reason})
                     reason = None
                     break
                 except DamperctlError as e:
@@ -390,6 +392,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
               "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
     if failed:
         result["failed"] = failed
+    if retried:
+        result["retried"] = retried
     write_json_atomic(outdir / "metrics.json", result)
     return result
 
