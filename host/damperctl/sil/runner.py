@@ -383,7 +383,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
             if progress:
                 say(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
                     f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
-                    f"{m['commands_missing']} commands missing")
+                    f"{m['commands_missing']} commands missing"
+                    + (f", {summ['samples_resent']} samples re-sent" if summ.get("samples_resent") else ""))
             if bar:
                 bar.update()
     if bar:
