@@ -190,3 +190,18 @@ def test_scenario_truth_decimation_is_checked(tmp_path):
         load_scenario(p)
     p.write_text(SCENARIO.replace(f"truth_decimation: {DECIMATION}\n", ""))
     assert load_scenario(p).truth_decimation == 50
+
+
+def test_export_of_a_block_log_to_mcap(logs, tmp_path):
+    """Foxglove gets the periods one message each: the MCAP counts are check-log's."""
+    from mcap.reader import make_reader
+    from damperctl.logs.export import export
+    paths, _ = logs
+    files, counts = export(paths["blocks"], "mcap", tmp_path)
+    got = {}
+    with open(files[0], "rb") as f:
+        for _, channel, _ in make_reader(f).iter_messages():
+            got[channel.topic] = got.get(channel.topic, 0) + 1
+    r = check_log(paths["blocks"])
+    assert got == counts == {ch: c["count"] for ch, c in r["channels"].items()}
+    assert got["SENSORS"] == got["COMMANDS"] == got["TRUTH"] == N and "PERIODS" not in got

@@ -176,6 +176,8 @@ def expand(s: Scan) -> Scan:
         if ev.channel == PERIODS:
             b = decode(m.period_block_t, ev.data)
             why = "does not decode as period_block_t" if b is None else _block_problem(b)
+            if why is None and len(b.encode()) != len(ev.data):   # lcm-gen's decode ignores extra bytes
+                why = f"{len(ev.data)} bytes, its encoding has {len(b.encode())}: trailing bytes"
             if why:
                 s.defects.append(f"PERIODS event {ev.eventnum} at offset {ev.offset}: {why}")
             else:
