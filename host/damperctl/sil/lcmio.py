@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 from ..config.errors import DamperctlError
 from ..config.root import root
+from .bindings import msgs  # noqa: F401  (lcmio.msgs: the name the callers use)
 
 GROUP = "239.255.76.67"
 CHANNELS = {"sensors": "SENSORS", "commands": "COMMANDS", "truth": "TRUTH", "status": "CONTROLLER_STATUS"}
@@ -38,18 +38,6 @@ def lcm_bin(name: str) -> str:
     if not p.exists():
         raise DamperctlError(f"{p} not found: the lcm wheel is incomplete (reinstall with `make venv`)")
     return str(p)
-
-
-def msgs():
-    """The lcm-gen Python bindings (build/lcmgen/py/damperctl_msgs), generated at build time."""
-    gen = root() / "build" / "lcmgen" / "py"
-    if str(gen) not in sys.path:
-        sys.path.insert(0, str(gen))
-    try:
-        import damperctl_msgs
-    except ImportError:
-        raise DamperctlError(f"LCM bindings missing in {gen}: run `make lcmgen`") from None
-    return damperctl_msgs
 
 
 def binary(rel: str) -> str:

@@ -169,7 +169,7 @@ def expand(s: Scan) -> Scan:
     utime). A logged TRUTH event of a period in a block moves into that period. A block that does
     not decode or breaks its limits stays as it is (check-log counts it undecodable) and is named
     in s.defects."""
-    from .lcmio import msgs
+    from .bindings import msgs
     m = msgs()
     blocks, truth_at = {}, {}
     for i, ev in enumerate(s.events):
