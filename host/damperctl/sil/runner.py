@@ -188,7 +188,8 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
         log_args = []
         if sim_logs:
             run_info_file.write_bytes(info.encode())
-            log_args = ["--log", str(part), "--run-info", str(run_info_file)]
+            log_args = ["--log", str(part), "--run-info", str(run_info_file),
+                        "--truth-decimation", str(scn.truth_decimation)]
         fw_argv = firmware_cmd(url, case, scn) if firmware_cmd else [
             lcmio.binary("firmware/damperctl-fw"), "--lcm-url", url, "--controller", case["controller"], "--mode", scn.mode]
         fw = subprocess.Popen([*_pin(LOOP_CPU), *fw_argv], env=env, start_new_session=True,
@@ -240,7 +241,7 @@ def write_json_atomic(path: Path, data):
 
 
 # the host code that turns a log into metrics: a change re-runs the cases (--resume)
-METRICS_SOURCES = ("sil/metrics.py", "models/comfort.py")
+METRICS_SOURCES = ("sil/metrics.py", "models/comfort.py", "sil/logfile.py")
 
 
 def case_inputs(scn, road, case, extra_sim_args=()) -> dict:
@@ -256,7 +257,8 @@ def case_inputs(scn, road, case, extra_sim_args=()) -> dict:
          "simulator": file_sha256(Path(lcmio.binary("sim/damperctl-sim"))),
          "scenario_entry": hashlib.sha256(json.dumps(
              {"road": {k: v for k, v in road.items() if k != "record_path"}, "case": case, "rate_hz": scn.rate_hz,
-              "substeps": scn.substeps, "mode": scn.mode, "plant": scn.plant, "sim_args": list(map(str, extra_sim_args))},
+              "substeps": scn.substeps, "mode": scn.mode, "plant": scn.plant, "sim_args": list(map(str, extra_sim_args)),
+              "truth_decimation": scn.truth_decimation},
              sort_keys=True).encode()).hexdigest(),
          "metrics_code": hashlib.sha256(b"".join((pkg / m).read_bytes() for m in METRICS_SOURCES)).hexdigest()}
     if road.get("record_path"):
@@ -289,8 +291,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     out_root/<name or scenario>/metrics.json (written atomically at the end; out_root defaults to
     out/ of the project). Plots of the result: reports.plots.result_plots.
 
-    A run that fails (a process died, the log lost messages, a timeout) is run once more. If it
-    fails again: ``tolerant`` records it in the result's "failed" list ({road, case, controller,
+    A run that fails (a process died, the log lost messages, a timeout) is run once more (listed
+    in the result's "retried": {road, case, reason of the first failure}). If it fails again: ``tolerant`` records it in the result's "failed" list ({road, case, controller,
     attempts, reason}) and goes on with the other cases; else raises DamperctlError.
     Each finished case leaves <road>__<case>.case.json beside its log (its inputs' digest, the log's
     sha256, its metrics); ``resume`` keeps such cases instead of running them again when the log is
@@ -315,7 +317,7 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
     outdir.mkdir(parents=True, exist_ok=True)
     fw_cmd = firmware_cmd(outdir) if firmware_cmd else None
     resume = resume and firmware_cmd is None and run_extra is None
-    runs, failed, k = [], [], 0
+    runs, failed, retried, k = [], [], [], 0
     total = len(scn.roads) * len(scn.cases)
     bar = Progress(total, name, unit="runs", lines=False) if progress else None  # one line per case above it
 
@@ -350,6 +352,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
                         # metrics from a partial log
                         raise RunFailed(f"{log.name}: the log holds {m['steps']} of the {summ['steps']} samples "
                                         "the simulator published (logger lost messages)")
+                    if attempt == 2:   # the first attempt failed: say so in metrics.json
+                        retried.append({"road": road["id"], "case": case["id"], "reason": reason})
                     reason = None
                     break
                 except DamperctlError as e:
@@ -379,7 +383,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
             if progress:
                 say(f"[{name} {k}/{total}] {road['id']:<14} {case['id']:<8} {summ['sim_s']:6.1f} s simulated "
                     f"in {time.monotonic() - t0:5.1f} s ({summ['realtime_factor']:.2f}x), "
-                    f"{m['commands_missing']} commands missing")
+                    f"{m['commands_missing']} commands missing"
+                    + (f", {summ['samples_resent']} samples re-sent" if summ.get("samples_resent") else ""))
             if bar:
                 bar.update()
     if bar:
@@ -388,6 +393,8 @@ def run_scenario(path, out_root: Path | None = None, progress=True, name=None,
               "rate_hz": scn.rate_hz, "runs": runs, **(extra or {})}
     if failed:
         result["failed"] = failed
+    if retried:
+        result["retried"] = retried
     write_json_atomic(outdir / "metrics.json", result)
     return result
 
