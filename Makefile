@@ -27,7 +27,7 @@ help:
 	@echo "make gains  - synthesize designs, write firmware/gen/*.h and sim/plants/*.json"
 	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json; sweep rate -> sweep_rate.json"
 	@echo "make sweep  - robustness sweep sweeps/quarter_robust.yaml on Dask -> out/sweeps/quarter_robust/ (docs/SWEEPS.md)"
-	@echo "make fuzz   - every libFuzzer harness (tests/fuzz) for FUZZ_SECONDS (default 300) each, in build/asan"
+	@echo "make fuzz   - every libFuzzer harness (tests/fuzz) for FUZZ_SECONDS (default 300) each, and on to FUZZ_MIN_EXECS (1e6) executions, in build/asan"
 	@echo "make build  - firmware, simulator, SIL (cmake --preset dev in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
 	@echo "make golden - regenerate the golden logs tests/golden/*.lcmlog (after the designs change)"
@@ -96,6 +96,7 @@ test: build asan
 ASAN_BUILD := $(BUILD)/asan
 FUZZ_SECONDS ?= 300
 FUZZ_TEST_SECONDS ?= 5
+FUZZ_MIN_EXECS ?= 1000000
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # not under the sanitizers: the Cortex-M builds and QEMU (target code, not host code), and the
 # stand-alone CMake check (it configures its own gcc build)
@@ -112,7 +113,7 @@ asan: $(ASAN_BUILD)/.configured
 	  { grep -E -B2 -A8 'error|Error [0-9]' $(BUILD)/build-asan.log | head -120; echo "build failed: $(BUILD)/build-asan.log"; exit 1; }
 	@grep -E 'warning:' $(BUILD)/build-asan.log | sort -u || true
 fuzz: asan
-	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_SECONDS) $(PY)
+	scripts/fuzz-run $(ASAN_BUILD) $(FUZZ_SECONDS) $(PY) $(FUZZ_MIN_EXECS)
 
 # CI (.ci/run): pip install . into a fresh venv (the dependencies pyproject.toml declares), then
 # damperctl --version and damperctl design from the project folder; and the full stand-alone CMake
