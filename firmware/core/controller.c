@@ -47,16 +47,21 @@ static const char *ss_check(const fw_gains_t *gains)
     return NULL;
 }
 
-static bool ss_update(controller_t *self, const float *y, controller_output_t *out)
+/* out->force[0 .. n_u - 1] from the step; the entries beyond n_u and the voltages are 0 */
+static inline bool ss_update_into(controller_t *self, const float *y, controller_output_t *out)
 {
     unsigned i;
-    /* entries beyond n_u stay 0; ss_controller_update writes force[0 .. n_u - 1] */
     for (i = 0; i < FW_MAX_NU; i++) {
         out->force[i] = 0.0f;
         out->voltage[i] = 0.0f;
     }
     out->n_u = self->ss.gains->nu;
     return ss_controller_update(&self->ss, y, out->force);
+}
+
+static bool ss_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    return ss_update_into(self, y, out);
 }
 
 static void ss_reset(controller_t *self)
@@ -96,10 +101,18 @@ static const char *clipped_check(const fw_gains_t *gains)
 static bool clipped_update(controller_t *self, const float *y, controller_output_t *out)
 {
     const fw_gains_t *g = self->ss.gains;
+    const bool ok = ss_update_into(self, y, out); /* out->force = f_c */
+    const unsigned nu = g->nu;
+    const float v_max = g->v_max;
+    const int8_t *idx = g->force_y_index;
     unsigned i;
-    const bool ok = ss_update(self, y, out); /* out->force = f_c */
-    for (i = 0; i < g->nu; i++) {
-        out->voltage[i] = clipped_optimal_voltage(out->force[i], y[g->force_y_index[i]], g->v_max);
+    /* unrolled: no loop counter for the 1 or 2 outputs of today's designs */
+#pragma GCC unroll 4
+    for (i = 0; i < FW_MAX_NU; i++) {
+        if (i >= nu) {
+            break;
+        }
+        out->voltage[i] = clipped_optimal_voltage(out->force[i], y[idx[i]], v_max);
     }
     return ok;
 }
@@ -173,6 +186,7 @@ const char *controller_check(controller_type_t type, const fw_gains_t *gains)
 void controller_init(controller_t *self, controller_type_t type, const fw_gains_t *gains)
 {
     self->type = type;
+    self->update = controller_functions[type].update;
     controller_functions[type].init(self, gains);
 }
 
@@ -183,7 +197,7 @@ bool controller_test(const controller_t *self)
 
 bool controller_update(controller_t *self, const float *y, controller_output_t *out)
 {
-    return controller_functions[self->type].update(self, y, out);
+    return self->update(self, y, out); /* the table's entry, looked up once by controller_init */
 }
 
 void controller_reset(controller_t *self)

@@ -28,8 +28,12 @@ typedef struct {
     float voltage[FW_MAX_NU];      /* [V] MR damper voltage, 0 for force actuators */
 } controller_output_t;
 
-typedef struct {
+struct controller;
+typedef bool (*controller_update_fn)(struct controller *self, const float *y, controller_output_t *out);
+
+typedef struct controller {
     controller_type_t type;
+    controller_update_fn update;   /* the table's update for type, set by controller_init */
     ss_controller_t ss;            /* unused by CONTROLLER_PASSIVE */
 } controller_t;
 

@@ -3,6 +3,8 @@
 #include <math.h>
 #include <stddef.h>
 
+static ss_step_fn step_for(const fw_gains_t *g);
+
 static bool all_finite(const float *v, unsigned n)
 {
     unsigned i;
@@ -29,6 +31,7 @@ void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
 {
     unsigned k, r = 0;
     self->gains = gains;
+    self->step = step_for(gains);
     self->n_blocks2 = 0;
     /* read only what ss_controller_check_gains will also check: the groups inside nx */
     for (k = 0; gains != NULL && gains->groups != NULL && k < gains->n_groups; k++) {
@@ -39,9 +42,13 @@ void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
         self->n_blocks2++;
         r += 2u;
     }
-    self->tail1 = (gains != NULL && gains->groups != NULL && k + 1u == gains->n_groups &&
-                   r + 1u == gains->nx && gains->groups[k].rows == 1u &&
-                   gains->groups[k].col0 == r && gains->groups[k].ncol == 1u) ? 1u : 0u;
+    if (gains != NULL && gains->groups != NULL && k + 1u == gains->n_groups &&
+        r + 1u == gains->nx && gains->groups[k].rows == 1u && gains->groups[k].col0 == r &&
+        gains->groups[k].ncol == 1u) {
+        self->rest = SS_REST_TAIL1;
+    } else {
+        self->rest = (gains != NULL && r < gains->nx) ? SS_REST_GENERIC : SS_REST_NONE;
+    }
     ss_controller_reset(self);
 }
 
@@ -217,10 +224,31 @@ SS_KERNEL void add_cx(float *cx, const float *c, unsigned nx, unsigned nu, float
     }
 }
 
+/* One 2x2 diagonal block (rows r, r + 1 of a modal form; a, b, c, x already at row r):
+ * x[r..r+1] = blk x[r..r+1] + B w, and C x[k+1] accumulated on the way. */
+SS_KERNEL void block2(const float *a, const float *b, const float *c, float *x, const float *wr,
+                      unsigned nx, unsigned nu, unsigned nw, float *cx)
+{
+    const float x0 = x[0], x1 = x[1];
+    float s0 = a[0] * x0, s1 = a[2] * x0;
+    unsigned j;
+    s0 += a[1] * x1;
+    s1 += a[3] * x1;
+#pragma GCC unroll 12
+    for (j = 0; j < nw; j++) {
+        s0 += b[j] * wr[j];
+        s1 += b[nw + j] * wr[j];
+    }
+    x[0] = s0;
+    x[1] = s1;
+    add_cx(cx, &c[0], nx, nu, s0);
+    add_cx(cx, &c[1], nx, nu, s1);
+}
+
 /* The row groups after the leading 2x2 blocks (Schur, dense, or a modal form's single 1x1 row),
  * with run-time loop counts: not inlined, so that each specialized step stays small. */
 static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const float *x, float *xn,
-                         const float *y, const float *u, unsigned nw, unsigned nu, const float *a,
+                         const float *y, const float *e, unsigned nw, unsigned nu, const float *a,
                          const float *b, float *cx)
 {
     const unsigned nx = g->nx, ny = g->ny;
@@ -229,7 +257,7 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
     float wr[FW_MAX_NY + FW_MAX_NU], xo[FW_MAX_NX];
     unsigned j;
     for (j = 0; j < nw; j++) {
-        wr[j] = (j < ny) ? y[j] : u[j - ny];
+        wr[j] = (j < ny) ? y[j] : e[j - ny];
     }
     if (grp == NULL) { /* dense A: every row reads every state, so from a copy of the old ones */
         for (j = 0; j < nx; j++) {
@@ -283,69 +311,77 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
  *   u = sat(cx + D y); w = [y; u] (anti-windup) or y;
  *   x[k+1] = A x + B w by row groups (fast path: the leading 2x2 diagonal blocks), and on the way
  *   cx = C x[k+1] for the next step. */
-SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsigned ny,
-                    const unsigned nu, const unsigned nw)
+SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restrict u,
+                    const unsigned ny, const unsigned nu, const unsigned nw)
 {
     const fw_gains_t *g = self->gains;
     const unsigned nx = g->nx;
     float *x = self->x, *xn = self->x; /* in place */
+    const unsigned n2 = self->n_blocks2;
     const float *a = g->A, *b = g->B, *c = g->C;
     float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
     /* Sum of the outputs and of C x[k+1]: not finite iff one of them or a new state is not
      * (0 * Inf and 0 * NaN are NaN, so a state under a zero column of C is seen as well), or if
      * the sum overflows, where the next output would be out of float range anyway. */
     float fin = 0.0f;
-    unsigned i, j, r, n2 = self->n_blocks2;
+    unsigned i, j, k;
 
+#pragma GCC unroll 12
+    for (j = 0; j < FW_MAX_NY + FW_MAX_NU; j++) {
+        wr[j] = (j < ny) ? y[j] : 0.0f;
+    }
 #pragma GCC unroll 4
     for (i = 0; i < nu; i++) {
-        const float s0 = ss_saturate(dot1(&g->D[i * ny], y, ny, self->cx[i]), g->u_min[i], g->u_max[i]);
+        const float v = dot1(&g->D[i * ny], y, ny, self->cx[i]);
+        const float s0 = ss_saturate(v, g->u_min[i], g->u_max[i]);
         u[i] = s0;
+        if (ny + i < nw) {
+            wr[ny + i] = s0 - v; /* windup error: exactly 0 while v is inside [u_min, u_max] */
+        }
         fin += s0;
         cx[i] = 0.0f;
     }
-#pragma GCC unroll 12
-    for (j = 0; j < FW_MAX_NY + FW_MAX_NU; j++) {
-        wr[j] = (j < ny) ? y[j] : ((j < nw) ? u[j - ny] : 0.0f); /* u: the applied (saturated) output */
+    /* the first four blocks straight-line (constant offsets from a, b, c, x: no loop
+     * counter, no pointer updates), then the loop */
+    if (n2 > 0u) {
+        block2(a, b, c, x, wr, nx, nu, nw, cx);
     }
-    r = 0;
-#pragma GCC unroll 2
-    for (; n2 > 0u; n2--) {
-        const float x0 = x[r], x1 = x[r + 1u];
-        float s0 = a[0] * x0, s1 = a[2] * x0;
-        s0 += a[1] * x1;
-        s1 += a[3] * x1;
-#pragma GCC unroll 12
-        for (j = 0; j < nw; j++) {
-            s0 += b[j] * wr[j];
-            s1 += b[nw + j] * wr[j];
-        }
-        xn[r] = s0;
-        xn[r + 1u] = s1;
-        add_cx(cx, &c[r], nx, nu, s0);
-        add_cx(cx, &c[r + 1u], nx, nu, s1);
-        a += 4;
-        b += 2u * nw;
-        r += 2u;
+    if (n2 > 1u) {
+        block2(a + 4u, b + 2u * nw, c + 2u, x + 2u, wr, nx, nu, nw, cx);
     }
-    if (self->tail1) { /* the last 1x1 block of an odd-order modal form */
-        float s0 = a[0] * x[r];
+    if (n2 > 2u) {
+        block2(a + 8u, b + 4u * nw, c + 4u, x + 4u, wr, nx, nu, nw, cx);
+    }
+    if (n2 > 3u) {
+        block2(a + 12u, b + 6u * nw, c + 6u, x + 6u, wr, nx, nu, nw, cx);
+    }
+#pragma GCC unroll 1
+    for (k = 4u; k < n2; k++) {
+        block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
+    }
+    if (self->rest != SS_REST_NONE) {
+        const unsigned r = 2u * n2;
+        const float *ar = a + 2u * r, *br = b + r * nw;
+        if (self->rest == SS_REST_TAIL1) { /* the last 1x1 block of an odd-order modal form */
+            float s0 = ar[0] * x[r];
 #pragma GCC unroll 12
-        for (j = 0; j < nw; j++) {
-            s0 += b[j] * wr[j];
-        }
-        xn[r] = s0;
-        add_cx(cx, &c[r], nx, nu, s0);
-    } else if (r < nx) {
-        float cxg[FW_MAX_NU]; /* a copy, so that cx itself never leaves registers */
+            for (j = 0; j < nw; j++) {
+                s0 += br[j] * wr[j];
+            }
+            xn[r] = s0;
+            add_cx(cx, &c[r], nx, nu, s0);
+        } else {
+            float cxg[FW_MAX_NU], eg[FW_MAX_NU] = {0.0f}; /* copies: cx and wr stay in registers */
 #pragma GCC unroll 4
-        for (i = 0; i < nu; i++) {
-            cxg[i] = cx[i];
-        }
-        rows_generic(g, self->n_blocks2, r, x, xn, y, u, nw, nu, a, b, cxg);
+            for (i = 0; i < nu; i++) {
+                cxg[i] = cx[i];
+                eg[i] = (ny + i < nw) ? wr[ny + i] : 0.0f;
+            }
+            rows_generic(g, n2, r, x, xn, y, eg, nw, nu, ar, br, cxg);
 #pragma GCC unroll 4
-        for (i = 0; i < nu; i++) {
-            cx[i] = cxg[i];
+            for (i = 0; i < nu; i++) {
+                cx[i] = cxg[i];
+            }
         }
     }
 #pragma GCC unroll 4
@@ -353,34 +389,49 @@ SS_KERNEL bool step(ss_controller_t *self, const float *y, float *u, const unsig
         self->cx[i] = cx[i];
         fin += cx[i];
     }
-    return isfinite(fin) != 0;
+    return (fin - fin) == 0.0f; /* isfinite(fin): Inf - Inf and NaN - NaN are NaN */
 }
 
-/* anti-windup designs with 1 or 2 outputs and 1..6 measurements get a step of their own */
-#define SS_CASE(NY, NU)                                                                         \
-    case (NY) * 8u + (NU):                                                                      \
-        return step(self, y, u, NY, NU, (NY) + (NU))
+/* anti-windup designs with 1 or 2 outputs and 1..6 measurements get a step of their own, chosen
+ * once in ss_controller_init (no dispatch per step) */
+#define SS_STEP(NY, NU)                                                                         \
+    static bool step_##NY##_##NU(ss_controller_t *self, const float *y, float *u)               \
+    {                                                                                           \
+        return step(self, y, u, NY, NU, (NY) + (NU));                                           \
+    }
+SS_STEP(1, 1)
+SS_STEP(2, 1)
+SS_STEP(3, 1)
+SS_STEP(4, 1)
+SS_STEP(5, 1)
+SS_STEP(6, 1)
+SS_STEP(1, 2)
+SS_STEP(2, 2)
+SS_STEP(3, 2)
+SS_STEP(4, 2)
+SS_STEP(5, 2)
+SS_STEP(6, 2)
+
+/* any other design: the same step with run-time loop counts */
+static bool step_any(ss_controller_t *self, const float *y, float *u)
+{
+    const fw_gains_t *g = self->gains;
+    return step(self, y, u, g->ny, g->nu, ss_controller_nw(g));
+}
+
+static ss_step_fn step_for(const fw_gains_t *g)
+{
+    static const ss_step_fn by_ny_nu[2][6] = {
+        {step_1_1, step_2_1, step_3_1, step_4_1, step_5_1, step_6_1},
+        {step_1_2, step_2_2, step_3_2, step_4_2, step_5_2, step_6_2},
+    };
+    if (g == NULL || g->anti_windup != 1u || g->ny < 1u || g->ny > 6u || g->nu < 1u || g->nu > 2u) {
+        return step_any;
+    }
+    return by_ny_nu[g->nu - 1u][g->ny - 1u];
+}
 
 bool ss_controller_update(ss_controller_t *self, const float *y, float *u)
 {
-    const fw_gains_t *g = self->gains;
-    const unsigned ny = g->ny, nu = g->nu;
-    switch (g->anti_windup ? ny * 8u + nu : 0u) {
-        SS_CASE(1, 1);
-        SS_CASE(2, 1);
-        SS_CASE(3, 1);
-        SS_CASE(4, 1);
-        SS_CASE(5, 1);
-        SS_CASE(6, 1);
-
-        SS_CASE(1, 2);
-        SS_CASE(2, 2);
-        SS_CASE(3, 2);
-        SS_CASE(4, 2);
-        SS_CASE(5, 2);
-        SS_CASE(6, 2);
-
-    default: /* any other design: the same step with run-time loop counts */
-        return step(self, y, u, ny, nu, ss_controller_nw(g));
-    }
+    return self->step(self, y, u);
 }

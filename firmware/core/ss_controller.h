@@ -1,5 +1,5 @@
 /* Discrete state-space controller on fw_gains_t, float32:
- *   u = sat(C x + D y, u_min, u_max);   then   x = A x + B w,  w = y or [y; u] (anti-windup)
+ *   v = C x + D y, u = sat(v, u_min, u_max);  then  x = A x + B w,  w = y or [y; u - v] (anti-windup)
  * (output first, so u[k] uses x[k]: no extra period of delay). C x[k+1] is accumulated while
  * x[k+1] is computed (each new state entry is in a register then), so the next step's output
  * only adds D y: the sample-to-command path is nu x ny multiply-adds. A is walked by its row groups
@@ -18,13 +18,20 @@
 extern "C" {
 #endif
 
-typedef struct {
+enum { SS_REST_NONE = 0, SS_REST_TAIL1 = 1, SS_REST_GENERIC = 2 };
+
+struct ss_controller;
+typedef bool (*ss_step_fn)(struct ss_controller *self, const float *y, float *u);
+
+typedef struct ss_controller {
     const fw_gains_t *gains;
+    ss_step_fn step;        /* the step specialized for (ny, nu), chosen by ss_controller_init */
     float x[FW_MAX_NX];     /* controller state, updated in place (row groups read no row above
                              * their own; a dense A is read from a copy) */
     float cx[FW_MAX_NU];    /* C x[cur], computed with x[cur] at the end of the previous step */
     unsigned n_blocks2;     /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
-    unsigned tail1;         /* 1: after them, one last 1x1 block (odd modal order): fast path too */
+    unsigned rest;          /* after them: SS_REST_NONE, SS_REST_TAIL1 (one last 1x1 block of an
+                             * odd modal order: fast path too) or SS_REST_GENERIC (rows_generic) */
 } ss_controller_t;
 
 /* Stores the gains and zeroes the state; reads no matrix, so it is safe on bad gains. */

@@ -446,11 +446,13 @@ static void test_grouped_block_diagonal_equals_dense(void **state)
     check_grouped_equals_dense(false);
 }
 
-/* Anti-windup in observer form: F = A - L C, B_aw = [B - L D, L], inputs [y; u applied].
- * Unsaturated it is the original controller (to float32 rounding); saturated, its state follows
- * x+ = F x + (B - L D) y + L sat(u) (double reference), and differs from the original's. */
+/* Anti-windup in observer form, as the firmware runs it: A, B_aw = [B, L], inputs [y; u - v]
+ * (v the unclamped output). Unsaturated it is the original controller bit for bit (u - v = 0);
+ * saturated, its state follows the textbook observer form x+ = F x + (B - L D) y + L sat(v),
+ * F = A - L C (double reference, F and [B - L D, L] in double), and differs from the original's. */
 typedef struct {
-    float F[TEST_NX * TEST_NX], Baw[TEST_NX * (TEST_NY + TEST_NU)];
+    float Baw[TEST_NX * (TEST_NY + TEST_NU)];
+    double F[TEST_NX * TEST_NX], Bobs[TEST_NX * (TEST_NY + TEST_NU)];
     float u_min[TEST_NU], u_max[TEST_NU];
     double L[TEST_NX * TEST_NU];
     fw_gains_t aw;
@@ -461,7 +463,7 @@ static void make_aw(const structured_t *d, aw_design_t *a, test_rng_t *rng, floa
     const unsigned nw = TEST_NY + TEST_NU;
     unsigned i, j, k;
     for (i = 0; i < TEST_NX * TEST_NU; i++) {
-        a->L[i] = test_rng_symmetric(rng, 1e-3);
+        a->L[i] = (float)test_rng_symmetric(rng, 1e-3); /* float: the firmware's L exactly */
     }
     for (i = 0; i < TEST_NX; i++) {
         for (j = 0; j < TEST_NX; j++) {
@@ -469,16 +471,18 @@ static void make_aw(const structured_t *d, aw_design_t *a, test_rng_t *rng, floa
             for (k = 0; k < TEST_NU; k++) {
                 v -= a->L[i * TEST_NU + k] * d->C[k * TEST_NX + j];
             }
-            a->F[i * TEST_NX + j] = (float)v;
+            a->F[i * TEST_NX + j] = v;
         }
         for (j = 0; j < TEST_NY; j++) {
             double v = d->B[i * TEST_NY + j];
             for (k = 0; k < TEST_NU; k++) {
                 v -= a->L[i * TEST_NU + k] * d->D[k * TEST_NY + j];
             }
-            a->Baw[i * nw + j] = (float)v;
+            a->Bobs[i * nw + j] = v;
+            a->Baw[i * nw + j] = d->B[i * TEST_NY + j];
         }
         for (k = 0; k < TEST_NU; k++) {
+            a->Bobs[i * nw + TEST_NY + k] = a->L[i * TEST_NU + k];
             a->Baw[i * nw + TEST_NY + k] = (float)a->L[i * TEST_NU + k];
         }
     }
@@ -487,7 +491,6 @@ static void make_aw(const structured_t *d, aw_design_t *a, test_rng_t *rng, floa
         a->u_max[k] = u_lim;
     }
     a->aw = d->dense;
-    a->aw.A = a->F;
     a->aw.B = a->Baw;
     a->aw.u_min = a->u_min;
     a->aw.u_max = a->u_max;
@@ -524,7 +527,7 @@ static void test_anti_windup_unsaturated_is_the_original(void **state)
     }
     print_message("anti-windup form, unsaturated: max |u_aw - u| / max |u| = %.3g\n", max_err / max_u);
     assert_true(max_u > 1.0);
-    assert_true(max_err <= 1e-5 * max_u);
+    assert_true(max_err == 0.0); /* u - v is exactly 0: L adds exact zeros */
 }
 
 static void test_anti_windup_feeds_the_applied_output(void **state)
@@ -564,13 +567,13 @@ static void test_anti_windup_feeds_the_applied_output(void **state)
         for (i = 0; i < TEST_NX; i++) {
             double v = 0.0;
             for (j = 0; j < TEST_NX; j++) {
-                v += (double)a.F[i * TEST_NX + j] * x[j];
+                v += a.F[i * TEST_NX + j] * x[j];
             }
             for (j = 0; j < TEST_NY; j++) {
-                v += (double)a.Baw[i * (TEST_NY + TEST_NU) + j] * (double)y[j];
+                v += a.Bobs[i * (TEST_NY + TEST_NU) + j] * (double)y[j];
             }
             for (j = 0; j < TEST_NU; j++) {
-                v += (double)a.Baw[i * (TEST_NY + TEST_NU) + TEST_NY + j] * ua[j];
+                v += a.Bobs[i * (TEST_NY + TEST_NU) + TEST_NY + j] * ua[j];
             }
             xn[i] = v;
         }
@@ -614,6 +617,144 @@ static void test_check_groups(void **state)
     g = d.grouped; d.Ap[58] = NAN; expect_rejected(&g, "NaN in the last stored entry of A");
 }
 
+/* The modal fast path at every length: 0..7 leading 2x2 blocks (the first four straight-line,
+ * the rest in the loop), with and without a last 1x1 block, anti-windup on (the (3, 2) step of
+ * its own), clamped often: state and output against a double evaluation of the same float
+ * coefficients, x+ = A x + B y + L (sat(v) - v). A wrong offset, a skipped block or a windup
+ * error fed wrongly is off by O(1). */
+#define MODAL_NB2 7u
+#define MODAL_NX (2u * MODAL_NB2 + 1u)
+static void check_modal_fast_path(unsigned nb2, bool tail1)
+{
+    enum { NY = 3, NU = 2, NW = NY + NU };
+    static float Ap[4u * MODAL_NB2 + 1u], B[MODAL_NX * NW], C[NU * MODAL_NX], D[NU * NY];
+    static float u_min[NU], u_max[NU], y_min[NY], y_max[NY];
+    static fw_row_group_t groups[MODAL_NB2 + 1u];
+    const unsigned nx = 2u * nb2 + (tail1 ? 1u : 0u);
+    double x[MODAL_NX] = {0.0}, max_ex = 0.0, max_x = 0.0, max_eu = 0.0, max_u = 0.0;
+    test_rng_t rng = {0x600D5EEDULL + nb2 * 2u + (tail1 ? 1u : 0u)};
+    fw_gains_t g;
+    ss_controller_t c;
+    unsigned k, i, j, saturated = 0;
+    memset(&g, 0, sizeof(g));
+    for (k = 0; k < nb2; k++) { /* rotation-scaling blocks, spectral radius 0.8 .. 0.95 */
+        const double rho = 0.8 + 0.15 * test_rng_uniform(&rng), th = 0.05 + test_rng_uniform(&rng);
+        Ap[4u * k] = (float)(rho * cos(th));
+        Ap[4u * k + 1u] = (float)(rho * sin(th));
+        Ap[4u * k + 2u] = (float)(-rho * sin(th));
+        Ap[4u * k + 3u] = (float)(rho * cos(th));
+        groups[k].rows = 2u;
+        groups[k].col0 = (uint8_t)(2u * k);
+        groups[k].ncol = 2u;
+    }
+    if (tail1) {
+        Ap[4u * nb2] = 0.9f;
+        groups[nb2].rows = 1u;
+        groups[nb2].col0 = (uint8_t)(2u * nb2);
+        groups[nb2].ncol = 1u;
+    }
+    for (i = 0; i < MODAL_NX * NW; i++) { /* [Bk L], L small: F = A - L C stays stable */
+        B[i] = (float)test_rng_symmetric(&rng, (i % NW < NY) ? 1.0 : 1e-3);
+    }
+    for (i = 0; i < NU * MODAL_NX; i++) {
+        C[i] = (float)test_rng_symmetric(&rng, 10.0);
+    }
+    for (i = 0; i < NU * NY; i++) {
+        D[i] = (float)test_rng_symmetric(&rng, 1.0);
+    }
+    for (i = 0; i < NU; i++) {
+        u_min[i] = -8.0f;
+        u_max[i] = 8.0f;
+    }
+    for (i = 0; i < NY; i++) {
+        y_min[i] = -1e6f;
+        y_max[i] = 1e6f;
+    }
+    g.name = "modal";
+    g.input_hash = "test";
+    g.nx = (uint8_t)nx;
+    g.ny = NY;
+    g.nu = NU;
+    g.dt = FW_DT_S;
+    g.A = Ap;
+    g.B = B;
+    g.C = C;
+    g.D = D;
+    g.u_min = u_min;
+    g.u_max = u_max;
+    g.y_min = y_min;
+    g.y_max = y_max;
+    g.output_kind = FW_OUTPUT_FORCE;
+    g.n_groups = (uint8_t)(nb2 + (tail1 ? 1u : 0u));
+    g.groups = groups;
+    g.anti_windup = 1u;
+    if (nx == 0u) {
+        return;
+    }
+    assert_null(ss_controller_check_gains(&g));
+    ss_controller_init(&c, &g);
+    assert_int_equal(c.n_blocks2, nb2);
+    assert_int_equal(c.rest, tail1 ? SS_REST_TAIL1 : SS_REST_NONE);
+    for (k = 0; k < 1500u; k++) {
+        float y[NY], u[NU];
+        double v[NU], w[NW], xn[MODAL_NX];
+        for (i = 0; i < NY; i++) {
+            y[i] = (float)test_rng_symmetric(&rng, 1.0);
+            w[i] = y[i];
+        }
+        assert_true(ss_controller_update(&c, y, u));
+        for (i = 0; i < NU; i++) {
+            v[i] = 0.0;
+            for (j = 0; j < nx; j++) {
+                v[i] += (double)C[i * nx + j] * x[j];
+            }
+            for (j = 0; j < NY; j++) {
+                v[i] += (double)D[i * NY + j] * (double)y[j];
+            }
+            {
+                const double ua = (v[i] > 8.0) ? 8.0 : ((v[i] < -8.0) ? -8.0 : v[i]);
+                saturated += (ua != v[i]);
+                w[NY + i] = ua - v[i];
+                max_eu = fmax(max_eu, fabs((double)u[i] - ua));
+                max_u = fmax(max_u, fabs(ua));
+            }
+        }
+        for (i = 0; i < nx; i++) {
+            const unsigned blk = i / 2u;
+            double s = 0.0;
+            if (blk < nb2) {
+                const unsigned r0 = 2u * blk, o = i - r0;
+                s = (double)Ap[4u * blk + 2u * o] * x[r0] + (double)Ap[4u * blk + 2u * o + 1u] * x[r0 + 1u];
+            } else {
+                s = (double)Ap[4u * nb2] * x[i];
+            }
+            for (j = 0; j < NW; j++) {
+                s += (double)B[i * NW + j] * w[j];
+            }
+            xn[i] = s;
+        }
+        for (i = 0; i < nx; i++) {
+            x[i] = xn[i];
+            max_ex = fmax(max_ex, fabs((double)ss_controller_state(&c)[i] - x[i]));
+            max_x = fmax(max_x, fabs(x[i]));
+        }
+    }
+    assert_true(saturated > 100u && saturated < 1500u * NU); /* the windup error path runs */
+    assert_true(max_x > 1.0);
+    assert_true(max_ex <= 1e-4 * max_x);
+    assert_true(max_eu <= 1e-4 * max_u);
+}
+
+static void test_modal_fast_path_every_length(void **state)
+{
+    unsigned nb2;
+    (void)state;
+    for (nb2 = 0; nb2 <= MODAL_NB2; nb2++) {
+        check_modal_fast_path(nb2, false);
+        check_modal_fast_path(nb2, true);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -628,6 +769,7 @@ int main(void)
         cmocka_unit_test(test_anti_windup_unsaturated_is_the_original),
         cmocka_unit_test(test_anti_windup_feeds_the_applied_output),
         cmocka_unit_test(test_check_groups),
+        cmocka_unit_test(test_modal_fast_path_every_length),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,8 +29,11 @@ def designs():
 
 @pytest.mark.parametrize("name", DESIGNS)
 def test_realized_frequency_response_equals_synthesized(designs, name):
-    """Every firmware variant: realized (F + L C, G + L D, C, D) against the synthesized (Ak, Bk,
-    Ck, Dk), 1 mHz .. 499 Hz; and the anti-windup loop's own dynamics F stable."""
+    """Every firmware variant: realized (A, first ny columns of B, C, D) against the synthesized
+    (Ak, Bk, Ck, Dk), 1 mHz .. 499 Hz; the anti-windup loop's own dynamics F = A - L C stable; and
+    the realization with its coefficients rounded to float32 (what the firmware stores) still
+    within 1e-4 of the synthesized response (the float32 budget: a realization whose rounded
+    coefficients cancel, e.g. F and L C stored apart, fails it)."""
     d = designs[name]
     for variant, kind in firmware_variants(d):
         Kd, _, _, _, real = firmware_controller(d, kind)
@@ -42,7 +45,10 @@ def test_realized_frequency_response_equals_synthesized(designs, name):
         # condition up to 1e3) keep ~1e-6; the float32 firmware's own error is ~1e-5 (<= 1e-4 is
         # the target_cost acceptance). A wrong realization is off by O(1).
         assert _rel_err(G1, G0) < 1e-5, variant
-        assert np.max(np.abs(np.linalg.eigvals(real.A))) < 1.0, f"{variant}: F = A - L C not stable"
+        F = real.observer_form()[0]
+        assert np.max(np.abs(np.linalg.eigvals(F))) < 1.0, f"{variant}: F = A - L C not stable"
+        G32 = freq_response(*(np.asarray(m, np.float32).astype(float) for m in real.original_form()), d.dt, F_HZ)
+        assert _rel_err(G32, G0) < 1e-4, variant
         # non-minimal states (Hankel singular values < HSV_REL_TOL of the largest: e.g. a washout
         # copy the synthesis carries twice) are dropped; nothing else is
         assert real.order <= real.order_synthesized == Kd.nstates
@@ -91,13 +97,13 @@ def test_schur_fallback_and_unstable_controller():
     Au = np.diag([1.01, 1.02, 0.5])
     Bu, Cu, Du = np.ones((3, 1)), np.array([[1.0, 2.0, 0.5]]), np.zeros((1, 1))
     ru = realize(Au, Bu, Cu, Du)
-    assert np.max(np.abs(np.linalg.eigvals(ru.A))) < 1.0
+    assert np.max(np.abs(np.linalg.eigvals(ru.observer_form()[0]))) < 1.0
     assert _rel_err(freq_response(*ru.original_form(), 1e-3, F_HZ[:300]),
                     freq_response(Au, Bu, Cu, Du, 1e-3, F_HZ[:300])) < 1e-8
 
 
 def test_header_holds_the_realization(designs):
-    """The generated quarter_hinf header stores exactly the realization's packed A, B = [G L], C
+    """The generated quarter_hinf header stores exactly the realization's packed A, B = [Bk L], C
     (float32), its row groups and the anti-windup flag."""
     from damperctl.codegen.gains import gains_header
     d = designs["quarter_hinf"]

@@ -2,9 +2,10 @@
 // the generated quarter_hinf controller drives over a hump that saturates the actuator at f_max.
 // Three runs of the same design:
 //   linear:  actuator and firmware limits out of reach (the response the design intends);
-//   aw:      the generated gains, observer form fed with the applied (clamped) force;
-//   no_aw:   the same controller without anti-windup (dense A = F + L C, B = G + L D, built here
-//            from the generated F, [G L], C, D), clamped at the same f_max.
+//   aw:      the generated gains, observer form fed with the applied (clamped) force (A, [Bk L],
+//            inputs [y; u - v]);
+//   no_aw:   the same controller without anti-windup (A, Bk: the L columns left out), clamped
+//            at the same f_max.
 // Measured: the windup (how much more than f_max the controller asks for, over the run) must be
 // less than half of the run without anti-windup, and after saturation the force must be nearer
 // the linear run's than without (first 0.3 s, and to the end). Fails when anti-windup is off, or
@@ -93,42 +94,23 @@ Trace run(const std::string& plant, double height_m, const fw_gains_t* g) {
   return r;
 }
 
-// The same controller without anti-windup, dense: A = F + L C, B = G + L D (double, then float).
+// The same controller without anti-windup: A as generated (the realization's Ak, by row groups),
+// B = its first ny columns (Bk; the last nu columns are L, fed with u - v), anti_windup off.
 struct Dense {
   std::vector<float> A, B;
   fw_gains_t g;
 };
 
 Dense without_anti_windup(const fw_gains_t* src) {
-  const unsigned nx = src->nx, ny = src->ny, nu = src->nu, nw = ss_controller_nw(src);
-  std::vector<double> F(nx * nx, 0.0);
-  const float* a = src->A;
-  for (unsigned k = 0, r = 0; k < src->n_groups; ++k) {  // unpack the row groups
-    const fw_row_group_t& grp = src->groups[k];
-    for (unsigned i = 0; i < grp.rows; ++i)
-      for (unsigned j = 0; j < grp.ncol; ++j) F[(r + i) * nx + grp.col0 + j] = *a++;
-    r += grp.rows;
-  }
+  const unsigned nx = src->nx, ny = src->ny, nw = ss_controller_nw(src);
   Dense d;
-  d.A.resize(nx * nx);
+  d.A.assign(src->A, src->A + ss_controller_a_len(src));
   d.B.resize(nx * ny);
-  for (unsigned i = 0; i < nx; ++i) {
-    for (unsigned j = 0; j < nx; ++j) {
-      double v = F[i * nx + j];
-      for (unsigned q = 0; q < nu; ++q) v += double(src->B[i * nw + ny + q]) * src->C[q * nx + j];
-      d.A[i * nx + j] = float(v);
-    }
-    for (unsigned j = 0; j < ny; ++j) {
-      double v = src->B[i * nw + j];
-      for (unsigned q = 0; q < nu; ++q) v += double(src->B[i * nw + ny + q]) * src->D[q * ny + j];
-      d.B[i * ny + j] = float(v);
-    }
-  }
+  for (unsigned i = 0; i < nx; ++i)
+    for (unsigned j = 0; j < ny; ++j) d.B[i * ny + j] = src->B[i * nw + j];
   d.g = *src;
   d.g.A = d.A.data();
   d.g.B = d.B.data();
-  d.g.groups = nullptr;
-  d.g.n_groups = 0;
   d.g.anti_windup = 0;
   return d;
 }

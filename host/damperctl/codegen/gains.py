@@ -120,7 +120,7 @@ def _realization_comment(real, nx_syn):
             f"of {nx_syn} synthesized,\n"
             f" *   {len(g)} row groups of A ({sum(1 for r in g if r[0] == 2)} of two rows), "
             f"{real.packed_A().size} stored entries of A\n"
-            f" * anti-windup: observer form, x+ = F x + (Bk - L Dk) y + L u_applied, F = Ak - L Ck "
+            f" * anti-windup: observer form, x+ = Ak x + Bk y + L (u_applied - v), v = Ck x + Dk y "
             f"(L: DARE, codegen/realize.py)\n")
 
 

@@ -3,20 +3,25 @@
 From the synthesized discrete controller (Ak, Bk, Ck, Dk), x+ = Ak x + Bk y, u = Ck x + Dk y:
 
 1. Anti-windup, observer form fed with the applied (saturated) output u_a:
-       x+ = F x + G y + L u_a,   F = Ak - L Ck,  G = Bk - L Dk,   u = Ck x + Dk y.
-   With u_a = u (no saturation) this is the original controller exactly. L is a steady-state
+       x+ = F x + G y + L u_a,   F = Ak - L Ck,  G = Bk - L Dk,   v = Ck x + Dk y,  u_a = sat(v),
+   run in the firmware as the same equation written with the windup error u_a - v:
+       x+ = Ak x + Bk y + L (u_a - v)
+   (B = [Bk L], w = [y; u_a - v]). Unsaturated, u_a - v is exactly 0 in float32 too, so the
+   firmware runs the controller (Ak, Bk, Ck, Dk) itself: the coefficients rounded to float32 are
+   those of Ak, not of F = Ak - L Ck and L Ck separately (whose sum cancels: the rounding of L and
+   Ck moved half_hinf's output by 1e-3, DESIGN_NOTES.md "Realization"). L is a steady-state
    Kalman predictor gain for (Ak, Ck) from the DARE with Q = I, R = I in the balanced coordinates
    of the controller (of (F0, ., Ck) with a first DARE F0 in the given coordinates when Ak is not
    stable): F is stable for any detectable (Ak, Ck), also for an unstable Ak.
 2. Balancing of the stable (F, [G L], Ck): Hankel singular values, states with a numerically zero
    one (non-minimal: below HSV_REL_TOL of the largest) are dropped (this does not change the
    input-output map beyond ~HSV_REL_TOL); no truncation beyond that (see DESIGN_NOTES.md).
-3. Block-diagonal real modal form of F (2x2 rotation-scaling blocks for complex pairs, 1x1 for real
-   eigenvalues) when the real eigenvector matrix has condition number <= COND_MAX, else real Schur
-   form (orthogonal, quasi-upper-triangular). Real 1x1 blocks are stored in pairs (one 2-row group)
-   so the firmware loads each input once for two rows.
+3. Block-diagonal real modal form of Ak in those coordinates (2x2 rotation-scaling blocks for
+   complex pairs, 1x1 for real eigenvalues) when the real eigenvector matrix has condition number
+   <= COND_MAX, else real Schur form (orthogonal, quasi-upper-triangular). Real 1x1 blocks are
+   stored in pairs (one 2-row group) so the firmware loads each input once for two rows.
 
-The result is what firmware/core/fw_gains.h describes: A by row groups, B = [G L], C, D.
+The result is what firmware/core/fw_gains.h describes: A by row groups, B = [Bk L], C, D.
 """
 from __future__ import annotations
 
@@ -32,8 +37,8 @@ HSV_REL_TOL = 1.0e-10  # Hankel singular values below this x the largest: non-mi
 @dataclass
 class Realization:
     form: str                 # "modal", "schur" or "static" (no state)
-    A: np.ndarray             # realized F (dense, nx x nx), block-diagonal or quasi-upper-triangular
-    B: np.ndarray             # nx x nw: [G L] with anti-windup, else Bk
+    A: np.ndarray             # realized Ak (dense, nx x nx), block-diagonal or quasi-upper-triangular
+    B: np.ndarray             # nx x nw: [Bk L] with anti-windup (w = [y; u_a - v]), else Bk
     C: np.ndarray
     D: np.ndarray
     groups: list              # [(rows, col0, ncol)] row groups of A (fw_row_group_t)
@@ -57,12 +62,18 @@ class Realization:
         return np.concatenate(out) if out else np.zeros(0)
 
     def original_form(self):
-        """(A, B, C, D) of the realized controller without anti-windup: F + L C, G + L D."""
+        """(A, B, C, D) of the realized controller without anti-windup (the unsaturated map)."""
+        ny = self.D.shape[1]
+        return self.A, self.B[:, :ny], self.C, self.D
+
+    def observer_form(self):
+        """(F, [G L], C, D): the anti-windup loop fed with the applied output, F = A - L C,
+        G = B - L D (realized coordinates); F is stable."""
+        ny = self.D.shape[1]
         if not self.anti_windup:
             return self.A, self.B, self.C, self.D
-        ny = self.D.shape[1]
         L = self.B[:, ny:]
-        return self.A + L @ self.C, self.B[:, :ny] + L @ self.D, self.C, self.D
+        return self.A - L @ self.C, np.hstack([self.B[:, :ny] - L @ self.D, L]), self.C, self.D
 
 
 def _is_stable(A) -> bool:
@@ -164,13 +175,19 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
                            np.zeros((nu, 0)), Dk, [], anti_windup, 0, 1.0)
     if anti_windup:
         L = anti_windup_gain(Ak, Bk, Ck)
-        F, H = Ak - L @ Ck, np.hstack([Bk - L @ Dk, L])
+        Fb, Hb, H = Ak - L @ Ck, np.hstack([Bk - L @ Dk, L]), np.hstack([Bk, L])
     else:
-        F, H = Ak, Bk
+        Fb, Hb, H = Ak, Bk, Bk
     hsv = np.zeros(0)
-    if _is_stable(F):
-        T, Ti, hsv = balance(F, H, Ck)
-        F, H, C = Ti @ F @ T, Ti @ H, Ck @ T
+    F = Ak
+    if _is_stable(Ak) or _is_stable(Fb):
+        # coordinates: balanced ones of the controller (Ak, [Bk L], Ck) itself, whose modal form
+        # the firmware runs (cond(V) 8-64 today); of the anti-windup loop (Fb, [G L], Ck) when Ak
+        # is unstable (no Gramians). The loop's own balanced coordinates keep Ak's eigenvectors
+        # far from orthogonal (cond(V) 2e3-8e3: Schur, 2-4 x the multiply-adds).
+        Fg, Hg = (Ak, H) if _is_stable(Ak) else (Fb, Hb)
+        T, Ti, hsv = balance(Fg, Hg, Ck)
+        F, H, C = Ti @ Ak @ T, Ti @ H, Ck @ T
     else:  # no anti-windup and an unstable controller: no Gramians; modal/Schur of Ak as it is
         C = Ck
     V, blocks, cond = _real_modal(F)
