@@ -118,9 +118,12 @@ def log_problems(log) -> list:
     """Why a log cannot pass a replay whatever the firmware answers: a damaged file (garbage, a cut
     event), undecodable or missing samples, fewer samples than RUN_INFO expects. [] for a whole log.
     The TRUTH is not needed (golden logs drop it). A file that is no LCM log raises DamperctlError."""
+    return _log_check(log)["problems"]
+
+
+def _log_check(log) -> dict:
     from .logcheck import check_log
-    r = check_log(log, require_run_info=False, require_truth=False)
-    return r["problems"]
+    return check_log(log, require_run_info=False, require_truth=False)
 
 
 class ReplayResult:
@@ -134,15 +137,16 @@ def replay(log, *args, check=False):
     """Run damperctl-fw-replay on one log: a ReplayResult (returncode 0 pass, 1 fail, 3 stale).
     A damaged or partial log FAILS (1) before the replay runs: a replay of a part of a run cannot
     pass. Raises DamperctlError (named) when the file is no log or the replay tool crashes."""
-    problems = log_problems(log)
+    checked = _log_check(log)
+    problems = checked["problems"]
     if problems:
         r = ReplayResult(1, f"{log}: the log is damaged or partial:\n" + "".join(f"  {p}\n" for p in problems)
                          + "FAIL\n", "")
     else:
-        from ..sil.logfile import PERIODS, scan, write_expanded
+        from ..sil.logfile import write_expanded
         with tempfile.TemporaryDirectory(prefix="damperctl-replay-") as tmp:
             feed = log
-            if any(ev.channel == PERIODS for ev in scan(log, expand_blocks=False).events):
+            if checked["period_blocks"]:
                 # a block log (sim --log): damperctl-fw-replay reads one event per message
                 feed = Path(tmp) / Path(log).name
                 write_expanded(log, feed)

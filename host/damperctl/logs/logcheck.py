@@ -28,7 +28,6 @@ from ..config.errors import DamperctlError
 from ..sil import lcmio
 
 SEQ_CHANNELS = ("SENSORS", "TRUTH", "COMMANDS", "CONTROLLER_STATUS")
-_Q2 = struct.Struct(">qq")
 _Q1 = struct.Struct(">q")
 # real-time runs (see check_log): unanswered samples allowed, as a fraction and as a stretch in a row
 RT_MAX_UNANSWERED = 0.5        # two 1 kHz clocks beat: 10-20 % superseded is normal (measured 14 %)
@@ -143,7 +142,7 @@ def check_log(path, require_run_info=True, expect_rate=None, max_jitter_ms=None,
                 c["bad"] += 1
                 continue
             statuses.append(m)
-        utime, seq = _Q2.unpack_from(data, 8)
+        utime, seq = logfile.SEQ_HEADER.unpack_from(data, 8)
         c["utime"].append(utime)
         c["seq"].append(seq)
         if ev.channel == "COMMANDS":

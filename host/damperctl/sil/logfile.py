@@ -140,7 +140,7 @@ def scan(path, expand_blocks=True) -> Scan:
 
 
 PERIODS = "PERIODS"
-_SEQ = struct.Struct(">qq")   # utime, seq after the 8-byte fingerprint (every damperctl stream type)
+SEQ_HEADER = struct.Struct(">qq")  # utime, seq after the 8-byte fingerprint (every damperctl stream type)
 # period_block_t limits (lcmtypes/period_block_t.lcm) and the fixed arrays of the per-period types
 _BLOCK_LIMITS = {"n_y": 8, "n_c": 4, "n_z": 16, "n_r": 4, "n_u": 4}
 
@@ -176,14 +176,14 @@ def expand(s: Scan) -> Scan:
         if ev.channel == PERIODS:
             b = decode(m.period_block_t, ev.data)
             why = "does not decode as period_block_t" if b is None else _block_problem(b)
-            if why is None and len(b.encode()) != len(ev.data):   # lcm-gen's decode ignores extra bytes
-                why = f"{len(ev.data)} bytes, its encoding has {len(b.encode())}: trailing bytes"
+            if why is None and (n := len(b.encode())) != len(ev.data):   # lcm-gen's decode ignores extra bytes
+                why = f"{len(ev.data)} bytes, its encoding has {n}: trailing bytes"
             if why:
                 s.defects.append(f"PERIODS event {ev.eventnum} at offset {ev.offset}: {why}")
             else:
                 blocks[i] = b
         elif ev.channel == "TRUTH" and len(ev.data) >= 24:
-            truth_at.setdefault(_SEQ.unpack_from(ev.data, 8)[1], i)
+            truth_at.setdefault(SEQ_HEADER.unpack_from(ev.data, 8)[1], i)
     covered = {b.seq + k for b in blocks.values() for k in range(b.n)}
     moved = {i for q, i in truth_at.items() if q in covered}
     out = []
