@@ -256,6 +256,12 @@ def parse_args(argv):
     g.add_argument("--qemu", metavar="IMAGE", help="PIL: run IMAGE under qemu-system-arm, UART0 on stdio")
     p.add_argument("--semihost-log", help="QEMU semihosting console output file (--qemu)")
     p.add_argument(
+        "--qemu-link",
+        choices=["eth", "uart"],
+        default="eth",
+        help="--qemu: the image's frame link: eth (one Ethernet packet per sample, default) or uart (SLIP bytes)",
+    )
+    p.add_argument(
         "--spawn",
         metavar="CMD",
         help="start this firmware command (e.g. damperctl-fw-can --udp R:L) "
@@ -281,7 +287,7 @@ def main(argv=None):
         print(f"bridge: --auth-key-file {e}", file=sys.stderr)
         return 2
     import shlex
-    from .transport import PythonCan, QemuUart, UdpTunnel, spawn_child, stop_child
+    from .transport import PythonCan, QemuEth, QemuUart, UdpTunnel, spawn_child, stop_child
 
     try:
         lc = lcm.LCM(a.lcm_url)
@@ -298,7 +304,8 @@ def main(argv=None):
         # a keyed run: the image reads the key file through semihosting (its command line)
         key_args = ["--auth-key-file", os.path.abspath(a.auth_key_file)] if a.auth_key_file else []
         try:
-            t = QemuUart(a.qemu, a.semihost_log, args=key_args)
+            link = QemuEth if a.qemu_link == "eth" else QemuUart
+            t = link(a.qemu, a.semihost_log, args=key_args)
         except ValueError as e:
             print(f"bridge: --auth-key-file {a.auth_key_file}: {e}", file=sys.stderr)
             return 2

@@ -5,6 +5,9 @@
   firmware's transmit IDs.
 - QemuUart: the PIL image under qemu-system-arm; the an386's CMSDK UART0 is QEMU's stdio, carrying
   SLIP-framed 16-byte frames (firmware/hal/uart/slip.h).
+- QemuEth: the PIL image under qemu-system-arm with its LAN9118 on a QEMU UDP socket netdev: every
+  frame of a sample in one Ethernet packet (firmware/hal/eth/eth_can_port.h), two emulator events
+  per sample instead of one per byte (the link `make pil` uses).
 """
 
 from __future__ import annotations
@@ -154,10 +157,11 @@ class PythonCan:
         self.bus.shutdown()
 
 
-def qemu_command(image, semihost_log=None, extra=(), args=()):
+def qemu_command(image, semihost_log=None, extra=(), args=(), nic=None):
     """qemu-system-arm for the PIL image: mps2-an386 (Cortex-M4F), deterministic virtual clock,
     UART0 on stdio, semihosting console to a file (or discarded); args: the image's semihosting
-    command line (SYS_GET_CMDLINE), e.g. --auth-key-file PATH."""
+    command line (SYS_GET_CMDLINE), e.g. --auth-key-file PATH; nic: the board's Ethernet (a -nic
+    value; default none)."""
     for a in args:
         if "," in a or " " in a or not a:
             raise ValueError(f"semihosting argument {a!r}: no commas, spaces or empty arguments")
@@ -179,7 +183,7 @@ def qemu_command(image, semihost_log=None, extra=(), args=()):
         "-monitor",
         "none",
         "-nic",
-        "none",
+        nic or "none",
         "-serial",
         "stdio",
         "-chardev",
@@ -240,3 +244,103 @@ class QemuUart:
 
     def close(self):
         stop_child(self.proc)
+
+
+ETH_TYPE = 0x88B5  # firmware/hal/eth/eth_can_port.h: EtherType, magic, frames per packet
+ETH_MAGIC = 0xD1
+ETH_MAX_FRAMES = 64
+ETH_HEADER = 16
+ETH_MIN_PACKET = 60
+HOST_MAC = bytes.fromhex("02000000000e")  # locally administered; the image sends to broadcast
+
+
+def eth_pack(frames, src=HOST_MAC) -> list:
+    """Ethernet packets carrying frames [(id, data)], ETH_MAX_FRAMES per packet, in order."""
+    frames = list(frames)
+    out = []
+    for k in range(0, len(frames), ETH_MAX_FRAMES):
+        chunk = frames[k : k + ETH_MAX_FRAMES]
+        p = b"\xff" * 6 + src + ETH_TYPE.to_bytes(2, "big") + bytes([ETH_MAGIC, len(chunk)])
+        p += b"".join(to_wire(i, d) for i, d in chunk)
+        out.append(p.ljust(ETH_MIN_PACKET, b"\0"))
+    return out
+
+
+def eth_unpack(p: bytes):
+    """(frames [(id, data)], bad frames) of one packet, or None if it is not a frame packet."""
+    if len(p) < ETH_HEADER or p[12:14] != ETH_TYPE.to_bytes(2, "big") or p[14] != ETH_MAGIC:
+        return None
+    n = p[15]
+    if n == 0 or n > ETH_MAX_FRAMES or ETH_HEADER + n * WIRE_SIZE > len(p):
+        return None
+    frames, bad = [], 0
+    for k in range(n):
+        f = from_wire(p[ETH_HEADER + k * WIRE_SIZE : ETH_HEADER + (k + 1) * WIRE_SIZE])
+        if f is None:
+            bad += 1
+        else:
+            frames.append(f)
+    return frames, bad
+
+
+def _free_udp_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class QemuEth:
+    """The PIL image with its Ethernet controller on a QEMU socket netdev (UDP on 127.0.0.1): QEMU
+    sends the image's packets to our port and takes ours on its own; the image is told to use
+    the link on its semihosting command line (--link eth)."""
+
+    def __init__(self, image, semihost_log=None, extra=(), args=()):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.bind(("127.0.0.1", 0))  # loopback only
+        host_port = self.sock.getsockname()[1]
+        qemu_port = _free_udp_port()
+        self.sock.connect(("127.0.0.1", qemu_port))
+        self.sock.setblocking(False)
+        nic = f"socket,model=lan9118,mac=02:00:00:00:0d:01,udp=127.0.0.1:{host_port},localaddr=127.0.0.1:{qemu_port}"
+        self.cmd = qemu_command(image, semihost_log, extra, ("--link", "eth", *args), nic=nic)
+        self.proc = spawn_child(self.cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        self.dropped = 0
+
+    def fileno(self):
+        return self.sock.fileno()
+
+    def _send_packets(self, packets):
+        for p in packets:
+            try:
+                self.sock.send(p)
+            except ConnectionRefusedError:  # QEMU not listening yet: the bridge re-sends the config
+                pass
+
+    def send(self, frame_id: int, data: bytes):
+        self._send_packets(eth_pack([(frame_id, data)]))
+
+    def send_many(self, frames):
+        self._send_packets(eth_pack(frames))
+
+    def recv_all(self):
+        out = []
+        while True:
+            try:
+                p = self.sock.recv(2048)
+            except (BlockingIOError, InterruptedError):
+                break
+            except ConnectionRefusedError:
+                continue
+            got = eth_unpack(p)
+            if got is None:
+                self.dropped += 1
+                continue
+            out.extend(got[0])
+            self.dropped += got[1]
+        if not out and self.proc.poll() is not None:
+            raise EOFError(f"qemu exited ({self.proc.returncode}): {self.proc.stderr.read().decode()[-400:]}")
+        return out
+
+    def close(self):
+        stop_child(self.proc)
+        self.sock.close()

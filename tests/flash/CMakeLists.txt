@@ -1,5 +1,5 @@
 # Tests of the flash build's host-testable parts (CMocka): CAN codec against cantools vectors,
-# CAN HAL + loop, SLIP/UART port, SocketCAN port with mocked socket calls. The Python/LCM end-to-end
+# CAN HAL + loop, SLIP/UART port, Ethernet packet port, SocketCAN port with mocked socket calls. The Python/LCM end-to-end
 # tests (UDP tunnel, PIL) are pytest files in this folder.
 find_path(CMOCKA_INCLUDE_DIR cmocka.h)
 find_library(CMOCKA_LIBRARY cmocka)
@@ -36,6 +36,10 @@ add_test(NAME fw_can_loop COMMAND fw_can_test_loop)
 flash_test(fw_can_test_uart test_fw_can_uart.c)
 target_link_libraries(fw_can_test_uart PRIVATE damperctl_fw_hal_uart)
 add_test(NAME fw_can_uart COMMAND fw_can_test_uart)
+
+flash_test(fw_can_test_eth test_fw_can_eth.c)
+target_link_libraries(fw_can_test_eth PRIVATE damperctl_fw_hal_eth)
+add_test(NAME fw_can_eth COMMAND fw_can_test_eth)
 
 # the SocketCAN port compiled into the test, its libc socket calls wrapped at link time
 flash_test(fw_socketcan_test test_fw_socketcan.c ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware/hal/socketcan/can_socket.c)

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """ctest fw_target_pil_smoke: the PIL image (Cortex-M4F code on QEMU mps2-an386) driven directly over
-its UART link, no LCM: start-up heartbeat, FW_CONFIG, one command per sample with the right
+each of its frame links (Ethernet packets, SLIP over UART), no LCM: start-up heartbeat, FW_CONFIG, one command per sample with the right
 SampleCounter, and the end-to-end checks on the target (a corrupted checksum and a stale counter
 rejected and counted in FW_CAN_DIAG / RxMalformed); then, in a second run, the real-time mode
 (SysTick-driven fixed-rate step): commands at the ticks, and the stale trip to FAILSAFE when the
@@ -15,14 +15,16 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "can"))
 from damperctl_can.codec import ID_ACT0, ID_STATUS, CommandAssembler, Codec, StatusAssembler, name_id  # noqa: E402
-from damperctl_can.transport import QemuUart  # noqa: E402
+from damperctl_can.transport import QemuEth, QemuUart  # noqa: E402
+
+LINKS = {"eth": QemuEth, "uart": QemuUart}
 
 
 class Link:
-    """The image's UART link with the frames it sent so far, decoded into commands and statuses."""
+    """The image's frame link with the frames it sent so far, decoded into commands and statuses."""
 
-    def __init__(self, image):
-        self.q = QemuUart(image)
+    def __init__(self, image, link):
+        self.q = LINKS[link](image)
         self.c = Codec()
         self.cmds, self.stats = CommandAssembler(), StatusAssembler()
         self.got_cmds, self.got_status = [], []
@@ -48,8 +50,8 @@ class Link:
             self.poll()
 
 
-def lockstep(image):
-    link = Link(image)
+def lockstep(image, name):
+    link = Link(image, name)
     q, c, pump, got_cmds, got_status = link.q, link.c, link.pump, link.got_cmds, link.got_status
 
     try:
@@ -82,10 +84,10 @@ def lockstep(image):
         q.close()
 
 
-def realtime(image):
+def realtime(image, name):
     """Samples every ~3 ms of wall time (QEMU's virtual clock follows it while the CPU sleeps):
     each is answered at a SysTick tick; 5 periods without one trip FAULT_STALE (a FAILSAFE command)."""
-    link = Link(image)
+    link = Link(image, name)
     q, c, poll, got_cmds, got_status = link.q, link.c, link.poll, link.got_cmds, link.got_status
 
     try:
@@ -118,8 +120,10 @@ def realtime(image):
 
 
 def main(image):
-    lockstep(image)
-    realtime(image)
+    for name in LINKS:
+        print(f"-- link {name}")
+        lockstep(image, name)
+        realtime(image, name)
     return 0
 
 

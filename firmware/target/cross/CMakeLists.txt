@@ -1,7 +1,8 @@
 # damperctl Cortex-M4F images (cross build; started by firmware/target/CMakeLists.txt as an
 # ExternalProject with arm-none-eabi.cmake, output in build/cmake/fw_target/):
 #   damperctl_stm32f407.elf/.bin/.map  the flash image (STM32F407VG, bxCAN)
-#   damperctl_mps2_pil.elf             the same firmware on QEMU's mps2-an386 (CAN frames over UART0)
+#   damperctl_mps2_pil.elf             the same firmware on QEMU's mps2-an386 (CAN frames in Ethernet
+#                                      packets, or over UART0)
 #   damperctl_mps2_bench.elf           instruction-count bench of every design (QEMU)
 cmake_minimum_required(VERSION 3.20)
 project(damperctl_target C)
@@ -47,7 +48,7 @@ set(CMAKE_BUILD_TYPE "")
 add_compile_options(${CPU} -O2 -g -ffunction-sections -fdata-sections -fno-common -Wall -Wextra -Werror)
 set(STRICT -pedantic -Wdouble-promotion -Wshadow -Wconversion)
 
-include_directories(${FW}/core ${ROOT}/auth ${FW}/hal ${FW}/hal/can ${FW}/hal/uart ${T}/common ${CAN_GEN})
+include_directories(${FW}/core ${ROOT}/auth ${FW}/hal ${FW}/hal/can ${FW}/hal/uart ${FW}/hal/eth ${T}/common ${CAN_GEN})
 
 # portable code, strict flags (as the host build)
 add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/ss_controller.c
@@ -67,6 +68,8 @@ add_library(t_core_exact OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW
 target_compile_options(t_core_exact PRIVATE ${STRICT} -ffp-contract=off -fno-tree-loop-distribute-patterns)
 add_library(t_uart OBJECT ${FW}/hal/uart/slip.c ${FW}/hal/uart/uart_can_port.c ${CAN_GEN}/damperctl.h)
 target_compile_options(t_uart PRIVATE ${STRICT})
+add_library(t_eth OBJECT ${FW}/hal/eth/eth_can_port.c ${CAN_GEN}/damperctl.h)
+target_compile_options(t_eth PRIVATE ${STRICT})
 # generated code: the generators' style, -Wall -Wextra -Werror
 add_library(t_gen OBJECT ${FW_GEN_DIR}/fw_designs.c ${CAN_GEN}/damperctl.c)
 target_include_directories(t_gen PRIVATE ${FW_GEN_DIR})
@@ -102,8 +105,8 @@ target_include_directories(damperctl_stm32f407 PRIVATE ${T}/stm32f407)
 
 fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
   SOURCES ${T}/common/target_main.c ${T}/mps2_an386/board_mps2.c ${T}/mps2_an386/semihost.c
-          ${T}/mps2_an386/vectors_mps2.c
-  OBJECTS t_core_exact t_uart t_gen t_rt
+          ${T}/mps2_an386/vectors_mps2.c ${T}/mps2_an386/lan9118.c
+  OBJECTS t_core_exact t_uart t_eth t_gen t_rt
   DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP)
 target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
 

@@ -2,13 +2,15 @@
 
 The firmware of each run is the PIL image (build/cmake/fw_target/damperctl_mps2_pil.elf: the flash
 image's code on QEMU's mps2-an386 board) under qemu-system-arm (-icount shift=0), its CAN frames
-carried SLIP-framed over the CMSDK UART0, bridged to LCM by can/damperctl_can/bridge.py. Logger and
+carried in Ethernet packets by the board's LAN9118 (one packet per sample each way, on a QEMU UDP
+socket netdev; --link uart: SLIP-framed over the CMSDK UART0, one emulator event per byte),
+bridged to LCM by can/damperctl_can/bridge.py. Logger and
 simulator are the SIL ones (runner.run_one with its firmware_cmd hook), so the metrics are computed
 the same way and written in the same layout to out/<scenario>_pil/metrics.json, then compared
 with the SIL run (out/<scenario>/metrics.json; run first unless --no-sil).
 
 usage: python -m damperctl.sil.pil [--scenario scenarios/quarter_hinf.yaml] [--image ELF] [--no-sil]
-       [--tolerance 0.01] [--transport qemu|udp] [--cases passive,hinf]   (run inside scripts/netns-run,
+       [--tolerance 0.01] [--transport qemu|udp] [--link eth|uart] [--cases passive,hinf]   (run inside scripts/netns-run,
        as `make pil` does; with --cases the SIL reference goes to out/<scenario>_sil/)
 --transport udp runs the Linux CAN firmware (damperctl-fw-can) over the UDP tunnel instead of the
 PIL image (out/<scenario>_udp/).
@@ -41,7 +43,7 @@ def _port(k: int) -> int:
     return 20000 + (os.getpid() * 16 + 7 + k) % 40000
 
 
-def bridge_cmd(image: Path, outdir: Path):
+def bridge_cmd(image: Path, outdir: Path, link: str = "eth"):
     """firmware_cmd for runner.run_one: the CAN<->LCM bridge, which starts QEMU with the image."""
 
     def cmd(url, case, scn):
@@ -59,6 +61,8 @@ def bridge_cmd(image: Path, outdir: Path):
             scn.mode,
             "--qemu",
             str(image),
+            "--qemu-link",
+            link,
             "--semihost-log",
             str(outdir / f".{case['id']}.semihost.log"),
             "--stats-json",
@@ -111,8 +115,8 @@ def default_image() -> Path:
     return root().joinpath(*IMAGE)
 
 
-# PIL cases side by side: each waits on its own emulator's UART round trip (QEMU moves the SLIP
-# bytes one per main-loop pass, ~1.7-7 ms a step), so two cases take about the wall time of one
+# PIL cases side by side: each waits on its own emulator's round trip for most of a step (the
+# packet events, the emulator's wake-up), so two cases take about the wall time of one
 PIL_PARALLEL = 2
 
 
@@ -135,8 +139,11 @@ def run_in_loop(
     )
 
 
-def run_pil(scenario, image: Path | None = None, out_root: Path | None = None, progress=True, cases=None):
-    """The scenario with the PIL image in the loop -> out_root/<scenario>_pil/metrics.json."""
+def run_pil(
+    scenario, image: Path | None = None, out_root: Path | None = None, progress=True, cases=None, link: str = "eth"
+):
+    """The scenario with the PIL image in the loop -> out_root/<scenario>_pil/metrics.json; link:
+    the image's frame link, eth (Ethernet packets) or uart (SLIP bytes)."""
     image = image or default_image()
     if not image.exists():
         raise DamperctlError(f"{image} not built: run `make flash` (or `make build`)")
@@ -145,13 +152,14 @@ def run_pil(scenario, image: Path | None = None, out_root: Path | None = None, p
         "pil": {
             "image": str(image.relative_to(root()) if image.is_relative_to(root()) else image),
             "machine": "qemu-system-arm -M mps2-an386 -cpu cortex-m4 -icount shift=0",
-            "link": "CAN frames (can/damperctl.dbc) SLIP-framed over CMSDK UART0",
+            "link": "CAN frames (can/damperctl.dbc) "
+            + ("in Ethernet packets, LAN9118 on a QEMU socket netdev" if link == "eth" else "SLIP-framed over CMSDK UART0"),
         }
     }
     return run_in_loop(
         scenario,
         f"{scn.name}_pil",
-        lambda outdir: bridge_cmd(image, outdir),
+        lambda outdir: bridge_cmd(image, outdir, link),
         out_root,
         progress,
         info,
@@ -201,6 +209,12 @@ def main(argv=None):
         help="qemu: the PIL image (default); udp: damperctl-fw-can over the UDP tunnel",
     )
     ap.add_argument(
+        "--link",
+        choices=["eth", "uart"],
+        default="eth",
+        help="--transport qemu: the image's frame link, eth (one Ethernet packet per sample) or uart (SLIP bytes)",
+    )
+    ap.add_argument(
         "--cases",
         help="comma-separated case ids to run (SIL reference and in the loop; default: every case of the scenario)",
     )
@@ -218,7 +232,7 @@ def main(argv=None):
             run_scenario(path, out_root=a.out, progress=True, name=sil_name, cases=cases)
         t0 = time.monotonic()
         if a.transport == "qemu":
-            pil = run_pil(path, a.image, a.out, cases=cases)
+            pil = run_pil(path, a.image, a.out, cases=cases, link=a.link)
         else:
             pil = run_in_loop(
                 path,
