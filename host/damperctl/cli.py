@@ -590,6 +590,79 @@ def register_log_commands(sub):
     w.set_defaults(fn=cmd_watch)
 
 
+def cmd_fmu(args):
+    from .logs.fmu import export_fmu, validate
+
+    if args.all:
+        from .logs.golden import default_dir
+
+        manifest = json.loads((default_dir() / "MANIFEST.json").read_text())
+        designs = sorted({m["controller"] for m in manifest if m["controller"] != "passive"})
+    else:
+        if not args.design:
+            print("damperctl fmu: error: name a DESIGN (or --all)", file=sys.stderr)
+            return 2
+        designs = [args.design]
+    worst = 0
+    for design in designs:
+        out = Path(args.output) if (args.output and not args.all) else None
+        if args.all and args.output:
+            out = Path(args.output) / f"{design}.fmu"
+        p = export_fmu(design, out, plant=args.plant)
+        if not args.no_validate:
+            problems = validate(p)
+            if problems:
+                print(f"[fmu] {p}: fmpy validate_fmu: {len(problems)} problems", file=sys.stderr)
+                for x in problems:
+                    print(f"  {x}", file=sys.stderr)
+                worst = 1
+                continue
+            print(f"[fmu] {p}: fmpy validate_fmu: valid", flush=True)
+        for log in args.check_log or []:
+            from .logs.fmu_replay import check_fmu_against_log
+
+            c = check_fmu_against_log(p, log)
+            verdict = "PASS" if c.ok else "FAIL"
+            print(
+                f"[fmu] {log}: {verdict}: {c.samples} samples, {c.compared} values, {c.bit_identical} bit-identical, "
+                f"max relative error {c.max_rel_err:.3g} (tolerance 1e-6), mode mismatches {c.mode_mismatches}",
+                flush=True,
+            )
+            for k, name, got, ref in c.mismatches[:10]:
+                print(f"  sample {k}: {name} FMU {got!r} logged {ref!r}")
+            if not c.ok:
+                worst = 1
+    return worst
+
+
+def register_fmu_commands(sub):
+    """fmu (issue 24)."""
+    f = sub.add_parser(
+        "fmu",
+        help="export a firmware design as an FMI 2.0 co-simulation FMU (gains header + firmware core, "
+        "sources and Linux x86-64 binary), validated with fmpy -> out/fmu/<design>.fmu",
+    )
+    f.add_argument(
+        "design", nargs="?", help="design of the firmware (firmware/gen/<design>_gains.h), e.g. quarter_hinf"
+    )
+    f.add_argument("-o", "--output", help="the .fmu to write (default out/fmu/<design>.fmu; with --all: a folder)")
+    f.add_argument(
+        "--plant",
+        help="plant file stem (sim/plants/<plant>.json) that names the inputs and outputs "
+        "(default: the plant the scenarios run the design on)",
+    )
+    f.add_argument("--all", action="store_true", help="every design of the golden logs (tests/golden/MANIFEST.json)")
+    f.add_argument("--no-validate", action="store_true", help="skip fmpy's validate_fmu")
+    f.add_argument(
+        "--check-log",
+        action="append",
+        metavar="LOG",
+        help="drive the FMU with LOG's SENSORS and compare with its COMMANDS (1e-6 relative); "
+        "exit 1 on a mismatch (repeatable)",
+    )
+    f.set_defaults(fn=cmd_fmu)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="damperctl", description=__doc__.splitlines()[0] + " See README.md.", formatter_class=HelpFormatter
@@ -759,6 +832,7 @@ def main(argv=None):
     sb.add_argument("--out", help="output folder (default: out/bench)")
     sb.set_defaults(fn=cmd_sweep_bench)
     register_log_commands(sub)
+    register_fmu_commands(sub)
     args = ap.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
     try:
