@@ -182,6 +182,78 @@ static bool constant_update(controller_t *self, const float *y, controller_outpu
     return true;
 }
 
+/* ---- out of tree (controller.h, FW_OUT_OF_TREE) -------------------------------------- */
+
+static const char *oot_check(const fw_gains_t *gains)
+{
+    unsigned i;
+    if (gains->nu < 1u || gains->nu > FW_MAX_NU || gains->ny < 1u || gains->ny > FW_MAX_NY) {
+        return "nu must be 1..FW_MAX_NU and ny 1..FW_MAX_NY";
+    }
+    if (fabsf(gains->dt - FW_DT_S) > FW_DT_REL_TOL * FW_DT_S) {
+        return "dt does not match FW_RATE_HZ";
+    }
+    if (gains->u_min == NULL || gains->u_max == NULL || gains->y_min == NULL ||
+        gains->y_max == NULL) {
+        return "u_min, u_max, y_min or y_max missing";
+    }
+    for (i = 0; i < gains->nu; i++) {
+        if (!isfinite(gains->u_min[i]) || !isfinite(gains->u_max[i]) ||
+            !(gains->u_min[i] < gains->u_max[i])) {
+            return "u_min < u_max violated or not finite";
+        }
+    }
+#ifdef FW_OUT_OF_TREE
+    return controller_oot_test(gains->ny, gains->nu);
+#else
+    return "this firmware is built without an out-of-tree controller (FW_OUT_OF_TREE)";
+#endif
+}
+
+static void oot_init(controller_t *self, const fw_gains_t *gains)
+{
+    ss_controller_init(&self->ss, NULL); /* no state-space part; keeps gains for the others */
+    self->ss.gains = gains;
+#ifdef FW_OUT_OF_TREE
+    controller_oot_init();
+#endif
+}
+
+static void oot_reset(controller_t *self)
+{
+    (void)self;
+#ifdef FW_OUT_OF_TREE
+    controller_oot_init();
+#endif
+}
+
+static bool oot_update(controller_t *self, const float *y, controller_output_t *out)
+{
+    const fw_gains_t *g = self->ss.gains;
+    float fin = 0.0f;
+    unsigned i;
+    for (i = 0; i < FW_MAX_NU; i++) {
+        out->force[i] = 0.0f;
+        out->voltage[i] = 0.0f;
+    }
+    out->n_u = g->nu;
+#ifdef FW_OUT_OF_TREE
+    controller_oot_update(y, g->ny, out->force, out->voltage, g->nu);
+#else
+    (void)y;
+#endif
+    for (i = 0; i < FW_MAX_NU; i++) {
+        if (i < g->nu) {
+            out->force[i] = ss_saturate(out->force[i], g->u_min[i], g->u_max[i]); /* NaN stays */
+            out->voltage[i] = ss_saturate(out->voltage[i], 0.0f, g->v_max);
+        } else {
+            out->force[i] = out->voltage[i] = 0.0f; /* beyond nu: not the controller's */
+        }
+        fin += out->force[i] + out->voltage[i];
+    }
+    return (fin - fin) == 0.0f; /* isfinite: Inf - Inf and NaN - NaN are NaN */
+}
+
 /* ---- table -------------------------------------------------------------------- */
 
 static const controller_fcns_t controller_functions[CONTROLLER_COUNT] = {
@@ -193,6 +265,7 @@ static const controller_fcns_t controller_functions[CONTROLLER_COUNT] = {
                                      constant_update, passive_reset},
     [CONTROLLER_MODIFIED_CLIPPED] = {"modified_clipped", ss_init, modified_clipped_check,
                                      modified_clipped_update, ss_reset},
+    [CONTROLLER_OUT_OF_TREE] = {"out_of_tree", oot_init, oot_check, oot_update, oot_reset},
 };
 
 controller_type_t controller_type_for(const fw_gains_t *gains)
@@ -209,6 +282,8 @@ controller_type_t controller_type_for(const fw_gains_t *gains)
         return CONTROLLER_CONSTANT_VOLTAGE;
     case FW_OUTPUT_MODIFIED_CLIPPED_VOLTAGE:
         return CONTROLLER_MODIFIED_CLIPPED;
+    case FW_OUTPUT_OUT_OF_TREE:
+        return CONTROLLER_OUT_OF_TREE;
     default:
         return CONTROLLER_COUNT;
     }

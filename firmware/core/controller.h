@@ -20,6 +20,7 @@ typedef enum {
     CONTROLLER_CLIPPED_OPTIMAL, /* u = desired force f_c [N]; clipped-optimal law -> MR voltage [V] */
     CONTROLLER_CONSTANT_VOLTAGE, /* MR damper held at v_max */
     CONTROLLER_MODIFIED_CLIPPED, /* u = f_c [N]; modified clipped-optimal law -> MR voltage [V] */
+    CONTROLLER_OUT_OF_TREE,      /* the out-of-tree controller below (built with FW_OUT_OF_TREE) */
     CONTROLLER_COUNT
 } controller_type_t;
 
@@ -77,6 +78,28 @@ float clipped_optimal_voltage(float f_c, float f_measured, float v_max);
  * asks for full voltage (the design's force limit u_max): the voltage follows the demand's size
  * instead of switching between 0 and v_max. */
 float modified_clipped_voltage(float f_c, float f_measured, float v_max, float f_full);
+
+/* ---- out-of-tree controller (docs/CONTROLLERS.md) ------------------------------------------
+ * A controller written outside firmware/, in the spirit of crazyflie's out-of-tree controllers:
+ * one C file defines these three functions, and `damperctl try --controller DIR` compiles it with
+ * the firmware core (-DFW_OUT_OF_TREE) into a firmware binary whose one design has output_kind
+ * FW_OUTPUT_OUT_OF_TREE. The firmware calls them from its fixed-rate step, behind the supervisor:
+ *   controller_oot_init()   once at start-up and after every supervisor recovery (reset state);
+ *   controller_oot_test()   once at start-up: NULL when the controller runs with ny measurements
+ *                           and nu actuators at FW_RATE_HZ, else why not (static string); the
+ *                           firmware then refuses to start;
+ *   controller_oot_update() once per sample: y[0..ny-1] the measurements [SI, plant file order],
+ *                           write force[0..nu-1] [N] (actuator force, or the desired force of an
+ *                           MR damper) and voltage[0..nu-1] [V] (MR damper; leave 0 otherwise).
+ *                           Both arrays are zeroed before the call. A non-finite output trips the
+ *                           supervisor (FAULT_OUTPUT: passive output, init() after recovery);
+ *                           finite outputs are clamped to the design's [u_min, u_max], [0, v_max].
+ * No heap, no I/O, no blocking: a step must take well under 1 / FW_RATE_HZ. */
+#ifdef FW_OUT_OF_TREE
+void controller_oot_init(void);
+const char *controller_oot_test(uint8_t ny, uint8_t nu);
+void controller_oot_update(const float *y, uint8_t ny, float *force, float *voltage, uint8_t nu);
+#endif
 
 #ifdef __cplusplus
 }

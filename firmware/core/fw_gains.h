@@ -28,7 +28,9 @@ typedef enum {
         1, /* u is the desired force f_c of an MR damper; clipped law gives V */
     FW_OUTPUT_CONSTANT_VOLTAGE = 2, /* MR damper held at v_max (passive-on); A, B, C, D unused */
     FW_OUTPUT_MODIFIED_CLIPPED_VOLTAGE =
-        3 /* u is f_c of an MR damper; modified clipped law (voltage ~ |f_c| / u_max) gives V */
+        3, /* u is f_c of an MR damper; modified clipped law (voltage ~ |f_c| / u_max) gives V */
+    FW_OUTPUT_OUT_OF_TREE = 4 /* an out-of-tree controller (controller.h, FW_OUT_OF_TREE): force
+                               * and voltage from controller_oot_update; A, B, C, D unused */
 } fw_output_kind_t;
 
 typedef struct {

@@ -213,10 +213,32 @@ def cmd_try(args):
     if not args.no_netns:
         reexec_in_netns(args.argv)
     roads = [r for r in args.roads.split(",") if r] if args.roads else None
+    if args.controller:
+        return try_controller(args, roads)
+    if not args.file:
+        raise DamperctlError("damperctl try: name a design file, or an out-of-tree controller with --controller DIR")
     v = try_design(Path(args.file), out=Path(args.out) if args.out else None, build=not args.no_build, roads=roads)
     print(verdict_json(v) if args.json else v.text())
     if not v.passed:
         sys.exit(1)
+
+
+def try_controller(args, roads):
+    """damperctl try --controller DIR: an out-of-tree C controller through the firmware-in-the-loop
+    path (sil/external.py, docs/CONTROLLERS.md)."""
+    from .sil import external
+
+    c = external.load(args.controller)
+    folder = Path(args.out) if args.out else root() / "out" / "controllers" / c.name
+    try:
+        external.build(c, folder / "build")
+    except external.ControllerError as e:
+        v = {"controller": c.name, "verdict": "FAIL", "reasons": [f"not built: {e}"], "roads": []}
+        print(json.dumps(v, indent=1) if args.json else f"damperctl try: {c.name}: FAIL (not built)\n  {e}")
+        return 1
+    v = external.run(c, folder, roads=roads, template=Path(args.file) if args.file else None)
+    print(json.dumps(v, indent=1, default=str) if args.json else external.table(v))
+    return 0 if v["verdict"] == "PASS" else 1
 
 
 def cmd_robustness(args):
@@ -720,8 +742,16 @@ def main(argv=None):
     )
     tr.add_argument(
         "file",
+        nargs="?",
         help="design file (e.g. designs/my_car.yaml: a copy of a shipped one, your car in "
-        "`parameters:`, your limits in `limits:`)",
+        "`parameters:`, your limits in `limits:`); with --controller: the scenario whose roads to run "
+        "(default: the shipped scenario of the controller's plant)",
+    )
+    tr.add_argument(
+        "--controller",
+        metavar="DIR",
+        help="an out-of-tree C controller folder (controller.yaml + one C file, docs/CONTROLLERS.md): build it "
+        "with the firmware core and run it vs passive through the firmware-in-the-loop path",
     )
     tr.add_argument("--out", help="run folder (default: a new out/try/<design>/<run id>/; out/try/<design>/latest)")
     tr.add_argument(

@@ -25,6 +25,8 @@ const char *fw_posix_output_kind_name(uint8_t output_kind)
         return "constant_voltage";
     case FW_OUTPUT_MODIFIED_CLIPPED_VOLTAGE:
         return "modified_clipped_voltage";
+    case FW_OUTPUT_OUT_OF_TREE:
+        return "out_of_tree";
     default:
         return "invalid";
     }

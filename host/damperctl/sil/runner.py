@@ -181,6 +181,16 @@ def _keep_partial(part: Path, dst: Path) -> str:
     return ""
 
 
+def _firmware_binary(scn, case) -> str:
+    """The SIL firmware of a case: damperctl-fw, or the one built from its out-of-tree controller
+    (case controller_dir: sil/external.py, built once per process)."""
+    if not case.get("controller_dir"):
+        return lcmio.binary("firmware/damperctl-fw")
+    from .external import firmware_for
+
+    return str(firmware_for(Path(scn.path).parent / case["controller_dir"]))
+
+
 def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=True, firmware_cmd=None, watch=None):
     """One lockstep (or real-time) run. Returns (log path or None, sim summary dict).
     firmware_cmd(url, case, scn) -> argv replaces the SIL firmware (PIL: sil/pil.py).
@@ -240,7 +250,7 @@ def run_one(scn, road, case, outdir: Path, port: int, extra_sim_args=(), logger=
             firmware_cmd(url, case, scn)
             if firmware_cmd
             else [
-                lcmio.binary("firmware/damperctl-fw"),
+                _firmware_binary(scn, case),
                 "--lcm-url",
                 url,
                 "--controller",

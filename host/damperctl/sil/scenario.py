@@ -111,6 +111,10 @@ CASE_SPEC = {
     # block (0: one event per message) and the TRUTH decimation
     "log_block_periods": Field(int, required=False, default=None, lo=0, hi=10000),
     "truth_decimation": Field(int, required=False, default=None, lo=1, hi=1000000),
+    # an out-of-tree C controller folder (controller.yaml + its C file; relative to the scenario
+    # file): the case's firmware is built from it with the firmware core (sil/external.py,
+    # docs/CONTROLLERS.md); `controller` is the manifest's name
+    "controller_dir": Field(str, required=False, default=None),
 }
 
 
@@ -300,7 +304,16 @@ def _check_names(path, scn):
                 path, f"cases[{i}].plant", case["plant"], f"no plant file {case['plant']}.json in {plants}"
             )
         c = case["controller"]
-        if c != "passive" and have_gen and not (gen / f"{c}_gains.h").exists():
+        if case.get("controller_dir"):
+            from .external import ControllerError, load as load_controller
+
+            try:
+                m = load_controller(scn.path.parent / case["controller_dir"])
+            except ControllerError as e:
+                raise ConfigError(path, f"cases[{i}].controller_dir", case["controller_dir"], str(e)) from None
+            if m.name != c:
+                raise ConfigError(path, f"cases[{i}].controller", c, f"must be the controller's name {m.name!r}")
+        elif c != "passive" and have_gen and not (gen / f"{c}_gains.h").exists():
             designs = sorted(p.name.removesuffix("_gains.h") for p in gen.glob("*_gains.h"))
             raise ConfigError(
                 path,
