@@ -8,7 +8,10 @@ theme:
   features: [navigation.sections, content.code.copy]
 nav:
   - Home: index.md
-  - User guide: guide.md
+  - User guide:
+      - Guide: guide.md
+      - Writing your own controller: CONTROLLERS.md
+      - Exporting an FMU: FMU.md
   - Python API: api.md
   - Reference:
       - Interfaces (files, programs, LCM): INTERFACES.md

@@ -16,7 +16,8 @@ Example::
 Cars and designs: :func:`load_car`, :func:`design`. Linear analysis: :func:`bode`,
 :func:`sigma`, :func:`road_response`, :func:`margins`, :func:`robustness`,
 :func:`linear_metrics`, :func:`comfort_bound`. Simulation: :func:`simulate` (in-process), :func:`run_scenario` and
-:func:`try_design` (firmware over LCM). Logs and metrics: :func:`read_log`, :func:`read_metrics`.
+:func:`try_design` (firmware over LCM). Your own C controller: :func:`build_controller`,
+:func:`try_controller`; ours as an FMU: :func:`export_fmu`. Logs and metrics: :func:`read_log`, :func:`read_metrics`.
 """
 
 from __future__ import annotations
@@ -42,6 +43,9 @@ _PUBLIC = {
     "sweep": "damperctl.api",
     "run_scenario": "damperctl.api",
     "try_design": "damperctl.api",
+    "build_controller": "damperctl.api",
+    "try_controller": "damperctl.api",
+    "export_fmu": "damperctl.api",
     "read_log": "damperctl.api",
     "read_metrics": "damperctl.api",
     "FrequencyResponse": "damperctl.api",
@@ -64,8 +68,10 @@ __all__ = [
     "Verdict",
     "__version__",
     "bode",
+    "build_controller",
     "comfort_bound",
     "design",
+    "export_fmu",
     "linear_metrics",
     "load_car",
     "margins",
@@ -78,6 +84,7 @@ __all__ = [
     "sigma",
     "simulate",
     "sweep",
+    "try_controller",
     "try_design",
 ]
 assert sorted(__all__) == sorted(["__version__", *_PUBLIC])

@@ -9,8 +9,10 @@ from .api import (
     Sigma as Sigma,
     SimResult as SimResult,
     bode as bode,
+    build_controller as build_controller,
     comfort_bound as comfort_bound,
     design as design,
+    export_fmu as export_fmu,
     linear_metrics as linear_metrics,
     load_car as load_car,
     margins as margins,
@@ -23,6 +25,7 @@ from .api import (
     sigma as sigma,
     simulate as simulate,
     sweep as sweep,
+    try_controller as try_controller,
     try_design as try_design,
 )
 from .config.errors import ConfigError as ConfigError, DamperctlError as DamperctlError

@@ -43,8 +43,10 @@ __all__ = [
     "Sigma",
     "SimResult",
     "bode",
+    "build_controller",
     "comfort_bound",
     "design",
+    "export_fmu",
     "linear_metrics",
     "load_car",
     "margins",
@@ -57,6 +59,7 @@ __all__ = [
     "sigma",
     "simulate",
     "sweep",
+    "try_controller",
     "try_design",
 ]
 
@@ -836,6 +839,89 @@ def try_design(path: PathLike, out: PathLike | None = None, build: bool = True, 
     from .workflow import try_design as _try
 
     return _try(_resolve(path), out=Path(out) if out else None, build=build, progress=progress)
+
+
+# --- bring your own controller, take ours out (issue 24) ------------------------------------------
+
+
+def build_controller(folder: PathLike, out: PathLike | None = None, progress: bool = True) -> Any:
+    """Check and build an out-of-tree C controller with the firmware core (docs/CONTROLLERS.md).
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        A controller folder: ``controller.yaml`` (name, plant, ...) and its C file implementing
+        ``controller_oot_init``, ``controller_oot_test`` and ``controller_oot_update``.
+    out : str or os.PathLike, optional
+        Build folder (default ``out/controllers/<name>/build``).
+    progress : bool
+        Print one line per step.
+
+    Returns
+    -------
+    damperctl.sil.external.Controller
+        The checked controller; ``.binary`` is its SIL firmware, ``.bench`` its measured step cost
+        (``median_ns``). A broken controller (compile error, wrong sizes, too slow for the rate)
+        raises ``DamperctlError`` naming the file and the reason.
+    """
+    from .sil.external import build_controller as _build
+
+    return _build(_resolve(folder), Path(out) if out else None, progress)
+
+
+def try_controller(
+    folder: PathLike, roads: Sequence[str] | None = None, out: PathLike | None = None, progress: bool = True
+) -> dict[str, Any]:
+    """An out-of-tree C controller vs the passive car through firmware and simulator over LCM
+    (``damperctl try --controller DIR``).
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The controller folder (see :func:`build_controller`).
+    roads : sequence of str, optional
+        Road ids of the shipped scenario of the controller's plant (default: all of them).
+    out : str or os.PathLike, optional
+        Run folder (default ``out/controllers/<name>``).
+    progress : bool
+        Print progress.
+
+    Returns
+    -------
+    dict
+        ``verdict`` ("PASS" / "FAIL"), ``reasons``, per road the ratios to passive of W_k comfort
+        [-], suspension travel [-] and tyre load [-] and the firmware supervisor's final state,
+        trips and fault bits, ``bench`` (step cost [ns]).
+    """
+    from .sil import external, external_run
+
+    c = external.load(_resolve(folder))
+    dst = Path(out) if out else project_root() / "out" / "controllers" / c.name
+    external.build(c, dst / "build", progress)
+    return external_run.run(c, dst, roads=list(roads) if roads else None, progress=progress)
+
+
+def export_fmu(design: str, out: PathLike | None = None, plant: str | None = None) -> Path:
+    """Export a firmware design as an FMI 2.0 co-simulation FMU (docs/FMU.md).
+
+    Parameters
+    ----------
+    design : str
+        A design of the firmware (``firmware/gen/<design>_gains.h``), e.g. ``"quarter_hinf"``.
+    out : str or os.PathLike, optional
+        The .fmu to write (default ``out/fmu/<design>.fmu``).
+    plant : str, optional
+        Plant file stem naming the inputs and outputs (default: the plant the scenarios run it on).
+
+    Returns
+    -------
+    pathlib.Path
+        The .fmu: modelDescription.xml, sources/ (gains header + firmware core + FMI wrapper) and
+        binaries/linux64/<design>.so.
+    """
+    from .logs.fmu import export_fmu as _export
+
+    return _export(design, Path(out) if out else None, plant=plant, progress=False)
 
 
 # --- logs and metrics -----------------------------------------------------------------------------

@@ -226,7 +226,7 @@ def cmd_try(args):
 def try_controller(args, roads):
     """damperctl try --controller DIR: an out-of-tree C controller through the firmware-in-the-loop
     path (sil/external.py, docs/CONTROLLERS.md)."""
-    from .sil import external
+    from .sil import external, external_run
 
     c = external.load(args.controller)
     folder = Path(args.out) if args.out else root() / "out" / "controllers" / c.name
@@ -236,8 +236,8 @@ def try_controller(args, roads):
         v = {"controller": c.name, "verdict": "FAIL", "reasons": [f"not built: {e}"], "roads": []}
         print(json.dumps(v, indent=1) if args.json else f"damperctl try: {c.name}: FAIL (not built)\n  {e}")
         return 1
-    v = external.run(c, folder, roads=roads, template=Path(args.file) if args.file else None)
-    print(json.dumps(v, indent=1, default=str) if args.json else external.table(v))
+    v = external_run.run(c, folder, roads=roads, template=Path(args.file) if args.file else None)
+    print(json.dumps(v, indent=1, default=str) if args.json else external_run.table(v))
     return 0 if v["verdict"] == "PASS" else 1
 
 

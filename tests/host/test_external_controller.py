@@ -48,7 +48,11 @@ def test_the_example_builds_and_is_cheap(tmp_path):
 
 
 def test_a_compile_error_names_the_file_and_line(tmp_path):
-    d = folder(tmp_path, GOOD_TAIL + "void controller_oot_update(const float *y, uint8_t ny, float *f, float *v, uint8_t nu)\n{ f[0] = y[0] +; }\n")
+    d = folder(
+        tmp_path,
+        GOOD_TAIL
+        + "void controller_oot_update(const float *y, uint8_t ny, float *f, float *v, uint8_t nu)\n{ f[0] = y[0] +; }\n",
+    )
     with pytest.raises(X.ControllerError, match=r"compiling failed(.|\n)*controller\.c:\d+"):
         X.build_controller(d, tmp_path / "b", progress=False)
 
@@ -61,7 +65,10 @@ def test_a_missing_function_is_named(tmp_path):
 
 def test_wrong_sizes_in_the_manifest(tmp_path):
     d = folder(tmp_path, ny=3)
-    with pytest.raises(X.ControllerError, match=r"ny: the controller is written for 3 measurements, plant quarter_car has 2 .*wrong sizes"):
+    with pytest.raises(
+        X.ControllerError,
+        match=r"ny: the controller is written for 3 measurements, plant quarter_car has 2 .*wrong sizes",
+    ):
         X.load(d)
 
 
@@ -71,7 +78,9 @@ def test_wrong_sizes_found_by_the_controllers_own_test(tmp_path):
     m = yaml.safe_load((d / "controller.yaml").read_text())
     m.pop("ny"), m.pop("nu")
     (d / "controller.yaml").write_text(yaml.safe_dump(m))
-    with pytest.raises(X.ControllerError, match=r"controller_oot_test\(4, 2\) refused plant half_car: skyhook_c needs ny = 2"):
+    with pytest.raises(
+        X.ControllerError, match=r"controller_oot_test\(4, 2\) refused plant half_car: skyhook_c needs ny = 2"
+    ):
         X.build_controller(d, tmp_path / "b", progress=False)
 
 
@@ -86,7 +95,9 @@ def test_too_slow_for_the_rate(tmp_path):
     d = folder(tmp_path, slow, pre="#define _POSIX_C_SOURCE 200809L\n")
     X.BENCH_STEPS, steps = 200, X.BENCH_STEPS
     try:
-        with pytest.raises(X.ControllerError, match=r"too slow for the rate: median step (7\d\d|[89]\d\d|\d{4,}) us .* budget 500 us"):
+        with pytest.raises(
+            X.ControllerError, match=r"too slow for the rate: median step (7\d\d|[89]\d\d|\d{4,}) us .* budget 500 us"
+        ):
             X.build_controller(d, tmp_path / "b", progress=False)
     finally:
         X.BENCH_STEPS = steps

@@ -29,7 +29,6 @@ import shutil
 import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from ..config.errors import DamperctlError
 from ..config.root import root
@@ -238,11 +237,24 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
     inc = [f"-I{fw / 'core'}"]
     say = print if progress else (lambda *a, **k: None)
     say(f"[controller] {c.name}: compiling {c.source.name} with the firmware core", flush=True)
-    _run([_cc(), *CFLAGS, "-DFW_OUT_OF_TREE", *inc, "-c", str(c.source), "-o", str(out / "user.o")], "compiling", c, out)
+    _run(
+        [_cc(), *CFLAGS, "-DFW_OUT_OF_TREE", *inc, "-c", str(c.source), "-o", str(out / "user.o")], "compiling", c, out
+    )
     bench = out / "bench"
     (out / "bench.c").write_text(BENCH_C)
     _run(
-        [_cc(), "-std=c99", "-O3", "-DFW_OUT_OF_TREE", *inc, str(out / "bench.c"), str(out / "user.o"), "-o", str(bench), "-lm"],
+        [
+            _cc(),
+            "-std=c99",
+            "-O3",
+            "-DFW_OUT_OF_TREE",
+            *inc,
+            str(out / "bench.c"),
+            str(out / "user.o"),
+            "-o",
+            str(bench),
+            "-lm",
+        ],
         "linking the bench (a missing controller_oot_* function?)",
         c,
         out,
@@ -258,7 +270,10 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
         )
     period_ns = 1e9 / _rate()
     med = float(c.bench["median_ns"])
-    say(f"[controller] {c.name}: median step {med / 1e3:.2f} us ({med / period_ns * 100:.2f} % of the period)", flush=True)
+    say(
+        f"[controller] {c.name}: median step {med / 1e3:.2f} us ({med / period_ns * 100:.2f} % of the period)",
+        flush=True,
+    )
     if med > BUDGET_FRACTION * period_ns:
         raise ControllerError(
             f"{c.source}: too slow for the rate: median step {med / 1e3:.0f} us over {c.bench['steps']} steps, "
@@ -268,12 +283,35 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
     objs = [str(main_o)]
     for f in CORE:
         o = out / f"core_{f[:-2]}.o"
-        _run([_cc(), *CFLAGS, "-Werror", "-DFW_OUT_OF_TREE", *inc, "-c", str(fw / "core" / f), "-o", str(o)], f"compiling firmware/core/{f}", c, out)
+        _run(
+            [_cc(), *CFLAGS, "-Werror", "-DFW_OUT_OF_TREE", *inc, "-c", str(fw / "core" / f), "-o", str(o)],
+            f"compiling firmware/core/{f}",
+            c,
+            out,
+        )
         objs.append(str(o))
-    _run([_cc(), *CFLAGS, *inc, "-c", str(out / "oot_designs.c"), "-o", str(out / "oot_designs.o")], "compiling the design table", c, out)
+    _run(
+        [_cc(), *CFLAGS, *inc, "-c", str(out / "oot_designs.c"), "-o", str(out / "oot_designs.o")],
+        "compiling the design table",
+        c,
+        out,
+    )
     binary = out / "damperctl-fw"
     _run(
-        [_cc(), "-O3", *objs, str(out / "user.o"), str(out / "oot_designs.o"), *map(str, libs), str(lcm_so[0]), f"-Wl,-rpath,{lcm_lib}", "-lm", "-lpthread", "-o", str(binary)],
+        [
+            _cc(),
+            "-O3",
+            *objs,
+            str(out / "user.o"),
+            str(out / "oot_designs.o"),
+            *map(str, libs),
+            str(lcm_so[0]),
+            f"-Wl,-rpath,{lcm_lib}",
+            "-lm",
+            "-lpthread",
+            "-o",
+            str(binary),
+        ],
         "linking the firmware",
         c,
         out,
@@ -286,125 +324,6 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
 def _rate() -> float:
     m = re.search(r"#define FW_RATE_HZ (\d+)", (root() / "firmware" / "core" / "fw_config.h").read_text())
     return float(m.group(1)) if m else 1000.0
-
-
-def template_scenario(plant: str) -> Path:
-    """The shipped scenario that runs this plant (its roads, rate and simulator settings)."""
-    import yaml
-
-    for f in sorted((root() / "scenarios").glob("*.yaml")):
-        s = yaml.safe_load(f.read_text())
-        plants = {s.get("plant")} | {c.get("plant") for c in s.get("cases", []) if isinstance(c, dict)}
-        if plant in plants:
-            return f
-    raise ControllerError(f"no scenario of scenarios/ runs plant {plant}")
-
-
-def write_scenario(c: Controller, folder: Path, roads: list[str] | None = None, template: Path | None = None) -> Path:
-    """folder/<name>_oot.yaml: the template scenario's roads (or ``roads`` of them), cases passive
-    and the controller on its plant."""
-    import yaml
-
-    template = template or template_scenario(c.plant)
-    t = yaml.safe_load(template.read_text())
-    all_roads = t["roads"]
-    if roads:
-        known = [r["id"] for r in all_roads]
-        bad = [r for r in roads if r not in known]
-        if bad:
-            raise ControllerError(f"{template}: roads: no road {bad[0]!r} (known: {', '.join(known)})")
-        all_roads = [r for r in all_roads if r["id"] in roads]
-    name = f"{c.name}_oot"
-    s = {k: t[k] for k in ("description", "plant", "rate_hz", "substeps", "mode", "truth_decimation") if k in t}
-    s = {
-        "scenario": name,
-        **s,
-        "description": f"out-of-tree controller {c.name} ({c.folder}) vs passive",
-        "roads": all_roads,
-        "cases": [
-            {"id": "passive", "controller": "passive", "plant": c.plant},
-            {"id": c.name, "controller": c.name, "plant": c.plant, "controller_dir": str(c.folder)},
-        ],
-    }
-    folder.mkdir(parents=True, exist_ok=True)
-    p = folder / f"{name}.yaml"
-    p.write_text(yaml.safe_dump(s, sort_keys=False))
-    return p
-
-
-METRICS = ("body_acc_wk_rms", "susp_travel_rms", "tyre_load_rms_ratio")
-
-
-def _last_status(log: Path) -> dict:
-    from . import lcmio
-
-    st = lcmio.read_log(log)["CONTROLLER_STATUS"]
-    if not st:
-        return {}
-    m = st[-1]
-    return {k: getattr(m, k) for k in ("state", "fault_reason", "faults", "steps", "step_time_max_ns")}
-
-
-def run(c: Controller, folder: Path, roads: list[str] | None = None, template: Path | None = None, progress: bool = True) -> dict[str, Any]:
-    """The controller and the passive car through firmware and simulator over LCM; the verdict.
-
-    Returns {"verdict": "PASS"|"FAIL", "reasons": [...], "roads": [{road, ratios, supervisor}],
-    "scenario": path, "out": folder}. PASS: every run finished, the firmware's supervisor never
-    tripped on the controller's runs, and the metrics are finite."""
-    from .runner import run_scenario
-
-    scen = write_scenario(c, folder, roads, template)
-    if c.binary is not None:  # built already (damperctl try): the runner uses this build
-        st = (c.source.stat().st_mtime_ns, (c.folder / MANIFEST).stat().st_mtime_ns)
-        _BUILT[(str(c.folder), *st)] = c.binary
-    res = run_scenario(scen, out_root=folder, progress=progress, tolerant=True)
-    outdir = folder / scen.stem
-    reasons, rows = [], []
-    for f in res.get("failed", []):
-        reasons.append(f"{f['road']} / {f['case']}: run failed: {f['reason']}")
-    by = {(r["road"], r["case"]): r for r in res.get("runs", [])}
-    for rd in sorted({r["road"] for r in res.get("runs", [])} | {f["road"] for f in res.get("failed", [])}):
-        row: dict[str, Any] = {"road": rd}
-        mine, ref = by.get((rd, c.name)), by.get((rd, "passive"))
-        logs = sorted(outdir.glob(f"{rd}__{c.name}*.lcmlog"))
-        sup = _last_status(logs[0]) if logs else {}
-        row["supervisor"] = {
-            **sup,
-            "state": STATES.get(sup.get("state"), sup.get("state")),
-            "faults_text": fault_text(int(sup.get("fault_reason", 0) or 0)),
-        }
-        if sup.get("faults"):
-            reasons.append(
-                f"{rd}: the firmware supervisor tripped {sup['faults']} times on {c.name}: fault {row['supervisor']['faults_text']}"
-                f" (state at the end {row['supervisor']['state']})"
-            )
-        if mine and ref:
-            ratios = {}
-            for m in METRICS:
-                a, b = mine["metrics"].get(m), ref["metrics"].get(m)
-                if isinstance(a, list):
-                    a, b = max(a), max(b)
-                ratios[m] = (a / b) if (a is not None and b) else None
-            row["ratio_to_passive"] = ratios
-            row["metrics"] = {m: mine["metrics"].get(m) for m in METRICS}
-        rows.append(row)
-    verdict = "FAIL" if reasons else "PASS"
-    out = {"controller": c.name, "plant": c.plant, "verdict": verdict, "reasons": reasons, "roads": rows,
-           "bench": c.bench, "scenario": str(scen), "out": str(outdir)}
-    (folder / "verdict.json").write_text(json.dumps(out, indent=1, default=str))
-    return out
-
-
-def table(v: dict) -> str:
-    lines = [f"{'road':<16} " + " ".join(f"{m:>20}" for m in METRICS) + "   supervisor"]
-    for r in v["roads"]:
-        rat = r.get("ratio_to_passive", {})
-        cells = " ".join(f"{rat[m]:>20.3f}" if rat.get(m) is not None else f"{'-':>20}" for m in METRICS)
-        s = r["supervisor"]
-        lines.append(f"{r['road']:<16} {cells}   {s.get('state')}, trips {s.get('faults', '?')}, {s.get('faults_text')}")
-    lines.append(f"(ratios to passive; worst corner on cars with several) -> {v['verdict']}")
-    lines += [f"  {x}" for x in v["reasons"]]
-    return "\n".join(lines)
 
 
 _BUILT: dict = {}
