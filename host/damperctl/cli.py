@@ -625,6 +625,8 @@ def cmd_fmu(args):
             print("damperctl fmu: error: name a DESIGN (or --all)", file=sys.stderr)
             return 2
         designs = [args.design]
+    if args.in_the_loop:
+        return fmu_in_the_loop(args, designs)
     worst = 0
     for design in designs:
         out = Path(args.output) if (args.output and not args.all) else None
@@ -657,6 +659,29 @@ def cmd_fmu(args):
     return worst
 
 
+def fmu_in_the_loop(args, designs):
+    """damperctl fmu DESIGN --in-the-loop SCENARIO --case ID: the FMU as the controller over LCM."""
+    from .logs.fmu import export_fmu
+    from .sil.fmu_bridge import in_the_loop
+    from .workflow import reexec_in_netns
+
+    if not args.no_netns:
+        reexec_in_netns(args.argv)
+    if len(designs) != 1 or not args.case:
+        raise DamperctlError("--in-the-loop: one DESIGN and --case ID (the scenario case it runs)")
+    out = root() / "out" / "fmu" / "loop" / designs[0]
+    fmu = export_fmu(designs[0], Path(args.output) if args.output else out / f"{designs[0]}.fmu", plant=args.plant)
+    roads = [r for r in args.roads.split(",") if r] if args.roads else None
+    res = in_the_loop(fmu, Path(args.in_the_loop), args.case, out, roads)
+    for r in res["roads"]:
+        print(
+            f"[fmu] {r['road']}: {r['identical']} of {r['samples']} commands identical to the firmware run "
+            f"(max difference {r['max_abs_diff']:.3g}); W_k firmware {r['wk_fw']:.6g}, FMU {r['wk_fmu']:.6g} m/s^2"
+        )
+    print("[fmu] in the loop: " + ("the FMU reproduces the firmware's run" if res["ok"] else "MISMATCH"))
+    return 0 if res["ok"] else 1
+
+
 def register_fmu_commands(sub):
     """fmu (issue 24)."""
     f = sub.add_parser(
@@ -682,6 +707,16 @@ def register_fmu_commands(sub):
         help="drive the FMU with LOG's SENSORS and compare with its COMMANDS (1e-6 relative); "
         "exit 1 on a mismatch (repeatable)",
     )
+    f.add_argument(
+        "--in-the-loop",
+        metavar="SCENARIO",
+        help="run the FMU as the controller over LCM (a bridge in the firmware's place, stepped at the "
+        "firmware rate) on --case of SCENARIO, and the firmware on the same case; exit 1 unless every "
+        "command is the same",
+    )
+    f.add_argument("--case", help="with --in-the-loop: the scenario case whose controller the FMU replaces")
+    f.add_argument("--roads", help="with --in-the-loop: comma-separated road ids (default: every road of the scenario)")
+    f.add_argument("--no-netns", action="store_true", help="as root: do not re-run inside scripts/netns-run")
     f.set_defaults(fn=cmd_fmu)
 
 

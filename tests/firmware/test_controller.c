@@ -1,4 +1,5 @@
 /* Controller table: selection, checks, passive output, clipped-optimal law. */
+#include <string.h>
 #include <math.h>
 
 #include "test_common.h"
@@ -42,6 +43,23 @@ static void test_clipped_optimal_truth_table(void **state)
     }
     assert_true(clipped_optimal_voltage(NAN, 10.0f, V_MAX) == 0.0f);
     assert_true(clipped_optimal_voltage(10.0f, NAN, V_MAX) == 0.0f);
+}
+
+/* FW_OUTPUT_OUT_OF_TREE selects the out-of-tree entry; a firmware built without FW_OUT_OF_TREE (this
+ * one) refuses it by name instead of calling functions it does not have. */
+static void test_out_of_tree_needs_its_build(void **state)
+{
+    fw_gains_t g = fixture_force_gains;
+    const char *why;
+    (void)state;
+    g.output_kind = FW_OUTPUT_OUT_OF_TREE;
+    assert_int_equal(controller_type_for(&g), CONTROLLER_OUT_OF_TREE);
+    assert_string_equal(controller_name(CONTROLLER_OUT_OF_TREE), "out_of_tree");
+    why = controller_check(CONTROLLER_OUT_OF_TREE, &g);
+    assert_non_null(why);
+    assert_non_null(strstr(why, "without an out-of-tree controller"));
+    g.nu = 0;
+    assert_non_null(strstr(controller_check(CONTROLLER_OUT_OF_TREE, &g), "nu must be"));
 }
 
 static void test_type_for_output_kind(void **state)
@@ -224,6 +242,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_clipped_optimal_truth_table),
         cmocka_unit_test(test_type_for_output_kind),
+        cmocka_unit_test(test_out_of_tree_needs_its_build),
         cmocka_unit_test(test_checks),
         cmocka_unit_test(test_passive_outputs_zero),
         cmocka_unit_test(test_state_space_has_zero_voltage),

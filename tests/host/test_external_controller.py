@@ -125,3 +125,25 @@ def test_bad_manifest_and_cli_say_why_without_a_traceback(tmp_path):
     )
     assert r.returncode == 1, r.stderr
     assert "FAIL (not built)" in r.stdout and "controller.c:1" in r.stdout and "Traceback" not in r.stderr + r.stdout
+
+
+def test_a_scenario_case_names_an_external_controller(tmp_path):
+    from damperctl.config.errors import ConfigError
+    from damperctl.sil import external_run
+    from damperctl.sil.scenario import load_scenario
+
+    c = X.load(EXAMPLE)
+    p = external_run.write_scenario(c, tmp_path, roads=["hump_70kmh"])
+    scn = load_scenario(p)
+    (case,) = [k for k in scn.cases if k["id"] == "skyhook_c"]
+    assert Path(case["controller_dir"]) == EXAMPLE
+    # the case's controller must be the folder's name, and the folder a controller folder
+    bad = yaml.safe_load(p.read_text())
+    bad["cases"][1]["controller"] = "other_name"
+    p.write_text(yaml.safe_dump(bad))
+    with pytest.raises(ConfigError, match=r"cases\[1\]\.controller: must be the controller's name 'skyhook_c'"):
+        load_scenario(p)
+    bad["cases"][1]["controller_dir"] = str(tmp_path / "nowhere")
+    p.write_text(yaml.safe_dump(bad))
+    with pytest.raises(ConfigError, match=r"cases\[1\]\.controller_dir: .*controller.yaml: no such file"):
+        load_scenario(p)
