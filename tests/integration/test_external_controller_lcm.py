@@ -24,7 +24,9 @@ def _try(folder, out, road="hump_70kmh"):
 
 
 def test_the_example_scores_with_one_command(tmp_path):
-    r = _try(EXAMPLE, tmp_path / "o", road="iso_C_72kmh")
+    mine = tmp_path / "my_controller"  # written outside the repository, as a user would
+    shutil.copytree(EXAMPLE, mine)
+    r = _try(mine, tmp_path / "o", road="iso_C_72kmh")
     assert r.returncode == 0, r.stdout + r.stderr
     v = json.loads(r.stdout[r.stdout.index("{") :])
     assert v["verdict"] == "PASS" and v["reasons"] == []

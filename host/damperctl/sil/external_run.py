@@ -16,11 +16,15 @@ def template_scenario(plant: str) -> Path:
     """The shipped scenario that runs this plant (its roads, rate and simulator settings)."""
     import yaml
 
+    found = []
     for f in sorted((root() / "scenarios").glob("*.yaml")):
         s = yaml.safe_load(f.read_text())
         plants = {s.get("plant")} | {c.get("plant") for c in s.get("cases", []) if isinstance(c, dict)}
         if plant in plants:
-            return f
+            iso = any(r.get("type") == "iso" for r in s.get("roads", []) if isinstance(r, dict))
+            found.append((not iso, f.name, f))  # one with ISO roads first (not the Belgian block alone)
+    if found:
+        return min(found)[2]
     raise ControllerError(f"no scenario of scenarios/ runs plant {plant}")
 
 
@@ -39,6 +43,13 @@ def write_scenario(c: Controller, folder: Path, roads: list[str] | None = None, 
             raise ControllerError(f"{template}: roads: no road {bad[0]!r} (known: {', '.join(known)})")
         all_roads = [r for r in all_roads if r["id"] in roads]
     name = f"{c.name}_oot"
+    # the template's passive car (the MR scenario's passive case is the passive car, not the MR
+    # damper at 0 V), else passive on the controller's plant
+    passive = next(
+        (dict(k) for k in t.get("cases", []) if isinstance(k, dict) and k.get("controller") == "passive"),
+        {"id": "passive", "controller": "passive"},
+    )
+    passive = {"id": "passive", "controller": "passive", "plant": passive.get("plant") or t.get("plant") or c.plant}
     s = {k: t[k] for k in ("description", "plant", "rate_hz", "substeps", "mode", "truth_decimation") if k in t}
     s = {
         "scenario": name,
@@ -46,7 +57,7 @@ def write_scenario(c: Controller, folder: Path, roads: list[str] | None = None, 
         "description": f"out-of-tree controller {c.name} ({c.folder}) vs passive",
         "roads": all_roads,
         "cases": [
-            {"id": "passive", "controller": "passive", "plant": c.plant},
+            passive,
             {"id": c.name, "controller": c.name, "plant": c.plant, "controller_dir": str(c.folder)},
         ],
     }
