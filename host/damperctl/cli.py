@@ -213,10 +213,32 @@ def cmd_try(args):
     if not args.no_netns:
         reexec_in_netns(args.argv)
     roads = [r for r in args.roads.split(",") if r] if args.roads else None
+    if args.controller:
+        return try_controller(args, roads)
+    if not args.file:
+        raise DamperctlError("damperctl try: name a design file, or an out-of-tree controller with --controller DIR")
     v = try_design(Path(args.file), out=Path(args.out) if args.out else None, build=not args.no_build, roads=roads)
     print(verdict_json(v) if args.json else v.text())
     if not v.passed:
         sys.exit(1)
+
+
+def try_controller(args, roads):
+    """damperctl try --controller DIR: an out-of-tree C controller through the firmware-in-the-loop
+    path (sil/external.py, docs/CONTROLLERS.md)."""
+    from .sil import external, external_run
+
+    c = external.load(args.controller)
+    folder = Path(args.out) if args.out else root() / "out" / "controllers" / c.name
+    try:
+        external.build(c, folder / "build")
+    except external.ControllerError as e:
+        v = {"controller": c.name, "verdict": "FAIL", "reasons": [f"not built: {e}"], "roads": []}
+        print(json.dumps(v, indent=1) if args.json else f"damperctl try: {c.name}: FAIL (not built)\n  {e}")
+        return 1
+    v = external_run.run(c, folder, roads=roads, template=Path(args.file) if args.file else None)
+    print(json.dumps(v, indent=1, default=str) if args.json else external_run.table(v))
+    return 0 if v["verdict"] == "PASS" else 1
 
 
 def cmd_robustness(args):
@@ -590,6 +612,114 @@ def register_log_commands(sub):
     w.set_defaults(fn=cmd_watch)
 
 
+def cmd_fmu(args):
+    from .logs.fmu import export_fmu, validate
+
+    if args.all:
+        from .logs.golden import default_dir
+
+        manifest = json.loads((default_dir() / "MANIFEST.json").read_text())
+        designs = sorted({m["controller"] for m in manifest if m["controller"] != "passive"})
+    else:
+        if not args.design:
+            print("damperctl fmu: error: name a DESIGN (or --all)", file=sys.stderr)
+            return 2
+        designs = [args.design]
+    if args.in_the_loop:
+        return fmu_in_the_loop(args, designs)
+    worst = 0
+    for design in designs:
+        out = Path(args.output) if (args.output and not args.all) else None
+        if args.all and args.output:
+            out = Path(args.output) / f"{design}.fmu"
+        p = export_fmu(design, out, plant=args.plant)
+        if not args.no_validate:
+            problems = validate(p)
+            if problems:
+                print(f"[fmu] {p}: fmpy validate_fmu: {len(problems)} problems", file=sys.stderr)
+                for x in problems:
+                    print(f"  {x}", file=sys.stderr)
+                worst = 1
+                continue
+            print(f"[fmu] {p}: fmpy validate_fmu: valid", flush=True)
+        for log in args.check_log or []:
+            from .logs.fmu_replay import check_fmu_against_log
+
+            c = check_fmu_against_log(p, log)
+            verdict = "PASS" if c.ok else "FAIL"
+            print(
+                f"[fmu] {log}: {verdict}: {c.samples} samples, {c.compared} values, {c.bit_identical} bit-identical, "
+                f"max relative error {c.max_rel_err:.3g} (tolerance 1e-6), mode mismatches {c.mode_mismatches}",
+                flush=True,
+            )
+            for k, name, got, ref in c.mismatches[:10]:
+                print(f"  sample {k}: {name} FMU {got!r} logged {ref!r}")
+            if not c.ok:
+                worst = 1
+    return worst
+
+
+def fmu_in_the_loop(args, designs):
+    """damperctl fmu DESIGN --in-the-loop SCENARIO --case ID: the FMU as the controller over LCM."""
+    from .logs.fmu import export_fmu
+    from .sil.fmu_bridge import in_the_loop
+    from .workflow import reexec_in_netns
+
+    if not args.no_netns:
+        reexec_in_netns(args.argv)
+    if len(designs) != 1 or not args.case:
+        raise DamperctlError("--in-the-loop: one DESIGN and --case ID (the scenario case it runs)")
+    out = root() / "out" / "fmu" / "loop" / designs[0]
+    fmu = export_fmu(designs[0], Path(args.output) if args.output else out / f"{designs[0]}.fmu", plant=args.plant)
+    roads = [r for r in args.roads.split(",") if r] if args.roads else None
+    res = in_the_loop(fmu, Path(args.in_the_loop), args.case, out, roads)
+    for r in res["roads"]:
+        print(
+            f"[fmu] {r['road']}: {r['identical']} of {r['samples']} commands identical to the firmware run "
+            f"(max difference {r['max_abs_diff']:.3g}); W_k firmware {r['wk_fw']:.6g}, FMU {r['wk_fmu']:.6g} m/s^2"
+        )
+    print("[fmu] in the loop: " + ("the FMU reproduces the firmware's run" if res["ok"] else "MISMATCH"))
+    return 0 if res["ok"] else 1
+
+
+def register_fmu_commands(sub):
+    """fmu (issue 24)."""
+    f = sub.add_parser(
+        "fmu",
+        help="export a firmware design as an FMI 2.0 co-simulation FMU (gains header + firmware core, "
+        "sources and Linux x86-64 binary), validated with fmpy -> out/fmu/<design>.fmu",
+    )
+    f.add_argument(
+        "design", nargs="?", help="design of the firmware (firmware/gen/<design>_gains.h), e.g. quarter_hinf"
+    )
+    f.add_argument("-o", "--output", help="the .fmu to write (default out/fmu/<design>.fmu; with --all: a folder)")
+    f.add_argument(
+        "--plant",
+        help="plant file stem (sim/plants/<plant>.json) that names the inputs and outputs "
+        "(default: the plant the scenarios run the design on)",
+    )
+    f.add_argument("--all", action="store_true", help="every design of the golden logs (tests/golden/MANIFEST.json)")
+    f.add_argument("--no-validate", action="store_true", help="skip fmpy's validate_fmu")
+    f.add_argument(
+        "--check-log",
+        action="append",
+        metavar="LOG",
+        help="drive the FMU with LOG's SENSORS and compare with its COMMANDS (1e-6 relative); "
+        "exit 1 on a mismatch (repeatable)",
+    )
+    f.add_argument(
+        "--in-the-loop",
+        metavar="SCENARIO",
+        help="run the FMU as the controller over LCM (a bridge in the firmware's place, stepped at the "
+        "firmware rate) on --case of SCENARIO, and the firmware on the same case; exit 1 unless every "
+        "command is the same",
+    )
+    f.add_argument("--case", help="with --in-the-loop: the scenario case whose controller the FMU replaces")
+    f.add_argument("--roads", help="with --in-the-loop: comma-separated road ids (default: every road of the scenario)")
+    f.add_argument("--no-netns", action="store_true", help="as root: do not re-run inside scripts/netns-run")
+    f.set_defaults(fn=cmd_fmu)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="damperctl", description=__doc__.splitlines()[0] + " See README.md.", formatter_class=HelpFormatter
@@ -647,8 +777,16 @@ def main(argv=None):
     )
     tr.add_argument(
         "file",
+        nargs="?",
         help="design file (e.g. designs/my_car.yaml: a copy of a shipped one, your car in "
-        "`parameters:`, your limits in `limits:`)",
+        "`parameters:`, your limits in `limits:`); with --controller: the scenario whose roads to run "
+        "(default: the shipped scenario of the controller's plant)",
+    )
+    tr.add_argument(
+        "--controller",
+        metavar="DIR",
+        help="an out-of-tree C controller folder (controller.yaml + one C file, docs/CONTROLLERS.md): build it "
+        "with the firmware core and run it vs passive through the firmware-in-the-loop path",
     )
     tr.add_argument("--out", help="run folder (default: a new out/try/<design>/<run id>/; out/try/<design>/latest)")
     tr.add_argument(
@@ -759,6 +897,7 @@ def main(argv=None):
     sb.add_argument("--out", help="output folder (default: out/bench)")
     sb.set_defaults(fn=cmd_sweep_bench)
     register_log_commands(sub)
+    register_fmu_commands(sub)
     args = ap.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
     try:
