@@ -25,10 +25,10 @@ performance:
   - {signal: tyre_defl, weight: W_zu}
   - {signal: passenger_acc, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 0.3039, gain: 1.763}
+  W_zs: {type: lowpass2, f_c: 0.5, gain: 1.763}
   W_zu: {type: bandpass2, f_hi: 696.0, f_lo: 662.9, gain: 1.883}
   W_zs2: {type: bandpass2, f_hi: 18.02, f_lo: 0.6676, gain: 39.87}
-  W_u: {type: highpass1, f_c: 123.9, gain: 4.465}
+  W_u: {type: highpass1, f_c: 123.9, gain: 4.0}
   W_n: {type: constant, gain: 1.03}
 gamma_factor: 1.829
 discretization: {rate_hz: 1000.0, method: tustin}
