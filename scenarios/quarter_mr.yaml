@@ -22,6 +22,9 @@ cases:
   - {id: groundhook, controller: quarter_mr_groundhook, plant: quarter_car_mr}
   - {id: hybrid, controller: quarter_mr_hybrid, plant: quarter_car_mr}
   - {id: add, controller: quarter_mr_add, plant: quarter_car_mr}
+  # LQ laws (issue 22): the active LQ design clipped, and the LQ designed against the clipping
+  - {id: lq, controller: quarter_mr_lq, plant: quarter_car_mr}
+  - {id: lq_sa, controller: quarter_mr_lq_sa, plant: quarter_car_mr}
   - {id: active, controller: quarter_hinf}
 # Acceptance limits (reports/acceptance.py): ratios to passive; active <= clipped <= passive on W_k.
 semiactive_bound: {road: iso_C_72kmh, passive: passive, params: params/quarter_car_mr.yaml, v_max: 2.25, maxiter: 60, seconds: 20.0}
@@ -33,4 +36,4 @@ limits:
   - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.1, cases: [skyhook], source: issue 22}
   - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [skyhook], source: issue 22}
   # % of the semi-active bound (reports/semiactive.py): no law may beat the bound
-  - {road: iso_C_72kmh, metric: sa_bound_pct, op: "<=", value: 100.0, ref: null, cases: [clipped, skyhook, skyhook_mod, groundhook, hybrid, add], source: the bound bounds every law}
+  - {road: iso_C_72kmh, metric: sa_bound_pct, op: "<=", value: 100.0, ref: null, cases: [clipped, skyhook, skyhook_mod, groundhook, hybrid, add, lq, lq_sa], source: the bound bounds every law}

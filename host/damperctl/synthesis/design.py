@@ -336,7 +336,7 @@ def _semiactive_design(path, d, plant_path, plant, meas, ranges, disc):
         )
     law = SA.check_law(path, d["law"])
     est = SA.check_estimator(path, d["estimator"])
-    K = SA.semiactive_controller(law, est)
+    K = SA.semiactive_controller(law, est, plant)
     dt = 1.0 / disc["rate_hz"]
     Kd = discretize_controller(K, dt, disc["method"])
     rho = float(np.max(np.abs(np.linalg.eigvals(Kd.A))))  # the law's own filters

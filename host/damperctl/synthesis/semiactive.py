@@ -21,8 +21,15 @@ so a force against the body's motion is -c v_s and one against the wheel's is +c
     add          f_c = -c_add a_s     acceleration-driven damper (Savaresi et al. 2005); with the
                                        clipped law and c_add large it is the ADD's switching rule
                                        c_max when a_s v_r > 0 (the damper force opposes v_r)
-    linear       f_c = g_vs v_s + g_vu v_u + g_as a_s           any other combination (for
+    linear       f_c = g_vs v_s + g_vu v_u + g_as a_s + g_tr travel  any other combination (for
                                        instance a fit to the semi-active bound's force history)
+    lq           f_c = -K x, the LQ state feedback of the car's linear model (``lq_gains``):
+                 cost E[a_s^2 + q_travel travel^2 + q_tyre tyre_defl^2 + r f^2], f the damper's
+                 whole force on the car without a damper (c = 0: the MR car). x = [travel,
+                 tyre_defl, v_s, v_u]; the tyre deflection is not measured, so its gain is left
+                 out of f_c (``lq_gains`` returns it beside the kept ones). Clipped by the
+                 voltage law, this is the clipped LQ of the semi-active literature (e.g. Tseng
+                 and Hedrick 1994); weights chosen for the clipped car: docs/DESIGN_NOTES.md.
 """
 
 from __future__ import annotations
@@ -33,7 +40,7 @@ import numpy as np
 from ..config.errors import ConfigError
 from ..config.files import Field, check
 
-LAWS = ("skyhook", "groundhook", "hybrid", "add", "linear")
+LAWS = ("skyhook", "groundhook", "hybrid", "add", "linear", "lq")
 VOLTAGE_LAWS = ("clipped_optimal", "modified_clipped")
 MEASUREMENTS = ["body_acc", "susp_travel", "damper_force"]
 
@@ -50,6 +57,12 @@ LAW_SPECS = {
         "g_vs": Field(float, lo=-1e6, hi=1e6, required=False, default=0.0),
         "g_vu": Field(float, lo=-1e6, hi=1e6, required=False, default=0.0),
         "g_as": Field(float, lo=-1e7, hi=1e7, required=False, default=0.0),
+        "g_tr": Field(float, lo=-1e8, hi=1e8, required=False, default=0.0),
+    },
+    "lq": {
+        "q_travel": Field(float, lo=0.0, hi=1e12),  # [1/s^4] on travel^2 [m^2] (body_acc^2: weight 1)
+        "q_tyre": Field(float, lo=0.0, hi=1e12),  # [1/s^4] on tyre_defl^2 [m^2]
+        "r": Field(float, positive=True, hi=1.0),  # [1/kg^2] on f^2 [N^2]
     },
 }
 ESTIMATOR_SPEC = {
@@ -58,19 +71,52 @@ ESTIMATOR_SPEC = {
 }
 
 
-def law_gains(law: dict) -> tuple[float, float, float]:
-    """(g_vs, g_vu, g_as) of a checked law: f_c = g_vs v_s + g_vu v_u + g_as a_s [N]."""
+def law_gains(law: dict, plant=None) -> tuple[float, float, float, float]:
+    """(g_vs, g_vu, g_as, g_tr) of a checked law: f_c = g_vs v_s + g_vu v_u + g_as a_s + g_tr travel
+    [N]; ``plant`` (models.plant.Plant, the MR car): the car an ``lq`` law is computed for."""
     t = law["type"]
     if t == "skyhook":
-        return -law["c_sky"], 0.0, 0.0
+        return -law["c_sky"], 0.0, 0.0, 0.0
     if t == "groundhook":
-        return 0.0, law["c_ground"], 0.0
+        return 0.0, law["c_ground"], 0.0, 0.0
     if t == "hybrid":
         a = law["alpha"]
-        return -a * law["c_sky"], (1.0 - a) * law["c_ground"], 0.0
+        return -a * law["c_sky"], (1.0 - a) * law["c_ground"], 0.0, 0.0
     if t == "add":
-        return 0.0, 0.0, -law["c_add"]
-    return law["g_vs"], law["g_vu"], law["g_as"]
+        return 0.0, 0.0, -law["c_add"], 0.0
+    if t == "lq":
+        if plant is None:
+            raise ValueError("an lq law needs the plant it is computed for")
+        g = lq_gains(plant, law)
+        return g["v_s"], g["v_u"], 0.0, g["travel"]
+    return law["g_vs"], law["g_vu"], law["g_as"], law.get("g_tr", 0.0)
+
+
+def lq_gains(plant, law: dict) -> dict:
+    """LQ state feedback of a quarter car (module docstring, ``lq``): the gains of f_c [N] on
+    travel [m], tyre_defl [m], v_s and v_u [m/s] (f_c = sum of gain x signal), minimising
+    E[a_s^2 + q_travel travel^2 + q_tyre tyre_defl^2 + r f^2] with the road at rest (the road's
+    motion is the disturbance, it does not change the regulator). ``plant``: the car without a
+    passive damper (models.plant.Plant of the MR parameter file)."""
+    from ..models.statespace import first_order, signal_rows
+
+    model = plant.model
+    if model.n != 2 or len(model.actuators) != 1:
+        raise ValueError("the lq law is a quarter-car law (two masses, one damper)")
+    A, Bu = first_order(model)
+    B = Bu[:, -1:]
+    rows = [plant.signal(n) for n in ("body_acc", "susp_travel", "tyre_defl")]
+    C, Dall = signal_rows(model, rows)
+    D = Dall[:, -1:]
+    W = np.diag([1.0, law["q_travel"], law["q_tyre"]])
+    Q, N = C.T @ W @ C, C.T @ W @ D
+    R = D.T @ W @ D + law["r"]
+    K, _, _ = control.lqr(A, B, Q, R, N)  # f = -K x, x = [q_body, q_wheel, v_body, v_wheel]
+    # the same state in the law's coordinates: [travel, tyre_defl, v_s, v_u] = T x (road at rest)
+    Cq, _ = signal_rows(model, [plant.signal("susp_travel"), plant.signal("tyre_defl")])
+    T = np.vstack([Cq, np.hstack([np.zeros((2, 2)), np.eye(2)])])
+    g = -(np.asarray(K) @ np.linalg.inv(T)).ravel()
+    return {"travel": float(g[0]), "tyre_defl": float(g[1]), "v_s": float(g[2]), "v_u": float(g[3])}
 
 
 def check_law(path, raw) -> dict:
@@ -87,7 +133,7 @@ def check_estimator(path, raw) -> dict:
 
 
 def estimator_ss(integrator_hz: float, derivative_hz: float) -> control.StateSpace:
-    """[v_s; v_u; a_s] from [body_acc; susp_travel] (continuous, SI; module docstring)."""
+    """[v_s; v_u; a_s; travel] from [body_acc; susp_travel] (continuous, SI; module docstring)."""
     wi, wd = 2 * np.pi * integrator_hz, 2 * np.pi * derivative_hz
     # states: x1, x2 (v_s = s/(s+wi)^2 a: x1' = -wi x1 + a, x2' = -wi x2 + x1, v_s = x1 - wi x2),
     # x3 (travel low-pass: v_r = wd (travel - x3), x3' = wd (travel - x3)), x4, x5 (a_s: two
@@ -99,16 +145,16 @@ def estimator_ss(integrator_hz: float, derivative_hz: float) -> control.StateSpa
     B[0, 0], B[2, 1], B[3, 0] = 1.0, wd, wd
     v_s = np.array([1.0, -wi, 0.0, 0.0, 0.0])
     v_r_C, v_r_D = np.array([0.0, 0.0, -wd, 0.0, 0.0]), np.array([0.0, wd])
-    C = np.vstack([v_s, v_s - v_r_C, [0.0, 0.0, 0.0, 0.0, 1.0]])
-    D = np.vstack([[0.0, 0.0], -v_r_D, [0.0, 0.0]])
+    C = np.vstack([v_s, v_s - v_r_C, [0.0, 0.0, 0.0, 0.0, 1.0], np.zeros(5)])
+    D = np.vstack([[0.0, 0.0], -v_r_D, [0.0, 0.0], [0.0, 1.0]])
     return control.ss(A, B, C, D)
 
 
-def semiactive_controller(law: dict, estimator: dict) -> control.StateSpace:
+def semiactive_controller(law: dict, estimator: dict, plant=None) -> control.StateSpace:
     """K(s): [body_acc, susp_travel, damper_force] -> f_c [N] (the force column is zero: the
     voltage law uses the measured force, the demand does not). States the law does not use are
     removed (an ADD needs only the acceleration low-pass)."""
-    g = np.array(law_gains(law))
+    g = np.array(law_gains(law, plant))
     est = estimator_ss(estimator["integrator_hz"], estimator["derivative_hz"])
     C = g @ est.C
     D = g @ est.D
@@ -119,7 +165,7 @@ def semiactive_controller(law: dict, estimator: dict) -> control.StateSpace:
         used[2] = False  # no wheel velocity: no travel derivative
     if g[2] == 0.0:
         used[3:] = False
-    if not used.any():
+    if not used.any() and g[3] == 0.0:
         used[3:] = True  # an all-zero law keeps the low-pass (f_c = 0)
     idx = np.flatnonzero(used)
     A = est.A[np.ix_(idx, idx)]
