@@ -45,14 +45,15 @@ def iso_road(road_class: str, speed_mps: float, duration_s: float, dt: float, se
     G[band] = ISO_GD0[road_class] * (n[band] / 0.1) ** -2.0 / speed_mps  # [m^2/Hz] temporal
     amp = np.sqrt(2.0 * G * df)
     ph = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi, len(f))
-    t = np.arange(N) * dt
-    r = np.zeros(N)
-    for a, fk, p in zip(amp[band], f[band], ph[band]):
-        r += a * np.cos(2.0 * np.pi * fk * t + p)
-    return r
+    # sum of a_j cos(2 pi f_j t + ph_j) over the band, by the inverse real FFT (the band lies
+    # below Nyquist: n_max V < 1 / (2 dt) for road speeds; the Nyquist bin is excluded)
+    band &= np.arange(len(f)) < (N + 1) // 2
+    X = np.where(band, amp * np.exp(1j * ph), 0.0) * (N / 2.0)
+    return np.fft.irfft(X, n=N)
 
 
-def clipped_run(car: QuarterCar, plant, road, rd, gains: dict | None, env: Envelope | None, eta: float | None = None):
+def clipped_run(car: QuarterCar, plant, road, rd, gains: dict | None, env: Envelope | None, eta: float | None = None,
+                with_force: bool = False):
     """(body_acc, travel, tyre_load) (N, 3) of the car whose damper follows ``gains`` (lq_gains:
     f_c on travel, v_s, v_u; the tyre deflection unmeasured, left out) inside the band ``env``;
     ``gains`` None: the band's own force (a zero-width band is a passive damper); ``env`` None:
@@ -60,7 +61,8 @@ def clipped_run(car: QuarterCar, plant, road, rd, gains: dict | None, env: Envel
     the damper as the firmware drives it instead: the clipped-optimal switching (full voltage
     while (f_c - f) f > 0, else 0 V) and the voltage filter of the Spencer model (its eta), the
     band's voltage-dependent share theta following the switch through eta / (s + eta):
-    f = -c_lo v - theta (f_y sign(v) + (c_hi - c_lo) v)."""
+    f = -c_lo v - theta (f_y sign(v) + (c_hi - c_lo) v). ``with_force``: also the damper force
+    [N] and the extension rate [m/s], (N,) each."""
     from ..models.statespace import signal_rows
 
     Cs, _ = signal_rows(plant.model, [plant.signal("susp_travel")])
@@ -76,6 +78,7 @@ def clipped_run(car: QuarterCar, plant, road, rd, gains: dict | None, env: Envel
     x = [0.0] * n
     X = np.zeros((len(road), n))
     F = np.zeros(len(road))
+    V = np.zeros(len(road))
     rl, rdl = road.tolist(), rd.tolist()
     th, a_eta = 0.0, (0.0 if eta is None else 1.0 - math.exp(-eta * car.dt))
     f = 0.0
@@ -94,9 +97,10 @@ def clipped_run(car: QuarterCar, plant, road, rd, gains: dict | None, env: Envel
             f = math.copysign(mag, fc)
         else:
             f = -c_lo * v
-        F[k] = f
+        F[k], V[k] = f, v
         x = [sum(Ad[i][j] * x[j] for j in rn) + bd[i][0] * rl[k] + bd[i][1] * rdl[k] + bd[i][2] * f for i in rn]
-    return _outputs(car, X, F, road, rd)
+    Y = _outputs(car, X, F, road, rd)
+    return (Y, F, V) if with_force else Y
 
 
 def _ms(Y, dt, k0):
