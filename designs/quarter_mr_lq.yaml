@@ -5,7 +5,10 @@
 # 20 s; W_k minimised with travel <= 1.0 and tyre load <= 1.08 x passive) from q_travel 1e3,
 # q_tyre 1e3, r 3e-6, 60 evaluations: the design an active-suspension engineer would clip.
 # Through the firmware (damperctl run scenarios/quarter_mr.yaml, ISO C 72 km/h, 60 s; ratios to passive):
-# SIL quarter_mr iso_C_72kmh lq: W_k 0.000, travel 0.000, tyre 0.000 x passive
+# SIL quarter_mr iso_C_72kmh lq: W_k 0.944, travel 0.728, tyre 1.012 x passive
+# (20.5 % of the semi-active bound). Over the ISO C seeds 8608, 1, 2, 3 (damperctl-sil-inproc, 60 s
+# each): W_k 0.943 (0.938-0.948), travel 0.709 (max 0.728), tyre load 1.009 (max 1.012) x passive:
+# the active design's stiff travel feedback is mostly not dissipative, the damper drops it.
 design: quarter_mr_lq
 description: quarter car, MR damper, clipped LQ (the active LQ design, clipped)
 plant: params/quarter_car_mr.yaml

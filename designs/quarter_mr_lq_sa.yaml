@@ -6,7 +6,11 @@
 # passive; from q_travel 1e3, q_tyre 1e3, r 3e-6, 80 evaluations: W_k 0.804, travel 0.893, tyre
 # 1.064 on those records). MR voltage by the clipped-optimal law.
 # Through the firmware (damperctl run scenarios/quarter_mr.yaml, ISO C 72 km/h, 60 s; ratios to passive):
-# SIL quarter_mr iso_C_72kmh lq_sa: W_k 0.000, travel 0.000, tyre 0.000 x passive
+# SIL quarter_mr iso_C_72kmh lq_sa: W_k 0.834, travel 0.921, tyre 1.062 x passive
+# (60.8 % of the semi-active bound). Over the ISO C seeds 8608, 1, 2, 3 (damperctl-sil-inproc, 60 s
+# each): W_k 0.839 (0.834-0.843), travel 0.915 (max 0.933), tyre load 1.059 (max 1.062) x passive;
+# skyhook on the same seeds 0.837 (0.833-0.841): the same comfort within the spread, less travel
+# and tyre load.
 design: quarter_mr_lq_sa
 description: quarter car, MR damper, LQ designed against the clipping
 plant: params/quarter_car_mr.yaml

@@ -3,8 +3,10 @@ table are those of the last `damperctl run` (out/<scenario>/metrics.json): a cha
 that is not re-measured, or a quote copied from an old run, fails here.
 
 Header lines: ``# SIL <scenario> <road> <case>: W_k 0.834, travel 0.964, tyre 1.067 x passive``
-(ratios to the scenario's passive case on that road, rounded to 3 decimals). Without a run of the
-scenario under out/ (a fresh checkout) the comparison is skipped, and says so."""
+(ratios to the scenario's passive case on that road, rounded to 3 decimals; W_k of the case's
+comfort role, the worst seat when the car has seats, else the body: models.roles.comfort_role;
+a per-wheel or per-seat figure its worst entry, as the acceptance limits count it). Without a run
+of the scenario under out/ (a fresh checkout) the comparison is skipped, and says so."""
 
 import json
 import re
@@ -16,7 +18,29 @@ from damperctl.config.root import root
 LINE = re.compile(r"^# SIL (\w+) (\w+) (\w+): W_k ([0-9.]+), travel ([0-9.]+), tyre ([0-9.]+) x passive", re.M)
 ROW = re.compile(r"^\| `?(\w+)`? \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| (-?[0-9.]+) % \|", re.M)
 TOL = 0.002  # quoted to 3 decimals; a regenerated header may move the last digit
-KEYS = ("body_acc_wk_rms", "susp_travel_rms", "tyre_load_rms_ratio")
+KEYS = ("comfort W_k", "susp_travel_rms", "tyre_load_rms_ratio")
+
+
+def _comfort_key(scenario, case):
+    """The metric key of the comfort figure of a scenario's case (its plant file's comfort role)."""
+    from damperctl.models import metric_table as T
+    from damperctl.models import roles as R
+    from damperctl.sil.scenario import load_scenario
+
+    scn = load_scenario(root() / "scenarios" / f"{scenario}.yaml")
+    c = next(c for c in scn.cases if c["id"] == case)
+    pf = json.loads(scn.case_plant_file(c).read_text())
+    role = R.comfort_role(R.tagged_outputs(pf))
+    return next(
+        m.key
+        for m in T.metrics_for(T.plant_kind(pf), "log")
+        if m.role == role and m.stat == "rms" and m.weighting == "wk"
+    )
+
+
+def _worst_ratio(a, p):
+    a, p = (a if isinstance(a, list) else [a]), (p if isinstance(p, list) else [p])
+    return max(x / y for x, y in zip(a, p))
 
 
 def _ratios(scenario, road, case):
@@ -26,7 +50,8 @@ def _ratios(scenario, road, case):
     m = json.loads(p.read_text())
     runs = {(r["road"], r["case"]): r["metrics"] for r in m["runs"]}
     assert (road, case) in runs, f"{p}: no run {road}/{case}"
-    return [runs[(road, case)][k] / runs[(road, "passive")][k] for k in KEYS], m
+    keys = (_comfort_key(scenario, case),) + KEYS[1:]
+    return [_worst_ratio(runs[(road, case)][k], runs[(road, "passive")][k]) for k in keys], m
 
 
 def _quotes():
