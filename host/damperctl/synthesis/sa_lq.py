@@ -52,8 +52,16 @@ def iso_road(road_class: str, speed_mps: float, duration_s: float, dt: float, se
     return np.fft.irfft(X, n=N)
 
 
-def clipped_run(car: QuarterCar, plant, road, rd, gains: dict | None, env: Envelope | None, eta: float | None = None,
-                with_force: bool = False):
+def clipped_run(
+    car: QuarterCar,
+    plant,
+    road,
+    rd,
+    gains: dict | None,
+    env: Envelope | None,
+    eta: float | None = None,
+    with_force: bool = False,
+):
     """(body_acc, travel, tyre_load) (N, 3) of the car whose damper follows ``gains`` (lq_gains:
     f_c on travel, v_s, v_u; the tyre deflection unmeasured, left out) inside the band ``env``;
     ``gains`` None: the band's own force (a zero-width band is a passive damper); ``env`` None:
@@ -108,8 +116,20 @@ def _ms(Y, dt, k0):
     return np.array([np.mean(aw[k0:] ** 2), np.mean(Y[k0:, 1] ** 2), np.mean(Y[k0:, 2] ** 2)])
 
 
-def tune_lq(plant, env: Envelope | None, c_passive: float, start: dict, seeds=(11, 12), speed_mps=20.0,
-            duration_s=20.0, dt=1e-3, settle_s=2.0, limits=(1.0, 1.08), maxfev=120, eta=None):
+def tune_lq(
+    plant,
+    env: Envelope | None,
+    c_passive: float,
+    start: dict,
+    seeds=(11, 12),
+    speed_mps=20.0,
+    duration_s=20.0,
+    dt=1e-3,
+    settle_s=2.0,
+    limits=(1.0, 1.08),
+    maxfev=120,
+    eta=None,
+):
     """Weights {q_travel, q_tyre, r} of an ``lq`` law searched against the clipping (module
     docstring) from ``start`` (``env`` None: on the active loop, the clipped LQ's weights; ``eta``:
     the clipped-optimal switching and the damper's voltage filter, ``clipped_run``); returns (weights, figures): figures = rms ratios to passive
@@ -140,6 +160,6 @@ def tune_lq(plant, env: Envelope | None, c_passive: float, start: dict, seeds=(1
 
     z0 = np.log10([start[k] for k in keys])
     res = so.minimize(cost, z0, method="Nelder-Mead", options={"maxfev": maxfev, "xatol": 0.02, "fatol": 1e-5})
-    w = {k: float(f"{10.0 ** v:.4g}") for k, v in zip(keys, res.x)}
+    w = {k: float(f"{10.0**v:.4g}") for k, v in zip(keys, res.x)}
     fig = figures(w)
     return w, {"wk": float(fig[0]), "travel": float(fig[1]), "tyre": float(fig[2])}
