@@ -1,6 +1,9 @@
 # H-infinity design for the quarter car with passenger (thesis 4.2): measured passenger
 # acceleration, plus the suspension deflection (the one sensor added to the thesis's set, see
 # docs/DESIGN_NOTES.md). Tuned with `damperctl tune`.
+# Through the firmware (damperctl run scenarios/quarter_passenger_hinf.yaml, seed 8608; seat W_k):
+# SIL quarter_passenger_hinf iso_C_72kmh hinf: W_k 0.417, travel 0.929, tyre 1.072 x passive
+# SIL quarter_passenger_hinf iso_C_72kmh_lf hinf: W_k 0.409, travel 0.995, tyre 1.067 x passive
 design: quarter_passenger_hinf
 description: quarter car with passenger, measured passenger acceleration + suspension deflection
 plant: params/quarter_car_passenger.yaml

@@ -2,8 +2,15 @@
 # plant carries the actuator's 15 Hz lag and its 2 ms delay (Pade, order 2) between the command and
 # the force (the parameter file's actuator.variants.realistic), so W_u weighs the command.
 # docs/DESIGN_NOTES.md "Real actuators".
-# SIL (ISO C 72 km/h, realistic actuator): seat W_k 0.432, travel 0.95, tyre 1.06 x passive
-# (quarter_passenger_hinf: 0.417 on the ideal, 0.495 on the realistic actuator). W_u gain x0.6.
+# Changed beside actuator: W_u gain x0.54 and W_zs's corner 0.304 -> 0.5 Hz (with W_u x0.6 alone the
+# long-wave travel was 1.020 x passive through the firmware, over the limit 1.0).
+# Through the firmware (damperctl run scenarios/quarter_passenger_hinf.yaml, realistic actuator, seed
+# 8608; W_k of the seat; ratios to passive):
+# SIL quarter_passenger_hinf iso_C_72kmh hinf_act: W_k 0.430, travel 0.898, tyre 1.069 x passive
+# SIL quarter_passenger_hinf iso_C_72kmh_lf hinf_act: W_k 0.420, travel 0.968, tyre 1.062 x passive
+# (quarter_passenger_hinf: 0.417 on the ideal, 0.495 on the realistic actuator). Over the seeds
+# 8608, 1, 2, 3 (damperctl-sil-inproc): ISO C seat W_k 0.421 (0.407-0.430), travel max 0.921, tyre max
+# 1.069; long-wave travel 0.952 (max 0.968), tyre max 1.064. Payload sag 0.75 x passive.
 design: quarter_passenger_hinf_act
 description: quarter car with passenger, measured passenger acceleration + suspension deflection, on the realistic actuator (15 Hz lag + 2 ms delay)
 actuator: realistic
