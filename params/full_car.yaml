@@ -51,3 +51,18 @@ parameters:
   travel_stop: 0.15
 actuator:
   f_max: 4000.0              # [N] per actuator (as the half car's)
+  # Realistic actuator for every corner (models/actuators.py; a scenario case picks it with
+  # `actuator: realistic`). The half car's figures (params/half_car.yaml, where the sources are
+  # discussed): fully active suspension actuators reach roughly 10-30 Hz of force bandwidth
+  # (Tseng & Hrovat 2015, Vehicle System Dynamics 53(7):1034-1062; Shen & Peng 2003, IAVSD):
+  # 15 Hz first order (above this car's 9.6 Hz wheel hop) and 2 ms of transport delay (one 1 kHz
+  # control period of bus frame and queueing + 1 ms of drive current loop). The force-rate limit
+  # is an assumption, not a published figure: 133000 N/s, the full force in 30 ms.
+  variants:
+    realistic:
+      model: lagged_force
+      order: 1
+      bandwidth_hz: 15.0
+      delay_s: 0.002
+      rate_max: 133000.0
+      source: "15 Hz + 2 ms: the 10-30 Hz and few-ms range of fully active suspension actuators (Tseng & Hrovat 2015; Shen & Peng 2003); rate limit assumed"

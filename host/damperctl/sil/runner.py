@@ -31,6 +31,8 @@ DEFAULT_SCENARIOS = [
     "scenarios/quarter_passenger_hinf.yaml",
     "scenarios/half_hinf.yaml",
     "scenarios/half_passenger_hinf.yaml",
+    "scenarios/full_car_hinf.yaml",
+    "scenarios/half_belgian_block.yaml",
     "scenarios/quarter_mr.yaml",
     "scenarios/building_el_centro.yaml",
 ]
