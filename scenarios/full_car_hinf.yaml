@@ -2,8 +2,9 @@
 # Four corners, four actuators (nu = 4). The ISO roads have two tracks (track_m: the wheels'
 # lateral_m +-0.9 m; isotropic coherence, docs/MODELS.md), so the car is excited in roll too; the
 # rear wheels see their track a wheelbase later. The Belgian block (OpenCRG, data/roads/) is sampled
-# at each wheel's track. Not in the default `make run` set yet: the design misses its comfort,
-# travel and tyre limits below (docs/DESIGN_NOTES.md, section full_car_hinf); `damperctl run` this file.
+# at each wheel's track. In `make run`. Its verdict FAILs: the limits below are issue 19's, and its
+# heave W_k 0.72 lies beyond the car's comfort bound at travel <= passive and tyre load <= 1.1 x
+# passive (0.785 front / 0.803 rear corner, `damperctl bound`; docs/DESIGN_NOTES.md, full_car_hinf).
 scenario: full_car_hinf
 description: full_car on the thesis hump, two-track ISO 8608 class C roads and the Belgian block
 plant: full_car
