@@ -3,6 +3,12 @@
 # the comfort accelerations heave, pitch and roll (W_zs2), the four actuator forces (W_u).
 # Robust structure as the other vehicle designs (docs/DESIGN_NOTES.md "Robust designs"): a body
 # force per corner, the long-wave road corner, a washout on every accelerometer, measurement noise.
+# Measured (make run, SIL over LCM, two-track ISO C 72 km/h, seed 8608; ratios to passive): heave
+# W_k 0.857, roll W_e 0.901, pitch W_e 0.867, overall value 0.858, stroke 1.088 / 1.072 / 1.279 /
+# 1.262 and tyre load 1.038 / 1.032 / 1.137 / 1.143 (fl fr rl rr); 8 seeds: heave 0.856 +- 0.004
+# (sd). Issue 19's heave target 0.72 is beyond the corner comfort bound at travel <= passive and
+# tyre load <= 1.1 x passive (0.785 front, 0.803 rear: `damperctl bound examples/full_car_corners/
+# front.yaml`); the weights are the half car's (docs/DESIGN_NOTES.md, full_car_hinf).
 design: full_car_hinf
 description: full car, measured chassis heave, pitch and roll accelerations + the four suspension deflections, four actuators
 plant: params/full_car.yaml
