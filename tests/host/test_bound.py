@@ -66,3 +66,31 @@ def test_car_lq_cost_is_the_riccati_trace_and_preview_lowers_it(root):
     zero = B.Controller(np.zeros((1, car.A.shape[0])), np.zeros((car.A.shape[0],) * 2))
     assert B.static_stiffness_ratio(car, zero) == pytest.approx(1.0, rel=1e-9)
     assert B.static_stiffness_ratio(car, c0) > 0
+
+
+def test_summary_shows_the_way_from_passive_to_the_bound(tmp_path):
+    """reports/summary.py: a case halfway between passive and the bound's W_k is at 50 %; a
+    previewing case is measured against the bound of its preview time; a long-wave road, another
+    speed or a preview time without a bound give no figure."""
+    import json
+
+    from damperctl.reports.summary import bound_pct
+
+    (tmp_path / "bounds").mkdir()
+    (tmp_path / "bounds" / "quarter_car.json").write_text(
+        json.dumps(
+            {
+                "road": "ISO C",
+                "speed_kmh": 72.0,
+                "no_preview": {"wk_ratio": 0.6},
+                "preview": [{"t_s": 0.1, "wk_ratio": 0.4}],
+            }
+        )
+    )
+    road = {"type": "iso", "class": "C", "speed_kmh": 72.0, "n_min": 0.01}
+    assert bound_pct(tmp_path, "quarter_car", road, {}, 0.8, 1.0) == pytest.approx(50.0)
+    assert bound_pct(tmp_path, "quarter_car", road, {"preview_s": 0.1}, 0.7, 1.0) == pytest.approx(50.0)
+    assert bound_pct(tmp_path, "quarter_car", road, {"preview_s": 0.2}, 0.7, 1.0) is None
+    assert bound_pct(tmp_path, "quarter_car", {**road, "n_min": 0.001}, {}, 0.8, 1.0) is None
+    assert bound_pct(tmp_path, "quarter_car", {**road, "speed_kmh": 36.0}, {}, 0.8, 1.0) is None
+    assert bound_pct(tmp_path, "half_car", road, {}, 0.8, 1.0) is None

@@ -160,6 +160,40 @@ def _extras(out: Path, name: str, run: dict, scn_dir: Path, res: dict | None = N
     return m
 
 
+BOUND_FIGURE = Figure("wk_bound_pct", "of W_k bound", "%", ref=None)
+
+
+def bound_pct(out: Path, plant: str, road: dict, case: dict | None, wk: float, wk_passive: float) -> float | None:
+    """[%] of the way from passive to the comfort bound (out/bounds/<plant>.json, ``damperctl
+    bound``): 100 (1 - wk / wk_passive) / (1 - bound ratio), against the no-preview bound, or the
+    bound of the case's preview time (``preview_s`` of the case) when it previews the road. None
+    when there is no bound of that road (ISO class and speed) or not of that preview time."""
+    p = Path(out) / "bounds" / f"{plant}.json"
+    from ..synthesis.bound import ISO_F_LO
+
+    if not p.is_file() or road.get("type") != "iso" or not wk_passive:
+        return None
+    if (road.get("n_min") or 0.0) * road.get("speed_kmh", 0.0) / 3.6 < ISO_F_LO:
+        return None  # a long-wave road: the bound's ISO figure does not describe it
+    try:
+        b = json.loads(p.read_text())
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None
+    if b.get("road") != f"ISO {road.get('class')}" or abs(b.get("speed_kmh", -1) - road.get("speed_kmh", -2)) > 1e-6:
+        return None
+    t = float((case or {}).get("preview_s") or 0.0)
+    if t > 0:
+        rows = [r for r in b.get("preview", []) if abs(r.get("t_s", -1) - t) < 1e-9]
+        if not rows:
+            return None
+        ratio = rows[0]["wk_ratio"]
+    else:
+        ratio = b["no_preview"]["wk_ratio"]
+    if ratio >= 1.0:
+        return None
+    return 100.0 * (1.0 - wk / wk_passive) / (1.0 - ratio)
+
+
 def scenario_rows(out: Path, scn_dir: Path, res: dict) -> tuple[list, list]:
     """(rows, problems) of one scenario's metrics.json."""
     name = res.get("scenario", scn_dir.name)
@@ -177,13 +211,34 @@ def scenario_rows(out: Path, scn_dir: Path, res: dict) -> tuple[list, list]:
     rows = []
     ratio_of = {}  # (road, case, metric) -> ratio, for "case:<id>" limits
     pending = []
+    try:
+        from ..sil.scenario import load_scenario
+
+        scn = load_scenario(sfile)
+        plant, cases = scn.plant, {c["id"]: c for c in scn.cases}
+    except Exception:  # noqa: BLE001 (a scenario file edited since the run: no bound figure)
+        plant, cases = None, {}
     for r in res["runs"]:
         metrics = {**r["metrics"], **_extras(out, name, r, scn_dir, res)}
         road = roads.get(r["road"], {"id": r["road"], "type": "other"})
+        ref_run = by.get((r["road"], "passive"))
+        if plant and ref_run and r["case"] != "passive" and "body_acc_wk_rms" in metrics:
+            pct = bound_pct(
+                out,
+                plant,
+                road,
+                cases.get(r["case"]),
+                metrics["body_acc_wk_rms"],
+                ref_run["metrics"].get("body_acc_wk_rms", 0.0),
+            )
+            if pct is not None:
+                metrics["wk_bound_pct"] = pct
         figs = figures_for(road, metrics)
         figs += [
             f for f in EXTRA_FIGURES if f.metric in metrics and limits_for(name, r["road"], f.metric, r["case"], sfile)
         ]
+        if "wk_bound_pct" in metrics:
+            figs.append(BOUND_FIGURE)
         cells, is_ref = [], False
         for f in figs:
             ref = by.get((r["road"], f.ref)) if f.ref else None
