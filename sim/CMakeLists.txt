@@ -15,6 +15,7 @@ add_library(damperctl_sim STATIC
   mr_characterize.cpp
   plant_file.cpp
   plant_sim.cpp
+  preview.cpp
   road.cpp
   rto.cpp
   sim_app.cpp)

@@ -151,10 +151,12 @@ void usage() {
 
 // Pre-encoded fixed-size messages: encode into these buffers, never allocate in the loop.
 struct Outbox {
-  std::vector<unsigned char> truth, sensors;
+  std::vector<unsigned char> truth, sensors, preview;
   damperctl_msgs_plant_truth_t truth_msg{};
   damperctl_msgs_sensor_sample_t sensor_msg{};
+  damperctl_msgs_road_preview_t preview_msg{};
   Outbox() {
+    preview.resize(static_cast<std::size_t>(damperctl_msgs_road_preview_t_encoded_size(&preview_msg)));
     truth.resize(static_cast<std::size_t>(damperctl_msgs_plant_truth_t_encoded_size(&truth_msg)));
     sensors.resize(static_cast<std::size_t>(damperctl_msgs_sensor_sample_t_encoded_size(&sensor_msg)));
   }
@@ -362,9 +364,21 @@ class LcmRun {
                  dead_timeouts_, dead_need_, 100.0 * loss_.loss(), static_cast<long long>(resent_));
   }
 
-  // Truth then sensors at t_k. Returns false if LCM refused to publish.
+  // The road preview frame of sample k, if one is due (before the sample's SENSORS, so the
+  // firmware holds it when the sample arrives): tagged, logged, published.
+  bool publish_preview(std::int64_t k, std::int64_t utime) {
+    if (!session_.preview_frame(k, utime, out_.preview_msg)) return true;
+    const int np = damperctl_msgs_road_preview_t_encode(out_.preview.data(), 0, static_cast<int>(out_.preview.size()),
+                                                        &out_.preview_msg);
+    if (np < 0 || run_auth_sign(&auth_, out_.preview.data(), static_cast<std::size_t>(np)) != 0) return false;
+    if (log_) log_->write(log_ts_, "ROAD_PREVIEW", out_.preview.data(), static_cast<std::size_t>(np));
+    return lcm_publish(lcm_, "ROAD_PREVIEW", out_.preview.data(), static_cast<unsigned>(np)) == 0;
+  }
+
+  // Truth then sensors at t_k (the road preview first). Returns false if LCM refused to publish.
   bool publish(std::int64_t k, std::int64_t sensor_utime) {
     const double c0 = monotonic_s();
+    if (session_.has_preview() && !publish_preview(k, sensor_utime)) return false;
     session_.observe(k, sample_, y_);
     session_.fill_truth(k, sample_, out_.truth_msg);
     session_.fill_sensors(k, sensor_utime, y_, out_.sensor_msg);

@@ -85,6 +85,15 @@ std::string sim_options_help() {
       "                            (default: the plant file's)\n"
       "  --mr-force-scale S        every MR damper's force parameters (c0a c0b k0 c1a c1b k1\n"
       "                            alpha_a alpha_b) times S (default 1)\n"
+      "  --preview-lookahead-m D   [m] road preview sensor (ROAD_PREVIEW, docs/INTERFACES.md \"Road\n"
+      "                            preview\"): heights up to D ahead of the front wheel (default 0: none)\n"
+      "  --preview-start-m D0      [m] its nearest point (default 0)\n"
+      "  --preview-spacing-m S     [m] between points (default 0.05; at most 64 points a track)\n"
+      "  --preview-noise-m SIGMA   [m] height noise, one sigma per point and frame (default 0)\n"
+      "  --preview-latency-s L     [s] measurement to publication (default 0)\n"
+      "  --preview-rate-hz F       [Hz] frame rate, <= --rate (default 100)\n"
+      "  --preview-loss P          probability a frame is lost (default 0)\n"
+      "  --preview-dropout T0:DUR  [s] frames of [T0, T0 + DUR) say valid = 0 (repeatable)\n"
       "  --dump-road FILE          write t,x_m,r0,rd0,... per sub-step for the duration and exit\n"
       "  --summary-json FILE       write {steps, commands_missing, samples_resent, wall_s, sim_s,\n"
       "                            realtime_factor, resent_fraction (re-sends / steps), lockstep over\n"
@@ -229,6 +238,21 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
     } else if (opt == "--mr-force-scale") {
       o.mr_force_scale = parse_number(opt, args.value(opt));
       if (!(o.mr_force_scale > 0.0)) throw UsageError("option --mr-force-scale: must be > 0");
+    } else if (opt == "--preview-lookahead-m") o.preview.lookahead_m = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-start-m") o.preview.start_m = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-spacing-m") o.preview.spacing_m = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-noise-m") o.preview.noise_m = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-latency-s") o.preview.latency_s = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-rate-hz") o.preview.rate_hz = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-loss") o.preview.loss = parse_number(opt, args.value(opt));
+    else if (opt == "--preview-dropout") {
+      const std::string v = args.value(opt);
+      const auto colon = v.find(':');
+      if (colon == std::string::npos) throw UsageError("option --preview-dropout: '" + v + "': expected T0:DURATION [s]");
+      PreviewDropout d;
+      d.t0_s = parse_number(opt, v.substr(0, colon));
+      d.duration_s = parse_number(opt, v.substr(colon + 1));
+      o.preview.dropouts.push_back(d);
     } else if (opt == "--wait-ready-ms") {
       const long long v = parse_integer(opt, args.value(opt));
       if (v < 0 || v > 3600000) throw UsageError("option --wait-ready-ms: must be 0..3600000");
@@ -265,6 +289,14 @@ void parse_sim_options(int argc, char** argv, SimOptions& o, const ExtraOptionHa
     throw UsageError("options --iso-n-min/--iso-n-max: need 0 < n_min < n_max");
   o.road.speed_mps = o.speed_kmh / 3.6;
   o.road.duration_s = o.duration_s;
+  if (o.preview.lookahead_m < 0.0) throw UsageError("option --preview-lookahead-m: must be >= 0");
+  if (o.preview.enabled() && o.road.kind == RoadKind::earthquake)
+    throw UsageError("option --preview-lookahead-m: no road preview under an earthquake");
+  try {
+    o.preview.check(o.rate_hz, o.road.speed_mps);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   o.road.seed = o.seed;
 }
 
@@ -413,6 +445,12 @@ void SimSession::setup(const SimOptions& opt, std::shared_ptr<const Road> road) 
     }
     payload_k_ = first_sample_at(opt.payload_t0_s);
   }
+  if (opt.preview.enabled())
+    preview_ = std::make_unique<PreviewSensor>(opt.preview, opt.road.speed_mps, road_->tracks(), opt.seed);
+}
+
+bool SimSession::preview_frame(std::int64_t k, std::int64_t utime, damperctl_msgs_road_preview_t& m) {
+  return preview_ && preview_->frame(k, time_of(k), utime, *road_, m);
 }
 
 std::int64_t SimSession::utime_of(std::int64_t k) const {

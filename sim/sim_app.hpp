@@ -12,6 +12,7 @@
 #include "ground_motion.hpp"
 #include "plant_model.hpp"
 #include "plant_sim.hpp"
+#include "preview.hpp"
 #include "rng.hpp"
 #include "road.hpp"
 
@@ -67,6 +68,7 @@ struct SimOptions {
   double f_max = 0.0;                 // [N] > 0: every ideal_force actuator's limit
   double mr_force_scale = 1.0;        // [-] times every MR damper's force parameters
   std::string actuator_variant;       // "": the plant file's devices; else each actuator's variant
+  PreviewConfig preview;              // the road preview sensor (ROAD_PREVIEW; lookahead 0: none)
   int wait_ready_ms = 10000;
   int command_timeout_ms = 1000;  // lockstep: no command (after re-sends) this long -> firmware dead
   bool progress = false;
@@ -131,6 +133,11 @@ class SimSession {
   std::int64_t payload_step_k() const { return payload_k_; }
   std::int64_t accel_bias_step_k() const { return accel_k_; }
 
+  // The road preview sensor's frame of sample k (published time utime [us]), if one is due and
+  // not lost; false without a preview sensor (sim/preview.hpp).
+  bool preview_frame(std::int64_t k, std::int64_t utime, damperctl_msgs_road_preview_t& m);
+  bool has_preview() const { return preview_ != nullptr; }
+
   void fill_truth(std::int64_t k, const PlantSample& s, damperctl_msgs_plant_truth_t& m) const;
   void fill_sensors(std::int64_t k, std::int64_t utime, const float* y,
                     damperctl_msgs_sensor_sample_t& m) const;
@@ -156,6 +163,7 @@ class SimSession {
   std::int64_t accel_k_ = -1;
   std::vector<double> bias_const_, bias_step_;
   bool any_bias_ = false;
+  std::unique_ptr<PreviewSensor> preview_;
 
   void setup(const SimOptions& opt, std::shared_ptr<const Road> road);
 };

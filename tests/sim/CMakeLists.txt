@@ -7,7 +7,7 @@ set(SIM_TEST_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 # the ground-motion records the project ships (data/ground_motion/README.md)
 set(DAMPERCTL_GROUND_MOTION ${CMAKE_SOURCE_DIR}/data/ground_motion)
 
-foreach(name plant_file road integrator session devices ground rto actuator)
+foreach(name plant_file road integrator session devices ground rto actuator preview)
   add_executable(sim_${name}_test test_${name}.cpp)
   target_link_libraries(sim_${name}_test PRIVATE damperctl_sim GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(sim_${name}_test PRIVATE SIM_TEST_FIXTURES="${SIM_TEST_FIXTURES}"

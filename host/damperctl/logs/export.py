@@ -9,6 +9,8 @@ The names come from the log itself: RUN_INFO carries the plant file the simulato
              road[]                     plant "road_inputs"
              force_applied[], power[]   plant "actuators"
     COMMANDS force[], voltage[]         plant "actuators"
+    ROAD_PREVIEW height[track][point]   ``height.<track>_<point>``: track ``road`` (one track) or
+                                        ``left``, ``right``; point j at start_m + j spacing_m ahead
 
 Only the valid entries (n_y, n_x, n_z, n_r, n_u) are exported. Every message of the log is
 exported: one of a channel with no damperctl type (e.g. LCM_SELF_TEST) as ``raw_base64``. Names are made safe for paths
@@ -61,7 +63,17 @@ def _types():
         "TRUTH": m.plant_truth_t,
         "CONTROLLER_STATUS": m.controller_status_t,
         "RUN_INFO": m.run_info_t,
+        "ROAD_PREVIEW": m.road_preview_t,
     }
+
+
+# ROAD_PREVIEW (lcmtypes/road_preview_t.lcm): the units of its fields, every height.* in m
+PREVIEW_UNITS = {"measured_utime": "us", "speed_mps": "m/s", "start_m": "m", "spacing_m": "m", "noise_rms_m": "m"}
+
+
+def preview_track_names(n_tracks: int) -> list:
+    """The names of a ROAD_PREVIEW frame's tracks: one track ``road``, two ``left``, ``right``."""
+    return ["road"] if n_tracks == 1 else ["left", "right"][: max(0, n_tracks)]
 
 
 def safe(name: str) -> str:
@@ -110,6 +122,9 @@ def plant_units(plant: dict, road_type: str | None = None) -> dict:
 def field_units(channel: str, rec: dict, units: dict) -> dict:
     """{field: unit} of a flattened message: '<vector>.<name>' per entry, and the time fields."""
     out = {k: u for k, u in TIME_UNITS.items() if k in rec or k in ("t_s", "log_time_s")}
+    if channel == "ROAD_PREVIEW":
+        out.update({k: u for k, u in PREVIEW_UNITS.items() if k in rec})
+        out.update({f"height.{n}": "m" for n in rec.get("height") or {}})
     for slot, (_, plant_list) in VECTORS.get(channel, {}).items():
         v = rec.get(slot)
         if not isinstance(v, dict):
@@ -134,7 +149,14 @@ def flatten(channel: str, msg, names: dict) -> dict:
     vectors = VECTORS.get(channel, {})
     for slot in msg.__slots__:
         v = getattr(msg, slot)
-        if slot in vectors:
+        if channel == "ROAD_PREVIEW" and slot == "height":
+            n_p = max(0, min(int(msg.n_points), len(v[0]) if v else 0))
+            out[slot] = {
+                f"{trk}_{j:02d}": float(v[i][j])
+                for i, trk in enumerate(preview_track_names(int(msg.n_tracks))[: len(v)])
+                for j in range(n_p)
+            }
+        elif slot in vectors:
             count, plant_list = vectors[slot]
             n = int(getattr(msg, count))
             out[slot] = dict(zip(_names_for(names, plant_list, n), (float(x) for x in list(v)[:n])))

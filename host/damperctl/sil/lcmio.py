@@ -72,6 +72,7 @@ def read_log(path):
         "COMMANDS": m.actuator_command_t,
         "TRUTH": m.plant_truth_t,
         "CONTROLLER_STATUS": m.controller_status_t,
+        "ROAD_PREVIEW": m.road_preview_t,
     }
     out = {c: [] for c in types}
     for ev in s.events:

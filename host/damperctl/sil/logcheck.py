@@ -29,7 +29,10 @@ from ..config.errors import DamperctlError
 from ..config import logrules as rules
 from . import lcmio
 
-SEQ_CHANNELS = ("SENSORS", "TRUTH", "COMMANDS", "CONTROLLER_STATUS")
+SEQ_CHANNELS = ("SENSORS", "TRUTH", "COMMANDS", "CONTROLLER_STATUS", "ROAD_PREVIEW")
+# channels whose seq gaps are warnings: telemetry never sent again (a lost status), a preview
+# sensor's lost frames (its model's `loss`: the firmware falls back to feedback alone)
+GAPPY_CHANNELS = ("CONTROLLER_STATUS", "ROAD_PREVIEW")
 _Q1 = struct.Struct(">q")
 # real-time runs (see check_log): unanswered samples allowed, as a fraction and as a stretch in a row
 RT_MAX_UNANSWERED = 0.5  # two 1 kHz clocks beat: 10-20 % superseded is normal (measured 14 %)
@@ -46,6 +49,7 @@ def _types():
         "CONTROLLER_STATUS": m.controller_status_t,
         "RUN_INFO": m.run_info_t,
         "PERIODS": m.period_block_t,
+        "ROAD_PREVIEW": m.road_preview_t,
     }
 
 
@@ -199,7 +203,7 @@ def check_log(
             # CONTROLLER_STATUS is telemetry beside the lockstep exchange (docs/INTERFACES.md): the
             # firmware announces itself before the run's recorder (the simulator) listens, and a
             # status lost on the wire is not sent again, so its gaps are warnings
-            status = name == "CONTROLLER_STATUS"
+            status = name in GAPPY_CHANNELS
             s = _seq_stats(c["seq"], first_expected=None if status else 0)
             r["seq"] = s
             for key, what in (

@@ -111,7 +111,50 @@ CASE_SPEC = {
     # block (0: one event per message) and the TRUTH decimation
     "log_block_periods": Field(int, required=False, default=None, lo=0, hi=10000),
     "truth_decimation": Field(int, required=False, default=None, lo=1, hi=1000000),
+    # the road preview sensor of this case (ROAD_PREVIEW, sim/preview.hpp; docs/INTERFACES.md
+    # "Road preview"): PREVIEW_SPEC
+    "preview": Field(dict, required=False, default=None),
 }
+# The road preview sensor's model (a case's `preview:`), each key one damperctl-sim option.
+PREVIEW_SPEC = {
+    "lookahead_m": Field(float, positive=True, hi=100.0),  # [m] farthest point ahead of the front wheel
+    "start_m": Field(float, required=False, default=0.0, lo=0.0, hi=100.0),  # [m] nearest point
+    "spacing_m": Field(float, required=False, default=0.05, positive=True, hi=100.0),  # [m] between points
+    "noise_m": Field(float, required=False, default=0.0, lo=0.0, hi=1.0),  # [m] height noise, one sigma
+    "latency_s": Field(float, required=False, default=0.0, lo=0.0, hi=1.0),  # [s] measurement to publication
+    "rate_hz": Field(float, required=False, default=100.0, positive=True, hi=20000.0),  # [Hz] frame rate
+    "loss": Field(float, required=False, default=0.0, lo=0.0, hi=0.99),  # [-] probability a frame is lost
+    "dropouts": Field(list, required=False, default=[]),  # [{t0_s, duration_s}]: frames say valid = 0
+}
+DROPOUT_SPEC = {"t0_s": Field(float, lo=0.0, hi=3600.0), "duration_s": Field(float, positive=True, hi=3600.0)}
+PREVIEW_OPTIONS = {
+    "lookahead_m": "--preview-lookahead-m",
+    "start_m": "--preview-start-m",
+    "spacing_m": "--preview-spacing-m",
+    "noise_m": "--preview-noise-m",
+    "latency_s": "--preview-latency-s",
+    "rate_hz": "--preview-rate-hz",
+    "loss": "--preview-loss",
+}
+MAX_PREVIEW_POINTS = 64  # road_preview_t.height[2][64]
+
+
+def _check_preview(path, where, raw, rate_hz):
+    p = check(path, where, raw, PREVIEW_SPEC)
+    if p["start_m"] >= p["lookahead_m"]:
+        raise ConfigError(path, f"{where}.start_m", p["start_m"], f"must be < lookahead_m ({p['lookahead_m']})")
+    n = int((p["lookahead_m"] - p["start_m"]) / p["spacing_m"] * (1 + 1e-12) + 1e-9) + 1
+    if n > MAX_PREVIEW_POINTS:
+        raise ConfigError(
+            path,
+            f"{where}.spacing_m",
+            p["spacing_m"],
+            f"gives {n} points over lookahead_m {p['lookahead_m']}: at most {MAX_PREVIEW_POINTS} (road_preview_t)",
+        )
+    if p["rate_hz"] > rate_hz:
+        raise ConfigError(path, f"{where}.rate_hz", p["rate_hz"], f"must be <= the scenario's rate_hz ({rate_hz})")
+    p["dropouts"] = [check(path, f"{where}.dropouts[{j}]", d, DROPOUT_SPEC) for j, d in enumerate(p["dropouts"])]
+    return p
 
 
 @dataclass
@@ -215,6 +258,8 @@ def load_scenario(path) -> Scenario:
                 "log_block_periods, truth_decimation",
             )
         case = check(path, f"cases[{i}]", c, CASE_SPEC)
+        if case["preview"] is not None:
+            case["preview"] = _check_preview(path, f"cases[{i}].preview", case["preview"], d["rate_hz"])
         for k, lo in (("sensor_noise", 0.0), ("sensor_bias", -1e6)):
             v = case[k]
             vals = v if isinstance(v, list) else [v] if v is not None else []
@@ -371,6 +416,12 @@ def case_sim_args(case) -> list:
         a += ["--log-block-periods", str(int(case["log_block_periods"]))]
     if case.get("truth_decimation") is not None:  # after the scenario's (the simulator takes the last)
         a += ["--truth-decimation", str(int(case["truth_decimation"]))]
+    p = case.get("preview")
+    if p is not None:
+        for k, opt in PREVIEW_OPTIONS.items():
+            a += [opt, repr(float(p[k]))]
+        for dr in p["dropouts"]:
+            a += ["--preview-dropout", f"{float(dr['t0_s'])!r}:{float(dr['duration_s'])!r}"]
     return a
 
 
