@@ -7,6 +7,7 @@ set(FW_STRICT_C_FLAGS ${DAMPERCTL_FW_WARNINGS} -pedantic -Wdouble-promotion -Wsh
 add_library(damperctl_fw_core STATIC
   core/controller.c
   core/fw_app.c
+  core/preview.c
   core/ss_controller.c
   core/supervisor.c)
 target_include_directories(damperctl_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)

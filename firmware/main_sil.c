@@ -441,6 +441,14 @@ int main(int argc, char **argv)
                 why != NULL ? why : "invalid");
         return 1;
     }
+    if (gains != NULL) {
+        /* the design's road preview feedforward, when it has one (ROAD_PREVIEW) */
+        why = fw_app_set_preview(&app, fw_posix_find_preview(opt.controller));
+        if (why != NULL) {
+            fprintf(stderr, "damperctl-fw: design '%s' rejected: %s\n", opt.controller, why);
+            return 1;
+        }
+    }
 
     /* SIGINT/SIGTERM stay blocked except while waiting in ppoll (wait_mask), so a
      * signal can never slip in between "check stop flag" and "block". LCM's own

@@ -32,7 +32,27 @@ bool fw_app_init(fw_app_t *self, const fw_gains_t *gains)
     self->has_command = false;
     memset(&self->last_command, 0, sizeof(self->last_command));
     self->resent = 0;
+    fw_preview_init(&self->preview, NULL);
     return valid;
+}
+
+const char *fw_app_set_preview(fw_app_t *self, const fw_preview_gains_t *preview)
+{
+    const char *why = NULL;
+    if (preview != NULL && self->gains == NULL) {
+        why = "preview: no feedback design to add it to";
+    } else if (preview != NULL && self->gains->output_kind != FW_OUTPUT_FORCE) {
+        why = "preview: the design's output is not an actuator force";
+    } else if (preview != NULL) {
+        why = fw_preview_check(preview, self->gains->nu);
+    }
+    fw_preview_init(&self->preview, why == NULL ? preview : NULL);
+    return why;
+}
+
+void fw_app_on_preview(fw_app_t *self, const fw_preview_frame_t *frame)
+{
+    (void)fw_preview_on_frame(&self->preview, frame);
 }
 
 fw_state_t fw_app_state(const fw_app_t *self)
@@ -82,12 +102,24 @@ static fw_mode_t supervised_step(fw_app_t *self, const fw_sample_t *sample,
     }
     if (action != SUPERVISOR_FAILSAFE) {
         if (controller_update(&self->controller, sample->y, out)) {
+            if (self->preview.gains != NULL) {
+                /* feedforward on top of the feedback, within the actuator's limits */
+                float ff[FW_MAX_NU];
+                unsigned a;
+                fw_preview_step(&self->preview, sample->utime, ff);
+                for (a = 0; a < self->gains->nu; a++) {
+                    float f = out->force[a] + ff[a];
+                    f = (f > self->gains->u_max[a]) ? self->gains->u_max[a] : f;
+                    out->force[a] = (f < self->gains->u_min[a]) ? self->gains->u_min[a] : f;
+                }
+            }
             return FW_MODE_CONTROL;
         }
         /* NaN/Inf from finite inputs: the state is poisoned, start over from zero. */
         controller_reset(&self->controller);
         supervisor_on_output_fault(&self->supervisor);
     }
+    self->preview.alpha = 0.0f; /* fades in again after the recovery */
     controller_passive_output(self->gains->nu, out);
     return FW_MODE_FAILSAFE;
 }

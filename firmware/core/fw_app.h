@@ -14,6 +14,7 @@
 #include "fw_config.h"
 #include "fw_gains.h"
 #include "fw_types.h"
+#include "preview.h"
 #include "supervisor.h"
 
 #ifdef __cplusplus
@@ -38,6 +39,7 @@ typedef struct fw_app {
     bool has_command;          /* last_command holds the answer to last_sample_seq */
     fw_command_t last_command; /* lockstep: re-sent when the same sample comes again */
     int32_t resent;            /* commands re-sent for repeated samples */
+    fw_preview_t preview;      /* road preview feedforward (gains NULL: none) */
 } fw_app_t;
 
 /* gains == NULL selects the passive controller (zero force, 0 V).
@@ -46,6 +48,12 @@ typedef struct fw_app {
  * it is still safe to run, but the caller should refuse to start. */
 bool fw_app_init(fw_app_t *self, const fw_gains_t *gains);
 
+/* Adds the road preview feedforward `preview` (NULL: none) to the configured design's
+ * feedback (call after fw_app_init). Returns NULL, or why the preview gains do not fit the
+ * design (then no preview is used). */
+const char *fw_app_set_preview(fw_app_t *self, const fw_preview_gains_t *preview);
+/* One ROAD_PREVIEW frame (authenticated by the HAL): into the preview buffer. */
+void fw_app_on_preview(fw_app_t *self, const fw_preview_frame_t *frame);
 /* Why fw_app_init() would reject these gains, NULL if it would accept them. */
 const char *fw_app_check_gains(const fw_gains_t *gains);
 

@@ -9,6 +9,7 @@
 
 #include "damperctl_msgs_actuator_command_t.h"
 #include "damperctl_msgs_controller_status_t.h"
+#include "damperctl_msgs_road_preview_t.h"
 #include "damperctl_msgs_sensor_sample_t.h"
 
 static int64_t monotonic_ns(void)
@@ -29,7 +30,10 @@ static struct timespec to_timespec(int64_t ns)
 void hal_lcm_init(hal_lcm_t *self, fw_app_t *app)
 {
     damperctl_msgs_sensor_sample_t probe;
+    damperctl_msgs_road_preview_t preview_probe;
     memset(self, 0, sizeof(*self));
+    memset(&preview_probe, 0, sizeof(preview_probe));
+    self->preview_max_bytes = damperctl_msgs_road_preview_t_encoded_size(&preview_probe);
     self->fd = -1;
     self->app = app;
     memset(&probe, 0, sizeof(probe));
@@ -87,6 +91,51 @@ hal_lcm_rx_result_t hal_lcm_handle_sensor_bytes(hal_lcm_t *self, const void *buf
     return HAL_LCM_RX_DELIVERED;
 }
 
+hal_lcm_rx_result_t hal_lcm_handle_preview_bytes(hal_lcm_t *self, const void *buf, size_t len)
+{
+    damperctl_msgs_road_preview_t msg;
+    fw_preview_frame_t frame;
+    int i, j;
+    if (len != (size_t)self->preview_max_bytes || len > sizeof(self->preview_buf)) {
+        note_rx_error(self, len > (size_t)self->preview_max_bytes ? FW_RX_OVERSIZED : FW_RX_MALFORMED);
+        return len > (size_t)self->preview_max_bytes ? HAL_LCM_RX_OVERSIZED : HAL_LCM_RX_MALFORMED;
+    }
+    if (damperctl_msgs_road_preview_t_decode(buf, 0, (int)len, &msg) < 0 || msg.n_tracks < 0 ||
+        msg.n_tracks > FW_PREVIEW_MAX_TRACKS || msg.n_points < 0 || msg.n_points > FW_PREVIEW_MAX_POINTS) {
+        note_rx_error(self, FW_RX_MALFORMED);
+        return HAL_LCM_RX_MALFORMED;
+    }
+    memcpy(self->preview_buf, buf, len);
+    if (!run_auth_verify(&self->auth, self->preview_buf, len)) {
+        note_rx_error(self, FW_RX_FORGED);
+        return HAL_LCM_RX_FORGED;
+    }
+    frame.utime = msg.utime;
+    frame.measured_utime = msg.measured_utime;
+    frame.valid = msg.valid;
+    frame.speed_mps = msg.speed_mps;
+    frame.start_m = msg.start_m;
+    frame.spacing_m = msg.spacing_m;
+    frame.n_tracks = msg.n_tracks;
+    frame.n_points = msg.n_points;
+    for (i = 0; i < FW_PREVIEW_MAX_TRACKS; i++) {
+        for (j = 0; j < FW_PREVIEW_MAX_POINTS; j++) {
+            frame.height[i][j] = (i < msg.n_tracks && j < msg.n_points) ? msg.height[i][j] : 0.0f;
+        }
+    }
+    if (self->app != NULL) {
+        fw_app_on_preview(self->app, &frame);
+    }
+    self->preview_frames++;
+    return HAL_LCM_RX_DELIVERED;
+}
+
+static void on_preview_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    (void)hal_lcm_handle_preview_bytes((hal_lcm_t *)user, rbuf->data, rbuf->data_size);
+}
+
 static void on_sensor_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     (void)channel;
@@ -105,8 +154,9 @@ int hal_lcm_open(hal_lcm_t *self, const char *url, const sigset_t *wait_mask)
     }
     /* raw subscription: we decode (and count malformed input) ourselves */
     self->sub = lcm_subscribe(self->lcm, HAL_LCM_CHANNEL_SENSORS, on_sensor_message, self);
+    self->preview_sub = lcm_subscribe(self->lcm, HAL_LCM_CHANNEL_PREVIEW, on_preview_message, self);
     self->fd = lcm_get_fileno(self->lcm);
-    if (self->sub == NULL || self->fd < 0) {
+    if (self->sub == NULL || self->preview_sub == NULL || self->fd < 0) {
         hal_lcm_close(self);
         return -2;
     }
@@ -119,10 +169,14 @@ void hal_lcm_close(hal_lcm_t *self)
         if (self->sub != NULL) {
             lcm_unsubscribe(self->lcm, self->sub);
         }
+        if (self->preview_sub != NULL) {
+            lcm_unsubscribe(self->lcm, self->preview_sub);
+        }
         lcm_destroy(self->lcm);
     }
     self->lcm = NULL;
     self->sub = NULL;
+    self->preview_sub = NULL;
     self->fd = -1;
 }
 

@@ -21,6 +21,9 @@ extern "C" {
 #define HAL_LCM_CHANNEL_SENSORS "SENSORS"
 #define HAL_LCM_CHANNEL_COMMANDS "COMMANDS"
 #define HAL_LCM_CHANNEL_STATUS "CONTROLLER_STATUS"
+#define HAL_LCM_CHANNEL_PREVIEW "ROAD_PREVIEW"
+/* road_preview_t is 590 bytes (every encoding: fixed-size fields) */
+#define HAL_LCM_PREVIEW_BUF_BYTES 1024
 
 /* Largest message we encode: controller_status_t is ~80 bytes + the controller name. */
 #define HAL_LCM_TX_BUF_BYTES 512
@@ -35,6 +38,9 @@ typedef enum {
 typedef struct hal_lcm {
     lcm_t *lcm;                  /* NULL until hal_lcm_open() (or for offline tests) */
     lcm_subscription_t *sub;
+    lcm_subscription_t *preview_sub; /* ROAD_PREVIEW (hal_lcm_open) */
+    int preview_max_bytes;           /* the road_preview_t encoding's length */
+    uint32_t preview_frames;         /* frames delivered to the app */
     int fd;                      /* lcm_get_fileno(): readable when a message is queued */
     fw_app_t *app;               /* gets the rx error counts; may be NULL */
     bool has_wait_mask;
@@ -46,6 +52,7 @@ typedef struct hal_lcm {
     run_auth_t auth;              /* the run's key (hal_lcm_init: unkeyed; hal_lcm_set_key) */
     uint8_t rx_buf[HAL_LCM_TX_BUF_BYTES]; /* a received SENSORS, verified in place */
     uint8_t tx_buf[HAL_LCM_TX_BUF_BYTES];
+    uint8_t preview_buf[HAL_LCM_PREVIEW_BUF_BYTES]; /* a received ROAD_PREVIEW, verified in place */
 } hal_lcm_t;
 
 /* No network: state only (tests feed hal_lcm_handle_sensor_bytes directly). */
@@ -69,6 +76,9 @@ hal_t hal_lcm_hal(hal_lcm_t *self);
  * payload; errors are counted in self->app and the sample is not delivered. */
 hal_lcm_rx_result_t hal_lcm_handle_sensor_bytes(hal_lcm_t *self, const void *buf, size_t len);
 
+/* The ROAD_PREVIEW handler body: validates, authenticates (keyed run) and decodes one frame into
+ * fw_app_on_preview(); errors are counted in self->app (rx_malformed, rx_oversized, rx_forged). */
+hal_lcm_rx_result_t hal_lcm_handle_preview_bytes(hal_lcm_t *self, const void *buf, size_t len);
 /* Encode (and tag, keyed run) into self->tx_buf; return the length, or < 0 if it does not fit. */
 int hal_lcm_encode_command(hal_lcm_t *self, const fw_command_t *cmd);
 int hal_lcm_encode_status(hal_lcm_t *self, const fw_status_t *status);

@@ -14,6 +14,17 @@ const fw_gains_t *fw_posix_find_design(const char *name)
     return NULL;
 }
 
+const fw_preview_gains_t *fw_posix_find_preview(const char *design)
+{
+    unsigned i;
+    for (i = 0; i < fw_n_previews; i++) {
+        if (strcmp(fw_previews[i]->design, design) == 0) {
+            return fw_previews[i];
+        }
+    }
+    return NULL;
+}
+
 const char *fw_posix_output_kind_name(uint8_t output_kind)
 {
     switch (output_kind) {

@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "fw_gains.h"
+#include "preview.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -14,6 +15,8 @@ extern "C" {
 
 /* The design called `name` in fw_designs[], or NULL. */
 const fw_gains_t *fw_posix_find_design(const char *name);
+/* The road preview gains of design `design` (fw_previews), NULL when it has none. */
+const fw_preview_gains_t *fw_posix_find_preview(const char *design);
 
 /* "force", "clipped_voltage", "constant_voltage" or "invalid". */
 const char *fw_posix_output_kind_name(uint8_t output_kind);

@@ -50,7 +50,7 @@ set(STRICT -pedantic -Wdouble-promotion -Wshadow -Wconversion)
 include_directories(${FW}/core ${ROOT}/auth ${FW}/hal ${FW}/hal/can ${FW}/hal/uart ${T}/common ${CAN_GEN})
 
 # portable code, strict flags (as the host build)
-add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/ss_controller.c
+add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/preview.c ${FW}/core/ss_controller.c
   ${FW}/core/supervisor.c ${ROOT}/auth/siphash.c ${ROOT}/auth/run_auth.c ${FW}/hal/can/fw_can.c ${FW}/hal/can/hal_can.c ${FW}/hal/can/fw_can_loop.c
   ${CAN_GEN}/damperctl.h)
 # -ffp-contract=fast: a * b + c as one fused multiply-add (vfma.f32), which ISO C mode (-std=c99)
@@ -61,7 +61,7 @@ add_library(t_core OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core
 target_compile_options(t_core PRIVATE ${STRICT} -ffp-contract=fast -fno-tree-loop-distribute-patterns)
 # The processor-in-the-loop image is compared with SIL bit for bit (tests/flash: the x86 host build
 # rounds every multiply and add): the same core sources without contraction (-ffp-contract=off).
-add_library(t_core_exact OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/ss_controller.c
+add_library(t_core_exact OBJECT ${FW}/core/controller.c ${FW}/core/fw_app.c ${FW}/core/preview.c ${FW}/core/ss_controller.c
   ${FW}/core/supervisor.c ${ROOT}/auth/siphash.c ${ROOT}/auth/run_auth.c ${FW}/hal/can/fw_can.c ${FW}/hal/can/hal_can.c ${FW}/hal/can/fw_can_loop.c
   ${CAN_GEN}/damperctl.h)
 target_compile_options(t_core_exact PRIVATE ${STRICT} -ffp-contract=off -fno-tree-loop-distribute-patterns)

@@ -258,7 +258,7 @@ def generate(designs=None, fw_dir=None, plant_dir=None, regenerate=False) -> lis
 
     fw_dir = Path(fw_dir) if fw_dir else root() / "firmware" / "gen"
     plant_dir = Path(plant_dir) if plant_dir else root() / "sim" / "plants"
-    names, digests, written = [], [], []
+    names, digests, written, previews = [], [], [], []
     for p in _designs(designs):
         digest = input_hash(design_inputs(p))
         variants = variant_names(p)
@@ -294,8 +294,10 @@ def generate(designs=None, fw_dir=None, plant_dir=None, regenerate=False) -> lis
         for name, _ in variants:
             names.append(name)
             digests.append(digest)
+            if "fw_preview_gains_t" in paths[name].read_text():
+                previews.append(name)
     table = fw_dir / "fw_designs.c"
-    if emit.write_if_changed(table, emit.designs_table(names, digests)):
+    if emit.write_if_changed(table, emit.designs_table(names, digests, previews)):
         written.append(table)
     for p in sorted((root() / "params").glob("*.yaml")):
         digest = input_hash([p])

@@ -114,6 +114,9 @@ CASE_SPEC = {
     # the road preview sensor of this case (ROAD_PREVIEW, sim/preview.hpp; docs/INTERFACES.md
     # "Road preview"): PREVIEW_SPEC
     "preview": Field(dict, required=False, default=None),
+    # [s] the preview time of the case's controller (its design's preview.time_s): the summary
+    # measures the case's comfort against the bound of that preview time (reports/summary.py)
+    "preview_s": Field(float, required=False, default=None, positive=True, hi=2.0),
 }
 # The road preview sensor's model (a case's `preview:`), each key one damperctl-sim option.
 PREVIEW_SPEC = {

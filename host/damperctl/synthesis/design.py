@@ -50,6 +50,9 @@ COMMON_SPEC = {
     "actuator": Field(str, required=False, default="ideal"),
     # order of the Pade approximation of the actuator's delay in the synthesis
     "actuator_pade_order": Field(int, required=False, default=2, lo=1, hi=6),
+    # road preview feedforward over the ROAD_PREVIEW buffer, added to this design's feedback
+    # (synthesis/preview.py PREVIEW_SPEC; docs/DESIGN_NOTES.md "Preview control")
+    "preview": Field(dict, required=False, default=None),
 }
 METHOD_SPECS = {
     "hinf": {
@@ -104,6 +107,7 @@ class Design:
     clipped: dict | None = None  # {v_max} for a semi-active (clipped) variant
     known_input: str | None = None
     actuator: object = None  # models.actuators.ActuatorDynamics the design is for (None: ideal)
+    preview: object = None  # synthesis.preview.PreviewGains: the road preview feedforward (None: none)
 
     @property
     def order(self):
@@ -298,6 +302,19 @@ def run_design(path, overrides: dict | None = None) -> Design:
             f"{path}: discrete controller at {disc['rate_hz']:g} Hz does not stabilise the "
             f"ZOH-sampled plant (spectral radius {rho:.6f})"
         )
+    preview = None
+    if d["preview"] is not None:
+        from .preview import PREVIEW_SPEC, synthesize
+
+        spec = check(path, "preview", d["preview"], PREVIEW_SPEC)
+        if clipped is not None or act is not None or plant.model.Bg is not None:
+            raise ConfigError(
+                path, "preview", "...", "road preview is for a force-actuated car with the ideal actuator"
+            )
+        try:
+            preview = synthesize(plant, Kd, meas, dt, spec)
+        except ValueError as e:
+            raise ConfigError(path, "preview", "...", str(e)) from None
     return Design(
         d["design"],
         path,
@@ -317,6 +334,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
         clipped=clipped,
         known_input=d.get("known_input"),
         actuator=act,
+        preview=preview,
     )
 
 
