@@ -67,7 +67,10 @@ bool fw_preview_on_frame(fw_preview_t *self, const fw_preview_frame_t *f)
     if (g == NULL) {
         return false;
     }
-    np = f->n_points;
+    np = (int)(unsigned char)f->n_points; /* 0..127; a negative count fails the range check */
+    if (f->n_points < 0) {
+        np = 0;
+    }
     if (!f->valid || g->track >= f->n_tracks || f->n_tracks > FW_PREVIEW_MAX_TRACKS || np < 2 ||
         np > FW_PREVIEW_MAX_POINTS || !(f->speed_mps > 0.1f) || !(f->spacing_m > 0.0f) ||
         !isfinite(f->start_m)) {
@@ -80,7 +83,11 @@ bool fw_preview_on_frame(fw_preview_t *self, const fw_preview_frame_t *f)
     if (self->now_n > n0) {
         n0 = self->now_n;
     }
-    t_meas = (float)(f->measured_utime - n0 * FW_PERIOD_US) * 1e-6f; /* [s], relative to sample n0 */
+    {
+        const int64_t period_us = FW_PERIOD_US;
+        const int64_t rel_us = f->measured_utime - n0 * period_us;
+        t_meas = (float)rel_us * 1e-6f; /* [s], relative to sample n0 */
+    }
     inv_step = 1.0f / f->spacing_m;
     for (n = n0; n < n0 + FW_PREVIEW_BUF; n++) {
         const float t = (float)(n - n0) * FW_DT_S - t_meas; /* [s] after the measurement */

@@ -35,15 +35,15 @@ extern "C" {
 #define FW_PREVIEW_MAX_POINTS 64 /* = road_preview_t.height */
 
 typedef struct {
-    const char *design;  /* the fw_gains_t (design name) whose feedback this adds to */
+    const char *design; /* the fw_gains_t (design name) whose feedback this adds to */
     const char *input_hash;
-    uint8_t nu;          /* actuators (= the design's nu) */
-    uint8_t n_taps;      /* 1..FW_PREVIEW_MAX_TAPS */
-    uint16_t tap_step;   /* [samples] between taps; (n_taps - 1) tap_step < FW_PREVIEW_BUF */
-    const float *g;      /* [N/m] nu x n_taps, row-major */
-    uint8_t track;       /* road_preview_t track the buffer follows (0: one track, or left) */
-    float blend;         /* (0, 1] weight of a new frame's height */
-    float fade_s;        /* [s] > 0, fade time of alpha */
+    uint8_t nu;        /* actuators (= the design's nu) */
+    uint8_t n_taps;    /* 1..FW_PREVIEW_MAX_TAPS */
+    uint16_t tap_step; /* [samples] between taps; (n_taps - 1) tap_step < FW_PREVIEW_BUF */
+    const float *g;    /* [N/m] nu x n_taps, row-major */
+    uint8_t track;     /* road_preview_t track the buffer follows (0: one track, or left) */
+    float blend;       /* (0, 1] weight of a new frame's height */
+    float fade_s;      /* [s] > 0, fade time of alpha */
 } fw_preview_gains_t;
 
 /* One decoded ROAD_PREVIEW frame (lcmtypes/road_preview_t.lcm). */
@@ -51,9 +51,9 @@ typedef struct {
     int64_t utime;          /* [us] */
     int64_t measured_utime; /* [us] */
     int8_t valid;
-    float speed_mps;        /* [m/s] */
-    float start_m;          /* [m] */
-    float spacing_m;        /* [m] */
+    float speed_mps; /* [m/s] */
+    float start_m;   /* [m] */
+    float spacing_m; /* [m] */
     int8_t n_tracks;
     int8_t n_points;
     float height[FW_PREVIEW_MAX_TRACKS][FW_PREVIEW_MAX_POINTS]; /* [m] */
@@ -62,10 +62,10 @@ typedef struct {
 typedef struct {
     const fw_preview_gains_t *gains; /* NULL: no preview (the feedforward is 0) */
     float buf[FW_PREVIEW_BUF];       /* [m] r(n) at index n & (FW_PREVIEW_BUF - 1) */
-    int64_t first_n, end_n;          /* samples [first_n, end_n) hold estimates (empty: end <= first) */
-    int64_t now_n;                   /* the latest sample stepped (-1 before the first) */
-    float alpha;                     /* [-] feedforward weight, 0..1 */
-    int32_t frames, frames_invalid;  /* frames taken; frames that were invalid or unusable */
+    int64_t first_n, end_n; /* samples [first_n, end_n) hold estimates (empty: end <= first) */
+    int64_t now_n;          /* the latest sample stepped (-1 before the first) */
+    float alpha;            /* [-] feedforward weight, 0..1 */
+    int32_t frames, frames_invalid; /* frames taken; frames that were invalid or unusable */
 } fw_preview_t;
 
 /* Generated table of every design's preview gains (firmware/gen/fw_designs.c). */

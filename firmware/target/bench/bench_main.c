@@ -15,6 +15,7 @@
 #include "fw_app.h"
 #include "fw_can.h"
 #include "fw_gains.h"
+#include "preview.h"
 #include "semihost.h"
 #include "run_auth.h"
 #include "siphash.h"
@@ -207,6 +208,58 @@ int main(void)
         (void)run_auth_sign(&auth, command, sizeof command);
         bench_end(3u + 4u * fw_n_designs);
         sink = (float)command[70];
+    }
+    {
+        /* issue 23: the road preview of every design that has one (fw_previews): one feedforward
+         * step over a full buffer (fw_preview_step: the taps and the fade), and one ROAD_PREVIEW
+         * frame of 61 points 5 cm apart taken into the buffer at 20 m/s (fw_preview_on_frame:
+         * resampling and fusion, once per frame: 100 Hz, every 10th step) */
+        static fw_preview_t pv;
+        static fw_preview_frame_t fr;
+        unsigned p, j;
+        uint32_t step;
+        float ff[FW_MAX_NU];
+        fr.speed_mps = 20.0f;
+        fr.spacing_m = 0.05f;
+        fr.n_tracks = 1;
+        fr.n_points = 61;
+        fr.valid = 1;
+        for (j = 0; j < 61u; j++) {
+            fr.height[0][j] = 0.001f * (float)(j % 11u);
+        }
+        for (p = 0; p < fw_n_previews; p++) {
+            const fw_preview_gains_t *g = fw_previews[p];
+            put("preview ");
+            put(g->design);
+            put(" taps ");
+            put_u(g->n_taps);
+            put(" nu ");
+            put_u(g->nu);
+            put(" points 61\n");
+            fw_preview_init(&pv, g);
+            for (step = 0; step < 3u; step++) {
+                fr.utime = (int64_t)(10u * step) * FW_PERIOD_US;
+                fr.measured_utime = fr.utime;
+                if (step == 2u) {
+                    bench_begin(4u * fw_n_designs + 4u + 2u * p);
+                }
+                (void)fw_preview_on_frame(&pv, &fr);
+                if (step == 2u) {
+                    bench_end(4u * fw_n_designs + 4u + 2u * p);
+                }
+            }
+            pv.alpha = 0.5f; /* mid-fade: the full arithmetic */
+            for (step = 0; step < 3u; step++) {
+                if (step == 2u) {
+                    bench_begin(4u * fw_n_designs + 5u + 2u * p);
+                }
+                fw_preview_step(&pv, (int64_t)(20u + step) * FW_PERIOD_US, ff);
+                if (step == 2u) {
+                    bench_end(4u * fw_n_designs + 5u + 2u * p);
+                }
+                sink = ff[0];
+            }
+        }
     }
     put("bench: done\n");
     semihost_exit(0);

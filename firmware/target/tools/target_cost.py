@@ -15,6 +15,10 @@ printed against the multiply-adds of the realization the firmware runs (fw_gains
 entries of A (by its row groups: 2x2 blocks of a modal form, the upper triangle of a Schur form;
 including the zeros of two real modes stored as one 2-row group), nx nw of B (nw = ny + nu with
 anti-windup), nu nx of C and nu ny of D.
+Road preview (issue 23), per design with preview gains (fw_previews): ``previews`` with the
+feedforward step (fw_preview_step over a full buffer), one ROAD_PREVIEW frame taken into the
+buffer (fw_preview_on_frame, 61 points), the worst step (both) against PREVIEW_STEP_LIMIT, and
+the mean step at 100 Hz frames.
 Instructions, not cycles (the M4 issues at most one per cycle, so instructions / f_cpu is a lower
 bound of the time). Deterministic: same image, same count.
 
@@ -40,6 +44,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[3]
 DEFAULT_IMAGE = ROOT / "build" / "cmake" / "fw_target" / "damperctl_mps2_bench.elf"
 REGIONS = ("controller", "app", "can_io", "can_io_tagged")
+PREVIEW_STEP_LIMIT = 2000  # [instructions] the preview step on the Cortex-M4F (issue 23)
 F_CPU_HZ = 168e6  # STM32F407 SYSCLK, for the lower-bound time column
 
 
@@ -153,7 +158,11 @@ def measure(image: Path, keep: Path | None = None):
     designs = designs_from_console(console)
     sip = re.search(r"^siphash bytes (\d+)$", console, re.M)
     au = re.search(r"^auth verify (\d+) sign (\d+)$", console, re.M)
-    extra = (1 if sip else 0) + (2 if au else 0)
+    previews = [
+        {"design": m[1], "taps": int(m[2]), "nu": int(m[3]), "frame_points": int(m[4])}
+        for m in re.finditer(r"^preview (\S+) taps (\d+) nu (\d+) points (\d+)$", console, re.M)
+    ]
+    extra = (1 if sip else 0) + (2 if au else 0) + 2 * len(previews)
     if "bench: done" not in console or len(counts) != 1 + len(REGIONS) * len(designs) + extra:
         raise SystemExit(f"bench trace incomplete: {len(counts)} regions for {len(designs)} designs\n{console}")
     overhead = counts[0]
@@ -187,6 +196,16 @@ def measure(image: Path, keep: Path | None = None):
             # one step of an authenticated run: SENSORS verified, the step, COMMANDS signed
             d["app_with_auth_instructions"] = d["app_instructions"] + verify + sign
             d["app_with_auth_us_at_168mhz_lower_bound"] = round(d["app_with_auth_instructions"] / F_CPU_HZ * 1e6, 2)
+    k = 1 + len(REGIONS) * len(designs) + (1 if sip else 0) + (2 if au else 0)
+    for i, pv in enumerate(previews):
+        # issue 23: the preview controller's step = the feedforward step plus its share of a frame
+        # (100 Hz frames in a 1 kHz loop: one in ten steps takes one); the worst step takes both
+        pv["frame_instructions"] = counts[k + 2 * i] - overhead
+        pv["step_instructions"] = counts[k + 2 * i + 1] - overhead
+        pv["worst_step_instructions"] = pv["frame_instructions"] + pv["step_instructions"]
+        pv["mean_step_instructions_100hz_frames"] = round(pv["step_instructions"] + pv["frame_instructions"] / 10, 1)
+        pv["limit_instructions"] = PREVIEW_STEP_LIMIT
+        pv["within_limit"] = pv["worst_step_instructions"] <= PREVIEW_STEP_LIMIT
     return {
         "machine": "qemu-system-arm -M mps2-an386 -cpu cortex-m4 (Cortex-M4F), -icount shift=0",
         "counting": "instructions executed between bench_begin() return and bench_end() entry "
@@ -213,6 +232,7 @@ def measure(image: Path, keep: Path | None = None):
             else {}
         ),
         **auth,
+        "previews": previews,
     }
 
 

@@ -315,6 +315,17 @@ def generate(designs=None, fw_dir=None, plant_dir=None, regenerate=False) -> lis
     return written
 
 
+PREVIEW_TAP_TOL = 1e-5  # relative, of the largest tap: float32 rounding is 6e-8
+
+
+def preview_taps(text: str, name: str):
+    """The road preview taps of a header (``<name>_preview_g``), None without them."""
+    m = re.search(rf"static const float {re.escape(name)}_preview_g\[\d+\] = \{{([^}}]*)\}};", text)
+    if m is None:
+        return None
+    return np.array([float(v.strip().rstrip("f")) for v in m.group(1).split(",") if v.strip()])
+
+
 def check(designs=None, fw_dir=None) -> dict:
     """Synthesize every design afresh and compare with the shipped headers:
     ``{"designs": {firmware design: {"identical", "order", "shipped_order", "max_frf_db", "rho",
@@ -343,6 +354,15 @@ def check(designs=None, fw_dir=None) -> dict:
                 continue
             shipped = f.read_text()
             row = compare(d, read_header(shipped, name), read_header(text, name))
+            if d.preview is not None and name == d.name:
+                # the road preview taps (no closed loop to compare: their own relative difference)
+                a, b = preview_taps(shipped, name), preview_taps(text, name)
+                if a is None or a.shape != b.shape:
+                    row["reason"] = "the shipped header has no (or other) road preview taps"
+                else:
+                    row["preview_max_rel"] = float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-30))
+                    if row["preview_max_rel"] > PREVIEW_TAP_TOL:
+                        row["reason"] = f"road preview taps differ by {row['preview_max_rel']:.2e} (relative)"
             if header_stamp(f) != digest:
                 row["reason"] = "the shipped header was made from other inputs (its input sha256 differs)"
             row["ok"] = within_tolerance(row) and "reason" not in row

@@ -28,6 +28,7 @@ from .scenario import LOADER_KEYS, case_sim_args, load_scenario, sim_road_args
 
 DEFAULT_SCENARIOS = [
     "scenarios/quarter_hinf.yaml",
+    "scenarios/quarter_preview.yaml",
     "scenarios/quarter_passenger_hinf.yaml",
     "scenarios/half_hinf.yaml",
     "scenarios/half_passenger_hinf.yaml",
