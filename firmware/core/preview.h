@@ -10,12 +10,15 @@
  * horizon, to 0 when it does not (a dropout, lost or invalid frames, start-up), so the force never
  * steps. While fading out, taps past the buffer's end use its last height (held).
  *
- * A frame (valid, speed > 0) is resampled onto the sample grid: the wheel meets the frame's
+ * A frame (valid, speed > 0) is copied when it arrives and resampled by the following steps,
+ * FW_PREVIEW_CHUNK samples each (bounded work per step), onto the sample grid: the wheel meets the frame's
  * point at distance d (start_m + j spacing_m) at measured_utime + d / speed; each sample time n
  * between the frame's nearest and farthest point gets the height linearly interpolated between
- * points, fused with the buffer's earlier estimate of the same sample as
- * r <- r + blend (h - r) (an exponential average over the frames that saw that stretch of road:
- * independent noise of variance s^2 leaves blend / (2 - blend) s^2).
+ * points, fused with the buffer's earlier estimate of the same sample: the mean of the frames
+ * that saw it (r <- r + (h - r) / (c + 1), c frames so far), from 1 / blend frames on an
+ * exponential average r <- r + blend (h - r) (independent noise of variance s^2 leaves s^2 / c,
+ * then blend / (2 - blend) s^2; each new frame moves an entry by a shrinking share, so the
+ * feedforward does not jump at every frame).
  * Portable C99, no heap; FW_PREVIEW_BUF samples of road (a power of two). */
 #ifndef DAMPERCTL_PREVIEW_H
 #define DAMPERCTL_PREVIEW_H
@@ -33,6 +36,9 @@ extern "C" {
 #define FW_PREVIEW_MAX_TAPS 64   /* feedforward taps per actuator */
 #define FW_PREVIEW_MAX_TRACKS 2  /* = road_preview_t.height */
 #define FW_PREVIEW_MAX_POINTS 64 /* = road_preview_t.height */
+/* samples of a taken frame resampled per step: a frame (<= 256 samples) within 11 steps, so at
+ * 100 Hz frames each is taken in before the next, and no step does all of it */
+#define FW_PREVIEW_CHUNK 24
 
 typedef struct {
     const char *design; /* the fw_gains_t (design name) whose feedback this adds to */
@@ -62,10 +68,17 @@ typedef struct {
 typedef struct {
     const fw_preview_gains_t *gains; /* NULL: no preview (the feedforward is 0) */
     float buf[FW_PREVIEW_BUF];       /* [m] r(n) at index n & (FW_PREVIEW_BUF - 1) */
+    uint8_t seen[FW_PREVIEW_BUF];    /* frames fused into each entry (up to seen_max) */
+    uint8_t seen_max;                /* 1 / blend: frames averaged before the weight is blend */
     int64_t first_n, end_n; /* samples [first_n, end_n) hold estimates (empty: end <= first) */
     int64_t now_n;          /* the latest sample stepped (-1 before the first) */
     float alpha;            /* [-] feedforward weight, 0..1 */
-    int32_t frames, frames_invalid; /* frames taken; frames that were invalid or unusable */
+    int32_t frames, frames_invalid;         /* frames taken; frames that were invalid or unusable */
+    float pending_h[FW_PREVIEW_MAX_POINTS]; /* [m] the taken frame's track, being resampled */
+    int64_t pending_n;                      /* the next sample to resample */
+    float pending_u, pending_du; /* its point index (fractional) and the increment a sample */
+    int pending_np;              /* points of the taken frame */
+    int pending_left;            /* samples left to resample (0: none pending) */
 } fw_preview_t;
 
 /* Generated table of every design's preview gains (firmware/gen/fw_designs.c). */
@@ -77,7 +90,8 @@ const char *fw_preview_check(const fw_preview_gains_t *g, uint8_t nu);
 void fw_preview_init(fw_preview_t *self, const fw_preview_gains_t *gains);
 /* Forget the road (alpha 0): the feedforward fades in again once the buffer is full. */
 void fw_preview_reset(fw_preview_t *self);
-/* Takes one frame into the buffer; false (counted) when invalid or unusable. */
+/* Takes one frame (copies its track; the steps resample it into the buffer, a newer frame
+ * replaces what is left of it); false (counted) when invalid or unusable. */
 bool fw_preview_on_frame(fw_preview_t *self, const fw_preview_frame_t *frame);
 /* The feedforward at sample time utime [us]: out[0..nu) [N] (0 without gains). Advances alpha. */
 void fw_preview_step(fw_preview_t *self, int64_t utime, float *out);

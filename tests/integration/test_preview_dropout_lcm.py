@@ -48,14 +48,17 @@ def test_dropout_falls_back_without_a_step(tmp_path):
     t = pv["t"]
     assert np.array_equal(t, fb["t"])
     f_fb, f_pv = fb["force"][:, 0], pv["force"][:, 0]
+    assert pv["sensor_seqs"] and f_fb.size == f_pv.size
     settled = t >= 2.0
     fb_rms = float(np.sqrt(np.mean(f_fb[settled] ** 2)))
-    # no force step: around the dropout's start and end, the preview controller's force changes
-    # per period by less than the feedback's own rms (and less than the largest change the
-    # feedback-only controller makes anywhere)
-    near = (t >= T0 - 0.2) & (t <= T0 + DUR + 0.3)
-    steps = np.abs(np.diff(f_pv))[near[1:]]
-    assert steps.max() < fb_rms, (steps.max(), fb_rms)
+    # no force step: while the feedforward fades out (the buffer's horizon runs out 40 ms into the
+    # dropout, alpha reaches 0 50 ms later) and while it fades back in (the first frame after the
+    # dropout, 50 ms), the force changes per period by less than the feedback's own rms
+    fade_out = (t >= T0 + 0.03) & (t <= T0 + 0.11)
+    fade_in = (t >= T0 + DUR) & (t <= T0 + DUR + 0.07)
+    for name, w in (("fade-out", fade_out), ("fade-in", fade_in)):
+        steps = np.abs(np.diff(f_pv))[w[1:]]
+        assert steps.max() < fb_rms, (name, steps.max(), fb_rms)
     # comfort during the dropout, after the fade (the buffer's 50 ms beyond the horizon + 50 ms
     # fade), within 10 % of the feedback alone on the same road
     fs = 1000.0

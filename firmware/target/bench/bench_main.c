@@ -55,6 +55,15 @@ static void make_input(const fw_gains_t *g, uint32_t k, fw_sample_t *s)
 }
 
 static void put(const char *s) { semihost_write0(s); }
+
+static bool strcmp_eq(const char *a, const char *b)
+{
+    while (*a != '\0' && *a == *b) {
+        a++;
+        b++;
+    }
+    return *a == *b;
+}
 static void put_u(uint32_t v) { semihost_write_u32(v); }
 
 int main(void)
@@ -210,15 +219,15 @@ int main(void)
         sink = (float)command[70];
     }
     {
-        /* issue 23: the road preview of every design that has one (fw_previews): one feedforward
-         * step over a full buffer (fw_preview_step: the taps and the fade), and one ROAD_PREVIEW
-         * frame of 61 points 5 cm apart taken into the buffer at 20 m/s (fw_preview_on_frame:
-         * resampling and fusion, once per frame: 100 Hz, every 10th step) */
-        static fw_preview_t pv;
+        /* issue 23: the road preview of every design that has one (fw_previews): a ROAD_PREVIEW
+         * frame of 61 points 5 cm apart at 20 m/s taken (fw_app_on_preview: the HAL's callback,
+         * checks and copy), then the firmware step right after it (fw_app_on_sample of the design
+         * with its preview: supervisor, feedback, FW_PREVIEW_CHUNK samples of the frame resampled
+         * into the buffer, the feedforward over a full buffer mid-fade, command): the preview
+         * controller's worst step is the two together */
         static fw_preview_frame_t fr;
         unsigned p, j;
         uint32_t step;
-        float ff[FW_MAX_NU];
         fr.speed_mps = 20.0f;
         fr.spacing_m = 0.05f;
         fr.n_tracks = 1;
@@ -228,36 +237,48 @@ int main(void)
             fr.height[0][j] = 0.001f * (float)(j % 11u);
         }
         for (p = 0; p < fw_n_previews; p++) {
-            const fw_preview_gains_t *g = fw_previews[p];
-            put("preview ");
-            put(g->design);
-            put(" taps ");
-            put_u(g->n_taps);
-            put(" nu ");
-            put_u(g->nu);
-            put(" points 61\n");
-            fw_preview_init(&pv, g);
-            for (step = 0; step < 3u; step++) {
-                fr.utime = (int64_t)(10u * step) * FW_PERIOD_US;
-                fr.measured_utime = fr.utime;
-                if (step == 2u) {
-                    bench_begin(4u * fw_n_designs + 4u + 2u * p);
-                }
-                (void)fw_preview_on_frame(&pv, &fr);
-                if (step == 2u) {
-                    bench_end(4u * fw_n_designs + 4u + 2u * p);
+            const fw_preview_gains_t *pg = fw_previews[p];
+            const fw_gains_t *g = NULL;
+            fw_sample_t s;
+            fw_command_t cmd;
+            for (j = 0; j < fw_n_designs; j++) {
+                if (fw_designs[j]->name == pg->design || strcmp_eq(fw_designs[j]->name, pg->design)) {
+                    g = fw_designs[j];
                 }
             }
-            pv.alpha = 0.5f; /* mid-fade: the full arithmetic */
-            for (step = 0; step < 3u; step++) {
-                if (step == 2u) {
+            put("preview ");
+            put(pg->design);
+            put(" taps ");
+            put_u(pg->n_taps);
+            put(" nu ");
+            put_u(pg->nu);
+            put(" points 61\n");
+            (void)fw_app_init(&app, g);
+            (void)fw_app_set_preview(&app, pg);
+            for (step = 0; step < 42u; step++) {
+                const bool frame = (step % 10u) == 0u;
+                const bool measured = step == 40u;
+                make_input(g, step, &s);
+                if (frame) {
+                    fr.utime = (int64_t)step * FW_PERIOD_US;
+                    fr.measured_utime = fr.utime;
+                    if (measured) {
+                        bench_begin(4u * fw_n_designs + 4u + 2u * p);
+                    }
+                    fw_app_on_preview(&app, &fr);
+                    if (measured) {
+                        bench_end(4u * fw_n_designs + 4u + 2u * p);
+                    }
+                }
+                if (measured) {
+                    app.preview.alpha = 0.5f; /* mid-fade: the full arithmetic */
                     bench_begin(4u * fw_n_designs + 5u + 2u * p);
                 }
-                fw_preview_step(&pv, (int64_t)(20u + step) * FW_PERIOD_US, ff);
-                if (step == 2u) {
+                (void)fw_app_on_sample(&app, &s, &cmd);
+                if (measured) {
                     bench_end(4u * fw_n_designs + 5u + 2u * p);
                 }
-                sink = ff[0];
+                sink = cmd.force[0];
             }
         }
     }

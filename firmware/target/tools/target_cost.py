@@ -15,10 +15,11 @@ printed against the multiply-adds of the realization the firmware runs (fw_gains
 entries of A (by its row groups: 2x2 blocks of a modal form, the upper triangle of a Schur form;
 including the zeros of two real modes stored as one 2-row group), nx nw of B (nw = ny + nu with
 anti-windup), nu nx of C and nu ny of D.
-Road preview (issue 23), per design with preview gains (fw_previews): ``previews`` with the
-feedforward step (fw_preview_step over a full buffer), one ROAD_PREVIEW frame taken into the
-buffer (fw_preview_on_frame, 61 points), the worst step (both) against PREVIEW_STEP_LIMIT, and
-the mean step at 100 Hz frames.
+Road preview (issue 23), per design with preview gains (fw_previews): ``previews`` with a
+ROAD_PREVIEW frame taken (fw_app_on_preview, 61 points: checks and copy) and the firmware step
+right after it (fw_app_on_sample with the preview: feedback, FW_PREVIEW_CHUNK samples of the frame
+resampled into the buffer, the feedforward mid-fade), their sum (the worst step) against
+PREVIEW_STEP_LIMIT, beside the design's step without the preview (app_instructions).
 Instructions, not cycles (the M4 issues at most one per cycle, so instructions / f_cpu is a lower
 bound of the time). Deterministic: same image, same count.
 
@@ -198,12 +199,13 @@ def measure(image: Path, keep: Path | None = None):
             d["app_with_auth_us_at_168mhz_lower_bound"] = round(d["app_with_auth_instructions"] / F_CPU_HZ * 1e6, 2)
     k = 1 + len(REGIONS) * len(designs) + (1 if sip else 0) + (2 if au else 0)
     for i, pv in enumerate(previews):
-        # issue 23: the preview controller's step = the feedforward step plus its share of a frame
-        # (100 Hz frames in a 1 kHz loop: one in ten steps takes one); the worst step takes both
+        # issue 23: the preview controller's worst step: a frame taken (fw_app_on_preview) and the
+        # firmware step after it (feedback + a chunk of the frame resampled + the feedforward)
         pv["frame_instructions"] = counts[k + 2 * i] - overhead
-        pv["step_instructions"] = counts[k + 2 * i + 1] - overhead
-        pv["worst_step_instructions"] = pv["frame_instructions"] + pv["step_instructions"]
-        pv["mean_step_instructions_100hz_frames"] = round(pv["step_instructions"] + pv["frame_instructions"] / 10, 1)
+        pv["app_step_instructions"] = counts[k + 2 * i + 1] - overhead
+        pv["worst_step_instructions"] = pv["frame_instructions"] + pv["app_step_instructions"]
+        fb = next((d["app_instructions"] for d in designs if d["name"] == pv["design"]), None)
+        pv["feedback_app_step_instructions"] = fb  # the same design's step without its preview
         pv["limit_instructions"] = PREVIEW_STEP_LIMIT
         pv["within_limit"] = pv["worst_step_instructions"] <= PREVIEW_STEP_LIMIT
     return {

@@ -38,7 +38,7 @@ from .analysis import iso_temporal_psd
 from .discrete import sampled_plant
 
 PREVIEW_SPEC = {
-    "time_s": Field(float, positive=True, hi=0.25),  # [s] preview horizon T
+    "time_s": Field(float, lo=0.0, hi=0.25),  # [s] preview horizon T
     "tap_s": Field(float, positive=True, hi=0.05),  # [s] between taps (a multiple of the period)
     "speed_kmh": Field(float, positive=True, hi=300.0),  # the road the taps are designed for
     "road_class": Field(str, required=False, default="C", choices=tuple("ABCDEFGH")),
