@@ -38,14 +38,15 @@ gamma_factor: 3.46
 discretization: {rate_hz: 1000.0, method: tustin}
 # Preview: taps every 5 ms over 0.1 s (2 m at 72 km/h) of the road ahead, designed for ISO C at
 # 72 km/h and the sensor's 3 mm rms height noise (points 5 cm apart, fused over frames with weight
-# 0.3); the weights on travel and tyre load keep both within the acceptance (tuned on the linear
-# sampled loop; the header states the predicted ratios).
+# 0.3), zero static gain (the long-wave road's stroke); the weights on travel and tyre load keep
+# both within the acceptance (tuned on the linear sampled loop: tyre load binds; the header
+# states the predicted ratios).
 preview:
   time_s: 0.1
   tap_s: 0.005
   speed_kmh: 72.0
   road_class: C
-  q_travel: 0.3
+  q_travel: 0.1
   q_tyre: 0.3
   noise_m: 0.003
   spacing_m: 0.05

@@ -124,11 +124,28 @@ def synthesize(plant, Kd, sensors, dt, spec) -> PreviewGains:
             A = (np.sqrt(noise_psd * df) * wt * Hu[o])[:, None] * Phi
             rows += [A.real, A.imag]
             rhs += [np.zeros(len(f))] * 2
-    g, *_ = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs), rcond=None)
+    # zero static gain (sum g_i = 0): a constant road height needs no force (the spring carries
+    # the car over it), and on long undulations a nonzero sum pushes the body against the road's
+    # slow rise and fall: the stroke of the long-wave road. Solved in the null space of the sum.
+    N = np.vstack([np.eye(n - 1), -np.ones((1, n - 1))])  # g = N c: sum g = 0
+    c, *_ = np.linalg.lstsq(np.vstack(rows) @ N, np.concatenate(rhs), rcond=None)
+    g = N @ c
     F = Phi @ g
     H = Hr + Hu * F
     noise = np.full_like(f, noise_psd)
+    # the long-wave road (content down to 0.001 cycles/m) with the same taps: its travel ratio
+    lw = f >= 0.001 * V
+    f_lw = np.geomspace(0.001 * V, F_LO, 200)[:-1]
+    Hr_lw, Hu_lw, H0_lw = _responses(plant, Kd, sensors, dt, f_lw)
+    Phi_lw = np.exp(1j * np.outer(2 * np.pi * f_lw, np.arange(n) * tap_step * dt))
+    G_lw = iso_temporal_psd(spec["road_class"], V, f_lw)
+
+    def lw_rms(H_low, H_high):
+        low = np.trapezoid(np.abs(H_low) ** 2 * G_lw, f_lw)
+        return float(np.sqrt(low + np.trapezoid((np.abs(H_high) ** 2 * G)[m & lw], f[m & lw])))
+
     figs = {
+        "travel_lw_ratio": lw_rms(Hr_lw[1] + Hu_lw[1] * (Phi_lw @ g), H[1]) / lw_rms(H0_lw[1], H0[1]),
         "wk_ratio": rms(H[0], wk) / passive[0],
         "travel_ratio": rms(H[1]) / passive[1],
         "tyre_ratio": rms(H[2]) / passive[2],
