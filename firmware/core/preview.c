@@ -51,7 +51,8 @@ void fw_preview_init(fw_preview_t *self, const fw_preview_gains_t *gains)
     self->seen_max = 1u;
     if (gains != NULL && gains->blend > 0.0f) {
         const float m = 1.0f / gains->blend; /* frames averaged before the weight is blend */
-        self->seen_max = (uint8_t)((m < 250.0f) ? m : 250.0f);
+        self->seen_max =
+            (uint8_t)((m < (float)FW_PREVIEW_MEAN_MAX) ? m : (float)FW_PREVIEW_MEAN_MAX);
     }
     self->now_n = -1;
     self->frames = 0;
@@ -106,58 +107,67 @@ bool fw_preview_on_frame(fw_preview_t *self, const fw_preview_frame_t *f)
     return true;
 }
 
-/* Resamples up to FW_PREVIEW_CHUNK samples of the pending frame into the buffer (oldest first). */
+/* 1 / (c + 1): the weight of the (c + 1)-th frame in a mean */
+static const float RECIP[FW_PREVIEW_MEAN_MAX] = {1.0f, 0.5f,         0.333333333f, 0.25f,
+                                                 0.2f, 0.166666667f, 0.142857143f, 0.125f};
+
+/* Resamples up to FW_PREVIEW_CHUNK samples of the pending frame into the buffer (oldest first).
+ * Works on locals (the buffer stores cannot alias them), written back at the end. */
 static void take_pending(fw_preview_t *self)
 {
     const float blend = self->gains->blend;
     const float last_u = (float)(self->pending_np - 1);
-    int k;
-    for (k = 0; k < FW_PREVIEW_CHUNK && self->pending_left > 0; k++) {
-        const int64_t n = self->pending_n;
-        const float u = self->pending_u;
-        int j;
-        float w, v;
+    const int jmax = self->pending_np - 2;
+    const uint8_t smax = self->seen_max;
+    const float *h = self->pending_h;
+    const float du = self->pending_du;
+    float *buf = self->buf;
+    uint8_t *seen = self->seen;
+    int64_t n = self->pending_n, first = self->first_n, end = self->end_n;
+    float u = self->pending_u;
+    int left = self->pending_left;
+    int k = (left < FW_PREVIEW_CHUNK) ? left : FW_PREVIEW_CHUNK;
+    for (; k > 0; k--) {
         if (u > last_u) {
-            self->pending_left = 0; /* past the farthest point */
+            left = 0; /* past the farthest point */
             break;
         }
-        self->pending_n++;
-        self->pending_u += self->pending_du;
-        self->pending_left--;
-        if (u < 0.0f) {
-            continue; /* nearer than the sensor's nearest point */
-        }
-        j = (int)u;
-        if (j > self->pending_np - 2) {
-            j = self->pending_np - 2;
-        }
-        w = u - (float)j;
-        v = self->pending_h[j] + w * (self->pending_h[j + 1] - self->pending_h[j]);
-        /* one contiguous stretch [first_n, end_n): extend it, fuse inside it, or start anew */
-        if (n >= self->first_n && n < self->end_n) {
-            /* the mean of the frames that saw this sample's road, then (from 1 / blend frames
-             * on) an exponential average with weight blend */
-            float *r = &self->buf[n & MASK];
-            const uint8_t c = self->seen[n & MASK];
-            const float wn = (c < self->seen_max) ? 1.0f / (float)(c + 1u) : blend;
-            *r += wn * (v - *r);
-            if (c < self->seen_max) {
-                self->seen[n & MASK] = (uint8_t)(c + 1u);
-            }
-        } else {
-            self->buf[n & MASK] = v;
-            self->seen[n & MASK] = 1u;
-            if (n == self->end_n && self->end_n > self->first_n) {
-                self->end_n = n + 1;
+        if (u >= 0.0f) { /* else nearer than the sensor's nearest point */
+            int j = (int)u;
+            const unsigned i = (unsigned)(n & MASK);
+            float w, v;
+            j = (j > jmax) ? jmax : j;
+            w = u - (float)j;
+            v = h[j] + w * (h[j + 1] - h[j]);
+            /* one contiguous stretch [first, end): fuse inside it, extend it, or start anew */
+            if (n >= first && n < end) {
+                /* the mean of the frames that saw this sample's road, then (from 1 / blend
+                 * frames on) an exponential average with weight blend */
+                const uint8_t c = seen[i];
+                const bool mean = c < smax;
+                buf[i] += (mean ? RECIP[c] : blend) * (v - buf[i]);
+                seen[i] = mean ? (uint8_t)(c + 1u) : c;
             } else {
-                self->first_n = n;
-                self->end_n = n + 1;
+                buf[i] = v;
+                seen[i] = 1u;
+                if (!(n == end && end > first)) {
+                    first = n;
+                }
+                end = n + 1;
             }
         }
-        if (self->end_n - self->first_n > FW_PREVIEW_BUF) {
-            self->first_n = self->end_n - FW_PREVIEW_BUF;
-        }
+        n++;
+        u += du;
+        left--;
     }
+    if (end - first > FW_PREVIEW_BUF) {
+        first = end - FW_PREVIEW_BUF;
+    }
+    self->pending_n = n;
+    self->pending_u = u;
+    self->pending_left = left;
+    self->first_n = first;
+    self->end_n = end;
 }
 
 bool fw_preview_covers(const fw_preview_t *self, int64_t n)

@@ -36,9 +36,10 @@ extern "C" {
 #define FW_PREVIEW_MAX_TAPS 64   /* feedforward taps per actuator */
 #define FW_PREVIEW_MAX_TRACKS 2  /* = road_preview_t.height */
 #define FW_PREVIEW_MAX_POINTS 64 /* = road_preview_t.height */
-/* samples of a taken frame resampled per step: a frame (<= 256 samples) within 11 steps, so at
- * 100 Hz frames each is taken in before the next, and no step does all of it */
-#define FW_PREVIEW_CHUNK 24
+/* samples of a taken frame resampled per step: 160 between 100 Hz frames at 1 kHz (a 3 m view at
+ * 20 m/s is 150), and no step does a whole frame */
+#define FW_PREVIEW_CHUNK 16
+#define FW_PREVIEW_MEAN_MAX 8 /* frames averaged at most before the exponential fusion */
 
 typedef struct {
     const char *design; /* the fw_gains_t (design name) whose feedback this adds to */
@@ -69,7 +70,8 @@ typedef struct {
     const fw_preview_gains_t *gains; /* NULL: no preview (the feedforward is 0) */
     float buf[FW_PREVIEW_BUF];       /* [m] r(n) at index n & (FW_PREVIEW_BUF - 1) */
     uint8_t seen[FW_PREVIEW_BUF];    /* frames fused into each entry (up to seen_max) */
-    uint8_t seen_max;                /* 1 / blend: frames averaged before the weight is blend */
+    uint8_t
+        seen_max; /* min(1 / blend, FW_PREVIEW_MEAN_MAX): frames averaged before the weight is blend */
     int64_t first_n, end_n; /* samples [first_n, end_n) hold estimates (empty: end <= first) */
     int64_t now_n;          /* the latest sample stepped (-1 before the first) */
     float alpha;            /* [-] feedforward weight, 0..1 */
