@@ -160,6 +160,18 @@ def _extras(out: Path, name: str, run: dict, scn_dir: Path, res: dict | None = N
     return m
 
 
+def _load_copy(path: Path, name: str):
+    """A run folder's copy of its scenario (scenario.yaml), loaded under its own name."""
+    import tempfile
+
+    from ..sil.scenario import load_scenario
+
+    with tempfile.TemporaryDirectory() as td:
+        p = Path(td) / f"{name}.yaml"
+        p.write_bytes(Path(path).read_bytes())
+        return load_scenario(p)
+
+
 BOUND_FIGURE = Figure("wk_bound_pct", "of W_k bound", "%", ref=None)
 
 
@@ -211,13 +223,17 @@ def scenario_rows(out: Path, scn_dir: Path, res: dict) -> tuple[list, list]:
     rows = []
     ratio_of = {}  # (road, case, metric) -> ratio, for "case:<id>" limits
     pending = []
-    try:
-        from ..sil.scenario import load_scenario
+    plant, cases, road_entries = None, {}, {}
+    from ..sil.scenario import load_scenario
 
-        scn = load_scenario(sfile)
-        plant, cases = scn.plant, {c["id"]: c for c in scn.cases}
-    except Exception:  # noqa: BLE001 (a scenario file edited since the run: no bound figure)
-        plant, cases = None, {}
+    for f in (sfile, root() / "scenarios" / f"{name}.yaml"):
+        try:  # the run's copy (scenario.yaml), else the project's file of that name
+            scn = load_scenario(f) if f.name != "scenario.yaml" else _load_copy(f, name)
+            plant, cases = scn.plant, {c["id"]: c for c in scn.cases}
+            road_entries = {x["id"]: x for x in scn.roads}
+            break
+        except Exception:  # noqa: BLE001, S112 (a scenario file edited since the run: no bound figure)
+            continue
     for r in res["runs"]:
         metrics = {**r["metrics"], **_extras(out, name, r, scn_dir, res)}
         road = roads.get(r["road"], {"id": r["road"], "type": "other"})
@@ -226,7 +242,7 @@ def scenario_rows(out: Path, scn_dir: Path, res: dict) -> tuple[list, list]:
             pct = bound_pct(
                 out,
                 plant,
-                road,
+                road_entries.get(r["road"], road),
                 cases.get(r["case"]),
                 metrics["body_acc_wk_rms"],
                 ref_run["metrics"].get("body_acc_wk_rms", 0.0),
