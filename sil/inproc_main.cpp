@@ -279,6 +279,9 @@ void parse_run(int argc, char** argv, RunSpec& spec, bool* list, std::string* ba
     else return false;
     return true;
   });
+  if (spec.opt.preview.enabled())
+    throw UsageError("options --preview-*: the in-process SIL has no road preview path (ROAD_PREVIEW runs over "
+                     "LCM: damperctl-sim with damperctl-fw)");
 }
 
 // Every job of the file, one result line each (flushed: results stream). Returns an exit code.

@@ -74,6 +74,7 @@ typedef struct {
 typedef struct {
     uint8_t *data;
     int len;
+    bool preview; /* a ROAD_PREVIEW frame (in log order among the SENSORS), not a sample */
 } bytes_t;
 
 typedef struct {
@@ -455,11 +456,14 @@ static bool collect_event(collected_t *c, const char *path, int64_t eventnum, co
         c->undecodable++;
         return true;
     }
-    if (strcmp(channel, "SENSORS") == 0) {
+    if (strcmp(channel, "SENSORS") == 0 || strcmp(channel, "ROAD_PREVIEW") == 0) {
+        /* the road preview frames stay in order with the samples: the firmware gets each frame
+         * before the sample of its period (docs/INTERFACES.md "Road preview") */
         if (!grow((void **)&c->sensors, &c->cap_sensors, c->n_sensors, sizeof *c->sensors) ||
             !copy_bytes(&c->sensors[c->n_sensors], data, len)) {
             return false;
         }
+        c->sensors[c->n_sensors].preview = strcmp(channel, "ROAD_PREVIEW") == 0;
         c->n_sensors++;
     } else if (strcmp(channel, "COMMANDS") == 0) {
         logged_cmd_t cmd;
@@ -525,6 +529,7 @@ static int replay(const options_t *optp, collected_t *c)
     bytes_t *sensors = c->sensors;
     logged_cmd_t *cmds = c->cmds;
     const long n_sensors = c->n_sensors, n_cmds = c->n_cmds;
+    long n_previews = 0; /* ROAD_PREVIEW frames among them */
     const damperctl_msgs_controller_status_t last_status = c->last_status;
     const bool have_status = c->have_status;
     const char *controller;
@@ -592,6 +597,10 @@ static int replay(const options_t *optp, collected_t *c)
                 fw_app_check_gains(gains) ? fw_app_check_gains(gains) : "invalid");
         return EXIT_USAGE;
     }
+    if (gains != NULL && fw_app_set_preview(&app, fw_posix_find_preview(controller)) != NULL) {
+        fprintf(stderr, "damperctl-fw-replay: design '%s': road preview rejected by the core\n", controller);
+        return EXIT_USAGE;
+    }
     if (n_sensors == 0 && c->n_periods > 0) {
         fprintf(stderr, "damperctl-fw-replay: %s stores its periods in %ld PERIODS blocks (a simulator-written run "
                 "log): replay it with `damperctl replay`, which expands them\n", opt.log_path, c->n_periods);
@@ -612,6 +621,11 @@ static int replay(const options_t *optp, collected_t *c)
             int k, len;
             bool bad = false;
 
+            if (sensors[i].preview) {
+                (void)hal_lcm_handle_preview_bytes(&hal_lcm, sensors[i].data, (size_t)sensors[i].len);
+                n_previews++;
+                continue;
+            }
             if (hal_lcm_handle_sensor_bytes(&hal_lcm, sensors[i].data, (size_t)sensors[i].len) != HAL_LCM_RX_DELIVERED ||
                 hal.receive(hal.ctx, &s, 0) != HAL_RX_SAMPLE) {
                 undelivered++;   /* the firmware's HAL would have dropped it too */
@@ -684,7 +698,7 @@ static int replay(const options_t *optp, collected_t *c)
         printf("  ... %ld more mismatches not shown (--max-print)\n", printed - opt.max_print);
     }
     if (!opt.quiet || mismatches > 0) {
-        printf("  samples %ld", n_sensors);
+        printf("  samples %ld", n_sensors - n_previews);
         if (ri.present) printf(" (RUN_INFO expects %" PRId64 ")", ri.expected_samples);
         printf(", accepted %ld, logged commands %ld, compared %ld: %ld bit-identical, %ld within tolerance, "
                "%ld mismatches", accepted, n_cmds, compared, bit_identical, within_tol, mismatches);

@@ -2,7 +2,7 @@
 
 A golden log is a short lockstep run of every scenario's controller cases (one log per distinct
 controller and plant: every design of fw_designs[] is covered), recorded by the runner with its
-RUN_INFO, trimmed to the channels the replay needs (RUN_INFO, SENSORS, COMMANDS,
+RUN_INFO, trimmed to the channels the replay needs (RUN_INFO, SENSORS, ROAD_PREVIEW, COMMANDS,
 CONTROLLER_STATUS; the TRUTH is dropped to keep them small). `damperctl-fw-replay` feeds its
 samples to the current firmware core and designs and checks every command, bit for bit up to a
 tiny tolerance. RUN_INFO records the digest of the gains that ran: when a design changes, the
@@ -23,7 +23,7 @@ from ..config.errors import DamperctlError
 from ..config.root import root
 from ..sil import lcmio
 
-KEEP = ("RUN_INFO", "SENSORS", "COMMANDS", "CONTROLLER_STATUS")
+KEEP = ("RUN_INFO", "SENSORS", "ROAD_PREVIEW", "COMMANDS", "CONTROLLER_STATUS")
 # short roads: the hump (every vehicle scenario), the first 10 s of the record (0.2 time scale)
 VEHICLE_ROAD = {
     "id": "golden_hump",
