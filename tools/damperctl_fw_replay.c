@@ -327,6 +327,17 @@ static int64_t ulp_distance(float a, float b)
 
 /* ---- reading the log ---- */
 
+/* The big-endian int64 at offset off of an encoded message (utime after the fingerprint); 0 when
+ * the message is shorter. */
+static int64_t be_i64(const uint8_t *d, int len, int off)
+{
+    uint64_t v = 0;
+    int k;
+    if (len < off + 8) return 0;
+    for (k = 0; k < 8; k++) v = (v << 8) | d[off + k];
+    return (int64_t)v;
+}
+
 static bool copy_bytes(bytes_t *b, const void *p, int32_t n)
 {
     b->data = malloc(n > 0 ? (size_t)n : 1u);
@@ -529,7 +540,7 @@ static int replay(const options_t *optp, collected_t *c)
     bytes_t *sensors = c->sensors;
     logged_cmd_t *cmds = c->cmds;
     const long n_sensors = c->n_sensors, n_cmds = c->n_cmds;
-    long n_previews = 0; /* ROAD_PREVIEW frames among them */
+    long n_previews = 0, next_preview = 0; /* ROAD_PREVIEW frames among them, the next to deliver */
     const damperctl_msgs_controller_status_t last_status = c->last_status;
     const bool have_status = c->have_status;
     const char *controller;
@@ -622,9 +633,23 @@ static int replay(const options_t *optp, collected_t *c)
             bool bad = false;
 
             if (sensors[i].preview) {
-                (void)hal_lcm_handle_preview_bytes(&hal_lcm, sensors[i].data, (size_t)sensors[i].len);
-                n_previews++;
-                continue;
+                continue; /* delivered by time below */
+            }
+            /* every ROAD_PREVIEW frame published at or before this sample's time first (a
+             * simulator log writes its frames ahead of the PERIODS block holding the samples) */
+            {
+                const int64_t t_sample = be_i64(sensors[i].data, sensors[i].len, 8);
+                for (; next_preview < n_sensors; next_preview++) {
+                    const bytes_t *f = &sensors[next_preview];
+                    if (!f->preview) {
+                        continue;
+                    }
+                    if (be_i64(f->data, f->len, 8) > t_sample) {
+                        break;
+                    }
+                    (void)hal_lcm_handle_preview_bytes(&hal_lcm, f->data, (size_t)f->len);
+                    n_previews++;
+                }
             }
             if (hal_lcm_handle_sensor_bytes(&hal_lcm, sensors[i].data, (size_t)sensors[i].len) != HAL_LCM_RX_DELIVERED ||
                 hal.receive(hal.ctx, &s, 0) != HAL_RX_SAMPLE) {
