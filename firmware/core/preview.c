@@ -70,7 +70,7 @@ bool fw_preview_on_frame(fw_preview_t *self, const fw_preview_frame_t *f)
     const fw_preview_gains_t *g = self->gains;
     int64_t n0;
     float t_meas;
-    int np;
+    int np, j;
     if (g == NULL) {
         return false;
     }
@@ -81,8 +81,13 @@ bool fw_preview_on_frame(fw_preview_t *self, const fw_preview_frame_t *f)
         self->frames_invalid++;
         return false;
     }
-    /* copied as is: a non-finite height ends the resampling where it is met (take_pending) */
-    memcpy(self->pending_h, f->height[g->track], (size_t)np * sizeof(float));
+    for (j = 0; j < np; j++) {
+        if (!isfinite(f->height[g->track][j])) {
+            self->frames_invalid++;
+            return false;
+        }
+        self->pending_h[j] = f->height[g->track][j];
+    }
     /* sample n meets the point u = (speed (t_n - t_meas) - start) / spacing: u grows by du a sample */
     n0 = sample_of(f->utime);
     if (self->now_n + 1 > n0) {
@@ -134,10 +139,6 @@ static void take_pending(fw_preview_t *self)
             j = (j > jmax) ? jmax : j;
             w = u - (float)j;
             v = h[j] + w * (h[j + 1] - h[j]);
-            if (!isfinite(v)) {
-                left = 0; /* a non-finite height: the frame ends here */
-                break;
-            }
             /* one contiguous stretch [first, end): fuse inside it, extend it, or start anew */
             if (n >= first && n < end) {
                 /* the mean of the frames that saw this sample's road, then (from 1 / blend
