@@ -11,8 +11,8 @@ set(FW_GEN_DIR "" CACHE PATH "generated gain headers (firmware/gen)")
 set(DAMPERCTL_PYTHON "" CACHE FILEPATH "Python with cantools")
 set(FW_TARGET_CONTROLLER "half_passenger_hinf" CACHE STRING
     "design the STM32F407 image runs from power-up (the largest design: the budget case)")
-set(FW_FLASH_BUDGET 65536 CACHE STRING "[bytes] flash budget")
-set(FW_RAM_BUDGET 16384 CACHE STRING "[bytes] RAM budget (static + stack)")
+# flash / RAM budgets: common/sections.ld (64 KiB / 16 KiB; an image may set its own flash budget,
+# fw_image FLASH_BUDGET), read back from each image by tools/size_report.py
 foreach(v FW_GEN_DIR DAMPERCTL_PYTHON)
   if(NOT ${v})
     message(FATAL_ERROR "${v} is not set (build through the top-level project: make flash)")
@@ -78,21 +78,24 @@ add_library(t_rt OBJECT ${T}/common/startup_cm4.c ${T}/common/mini_libc.c ${T}/c
 target_compile_options(t_rt PRIVATE -fno-tree-loop-distribute-patterns -ffreestanding)
 
 function(fw_image name ld)
-  cmake_parse_arguments(I "" "" "SOURCES;OBJECTS;DEFINES" ${ARGN})
+  cmake_parse_arguments(I "" "FLASH_BUDGET" "SOURCES;OBJECTS;DEFINES" ${ARGN})
   add_executable(${name} ${I_SOURCES})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_compile_definitions(${name} PRIVATE ${I_DEFINES})
   foreach(o ${I_OBJECTS})
     target_sources(${name} PRIVATE $<TARGET_OBJECTS:${o}>)
   endforeach()
+  # the budget symbol before the script, which reads it with DEFINED()
+  if(I_FLASH_BUDGET)
+    target_link_options(${name} PRIVATE -Wl,--defsym,DAMPERCTL_FLASH_BUDGET=${I_FLASH_BUDGET})
+  endif()
   target_link_options(${name} PRIVATE ${CPU} -nostdlib -nostartfiles -Wl,--gc-sections
     -Wl,-T,${ld} -L${T}/common -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
   target_link_libraries(${name} PRIVATE gcc)
   set_target_properties(${name} PROPERTIES LINK_DEPENDS "${ld};${T}/common/sections.ld")
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}> ${CMAKE_CURRENT_BINARY_DIR}/${name}.bin
-    COMMAND ${DAMPERCTL_PYTHON} ${T}/tools/size_report.py --quiet-if-ok
-            --flash-budget ${FW_FLASH_BUDGET} --ram-budget ${FW_RAM_BUDGET} $<TARGET_FILE:${name}>
+    COMMAND ${DAMPERCTL_PYTHON} ${T}/tools/size_report.py --quiet-if-ok $<TARGET_FILE:${name}>
     VERBATIM)
 endfunction()
 
@@ -107,7 +110,10 @@ fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
   SOURCES ${T}/common/target_main.c ${T}/mps2_an386/board_mps2.c ${T}/mps2_an386/semihost.c
           ${T}/mps2_an386/vectors_mps2.c ${T}/mps2_an386/lan9118.c
   OBJECTS t_core_exact t_uart t_eth t_gen t_rt
-  DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP)
+  DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP
+  # never flashed: the flash image's firmware (64 KiB budget) plus the emulator board's two frame
+  # links (LAN9118 packets, UART SLIP), the core without fused multiply-add, semihosting
+  FLASH_BUDGET 81920)
 target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
 
 fw_image(damperctl_mps2_bench ${T}/mps2_an386/mps2_an386.ld

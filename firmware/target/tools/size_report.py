@@ -46,7 +46,21 @@ def symbols(elf):
     return syms
 
 
+def linked_budgets(elf):
+    """(FLASH_BUDGET, RAM_BUDGET) [bytes]: the absolute symbols common/sections.ld links into the image."""
+    out = subprocess.run(["arm-none-eabi-nm", str(elf)], capture_output=True, text=True, check=True).stdout
+    got = {}
+    for line in out.splitlines():
+        f = line.split()
+        if len(f) == 3 and f[1] in "aA" and f[2] in ("FLASH_BUDGET", "RAM_BUDGET"):
+            got[f[2]] = int(f[0], 16)
+    return got.get("FLASH_BUDGET", 64 * 1024), got.get("RAM_BUDGET", 16 * 1024)
+
+
 def report(elf: Path, flash_budget, ram_budget, top):
+    linked = linked_budgets(elf)
+    flash_budget = linked[0] if flash_budget is None else flash_budget
+    ram_budget = linked[1] if ram_budget is None else ram_budget
     sec = sections(elf)
     syms = symbols(elf)
     flash = sum(sec.get(s, 0) for s in FLASH_SECTIONS)
@@ -75,8 +89,8 @@ def report(elf: Path, flash_budget, ram_budget, top):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("elf", nargs="+", type=Path)
-    p.add_argument("--flash-budget", type=int, default=64 * 1024)
-    p.add_argument("--ram-budget", type=int, default=16 * 1024)
+    p.add_argument("--flash-budget", type=int, default=None, help="[bytes] (default: the image's FLASH_BUDGET)")
+    p.add_argument("--ram-budget", type=int, default=None, help="[bytes] (default: the image's RAM_BUDGET)")
     p.add_argument("--top", type=int, default=6)
     p.add_argument("--json", type=Path)
     p.add_argument("--quiet-if-ok", action="store_true", help="one line per image unless something is wrong")
