@@ -112,8 +112,8 @@ FAST_PYTEST_SKIP := not asan and not test_gains_byte_identical_and_stamped and n
 test-fast: build
 	$(STEP) '[ctest]' 'firmware (CMocka) and sim (GoogleTest) unit tests, CLI checks (no QEMU, no ASan)'
 	@cd $(CMAKE_BUILD) && $(abspath $(NETNS)) ctest --output-on-failure -j $(JOBS) -E '$(FAST_CTEST_EXCLUDE)'
-	$(STEP) '[pytest]' 'tests/host (not the ASan variants, not the four whole-tree synthesis tests)'
-	@$(NETNS) $(PY) -m pytest -q tests/host -k '$(FAST_PYTEST_SKIP)'
+	$(STEP) '[pytest]' 'tests/host (not the slow-marked modules, the ASan variants, the four whole-tree synthesis tests)'
+	@$(NETNS) $(PY) -m pytest -q tests/host -m 'not slow' -k '$(FAST_PYTEST_SKIP)'
 
 # --- lint: ruff, mypy (the public API), clang-format and clang-tidy (firmware/core) ----------------------
 FW_CORE_SRC := $(wildcard firmware/core/*.c firmware/core/*.h auth/*.c auth/*.h)

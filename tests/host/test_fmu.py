@@ -21,6 +21,8 @@ from damperctl.logs import fmu_replay as R  # noqa: E402
 from damperctl.logs.export import safe  # noqa: E402
 from damperctl.models import roles  # noqa: E402
 
+pytestmark = pytest.mark.slow  # an FMU built and simulated per design (not in make test-fast)
+
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden"
 MANIFEST = json.loads((GOLDEN / "MANIFEST.json").read_text())

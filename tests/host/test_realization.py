@@ -11,6 +11,8 @@ from damperctl.codegen.gains import firmware_controller, firmware_variants
 from damperctl.codegen.realize import freq_response, realize
 from damperctl.synthesis.design import run_design
 
+pytestmark = pytest.mark.slow  # every design synthesized and realized (not in make test-fast)
+
 DESIGNS = [
     "quarter_hinf",
     "quarter_passenger_hinf",

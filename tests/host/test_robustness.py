@@ -14,6 +14,8 @@ from damperctl.models.assembly import GRAVITY
 from damperctl.synthesis import robustness as R
 from damperctl.synthesis.design import run_design
 
+pytestmark = pytest.mark.slow  # a robustness box of every vehicle design (not in make test-fast)
+
 DT = 1e-3
 
 

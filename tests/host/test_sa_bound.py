@@ -14,6 +14,8 @@ from damperctl.models.comfort import weighted
 from damperctl.models.statespace import plant_ss
 from damperctl.synthesis import sa_bound as B
 
+pytestmark = pytest.mark.slow  # the semi-active bound's optimisation (not in make test-fast)
+
 DT = 0.001
 
 
