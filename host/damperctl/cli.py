@@ -366,6 +366,39 @@ def cmd_sweep(args):
         sys.exit(130)
 
 
+def cmd_suite(args):
+    """Benchmark suite on Dask (sil/suite.py) -> out/suite/<suite>/: results.parquet, scores.json,
+    index.html (the leaderboard, reports/suite_page.py)."""
+    from .reports.suite_page import suite_page
+    from .sil import suite as su
+
+    if args.workers is not None and args.workers < 1:
+        raise DamperctlError(f"--workers {args.workers}: must be >= 1")
+    path = Path(args.file) if args.file else root() / "suites" / "default.yaml"
+    if args.list:
+        s = su.load_suite(path)
+        for model, road, pts, runs in su.group_summary(s):
+            print(f"{model:<18} {road:<16} {pts:>5} points x {runs} runs")
+        print(f"suite {s.name} v{s.version}: {su.n_runs(s)} runs, seeds {s.seeds}")
+        return
+    s, out = su.run_suite(path, workers=args.workers, scheduler=args.scheduler, out=args.out,
+                          progress=not args.no_progress, page=suite_page)
+    r = s["run"]
+    print(f"suite {s['suite']} v{s['version']}: {r['runs']} runs ({s['runs_failed']} failed) in {r['wall_s']:.1f} s, "
+          f"{r['runs_per_s']:.1f} runs/s on {r['workers']} workers")
+    for c in s["controllers"]:
+        if c["role"] != "design":
+            continue
+        h = c["headline"]
+        txt = "  ".join(f"{k} {h[k]['mean']:.3f} [{h[k]['lo']:.3f}, {h[k]['hi']:.3f}]" for k in ("comfort", "travel", "tyre") if h.get(k))
+        print(f"  {c['model']:<18} {c['case']:<10} {txt}{'  TRAVEL FLAG' if c['travel_flag'] else ''}")
+    fails = [a for a in s["acceptance"] if not a["pass"]]
+    print(f"  acceptance on the ensemble means: {len(s['acceptance']) - len(fails)} of {len(s['acceptance'])} limits met")
+    for a in fails:
+        print(f"    FAIL {a['model']} {a['case']} {a['road']} {a['metric']} {a['mean']:.4g} {a['op']} {a['limit']:g}")
+    print(f"-> {out / 'results.parquet'}, {out / 'scores.json'}, {out / 'index.html'}")
+
+
 def cmd_sweep_bench(args):
     from .sil.sweep_bench import sweep_bench
 
@@ -753,6 +786,18 @@ def main(argv=None):
     w.add_argument("--point", type=int, help="with --write-scenario: the point to write as a scenario")
     w.add_argument("--write-scenario", metavar="PATH", help="write point --point as scenario PATH (+ its plant files)")
     w.set_defaults(fn=cmd_sweep)
+    su = sub.add_parser(
+        "suite",
+        help="benchmark suite (suites/<name>.yaml) on Dask -> out/suite/<name>/ results.parquet, scores.json, "
+        "index.html (leaderboard; docs/SUITE.md)",
+    )
+    su.add_argument("file", nargs="?", help="suite file (default: suites/default.yaml)")
+    su.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per CPU)")
+    su.add_argument("--scheduler", help="an existing Dask scheduler tcp://HOST:PORT instead of a LocalCluster")
+    su.add_argument("--out", help="results folder (default: out/suite/<name>)")
+    su.add_argument("--list", action="store_true", help="print the suite's models, roads and run counts; run nothing")
+    su.add_argument("--no-progress", action="store_true", help="no progress bar")
+    su.set_defaults(fn=cmd_suite)
     sb = sub.add_parser("sweep-bench", help="sweep rate serial vs Dask 1 and 2 workers -> out/bench/sweep_rate.json")
     sb.add_argument("--file", help="sweep file (default: sweeps/quarter_robust.yaml)")
     sb.add_argument("--points", type=int, default=150, help="points per measurement")

@@ -117,6 +117,8 @@ class Run:
     plant: str  # plant file stem (sim/plants/<plant>.json) of the nominal car
     params: str  # its parameter file, relative to the project root
     baseline: str | None = None  # design runs: the run id of their passive car
+    # simulator options of the case (actuator_args: its actuator variant, e.g. --actuator realistic)
+    sim_args: list = dataclasses.field(default_factory=list)
 
 
 @dataclass
@@ -139,6 +141,12 @@ class Sweep:
     @property
     def designs(self):
         return [r for r in self.runs if r.role == "design"]
+
+
+def actuator_args(case: dict) -> list:
+    """Simulator options of a scenario case's actuator variant (``actuator: realistic``: the plant
+    file's variant in place of every actuator's device; none for the ideal one)."""
+    return ["--actuator", case["actuator"]] if case.get("actuator") not in (None, "ideal") else []
 
 
 def _err(path, key, value, problem):
@@ -337,7 +345,7 @@ def load_sweep(path) -> Sweep:
         did = e["id"] or ctl
         if any(r.run == did for r in designs):
             raise _err(path, f"designs[{i}].id", did, "duplicate design id")
-        designs.append(Run(did, "design", ctl, d_stem, index[d_stem], baseline=bid))
+        designs.append(Run(did, "design", ctl, d_stem, index[d_stem], baseline=bid, sim_args=actuator_args(case)))
     cars = list(baselines.values()) + designs
     for r in cars:
         for name in axes:  # a role axis must change every car of the sweep
@@ -602,6 +610,7 @@ def job_of(pl: dict, run: dict, values: dict, plant_text: str, job_id) -> dict:
         str(pl["substeps"]),
         "--controller",
         run["controller"],
+        *run.get("sim_args", []),
         *sim_args_of(plant, values),
     ]
     sos = pl.get("sos") or {"wk": pl["wk_sos"]}

@@ -60,6 +60,8 @@ def write_point_scenario(sweep, point_id: int, path) -> Path:
         pf = path.parent / f"{path.stem}__{_case_id(r.run)}.plant.json"
         pf.write_text(text)
         case = {"id": _case_id(r.run), "controller": r.controller, "plant_file": pf.name}
+        if r.sim_args[:1] == ["--actuator"]:  # the case's actuator variant (sweep.actuator_args)
+            case["actuator"] = r.sim_args[1]
         args = sw.sim_args_of(json.loads(text), values)  # [--sensor-noise, "a,b", --sensor-bias, "c,d"]
         for opt, val in zip(args[::2], args[1::2]):
             case[opt.removeprefix("--").replace("-", "_")] = [float(x) for x in val.split(",")]
