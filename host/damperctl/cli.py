@@ -375,6 +375,12 @@ def cmd_suite(args):
     if args.workers is not None and args.workers < 1:
         raise DamperctlError(f"--workers {args.workers}: must be >= 1")
     path = Path(args.file) if args.file else root() / "suites" / "default.yaml"
+    if args.estimate:
+        e = su.estimate(path, root() / "out" / "bench" / f"suite_cost_{path.stem}.json")
+        print(f"suite {e['suite']} v{e['version']}: {e['runs']} runs, {e['cpu_s']:.0f} CPU s measured on a sample "
+              f"-> {e['idle_wall_s_2_cores'] / 60:.1f} min on an idle 2-core machine "
+              f"({e['idle_runs_per_s_2_cores']:.1f} runs/s); -> out/bench/suite_cost_{path.stem}.json")
+        return
     if args.list:
         s = su.load_suite(path)
         for model, road, pts, runs in su.group_summary(s):
@@ -395,7 +401,8 @@ def cmd_suite(args):
     fails = [a for a in s["acceptance"] if not a["pass"]]
     print(f"  acceptance on the ensemble means: {len(s['acceptance']) - len(fails)} of {len(s['acceptance'])} limits met")
     for a in fails:
-        print(f"    FAIL {a['model']} {a['case']} {a['road']} {a['metric']} {a['mean']:.4g} {a['op']} {a['limit']:g}")
+        got = "no runs" if a["mean"] is None else f"{a['mean']:.4g} [{a['lo']:.4g}, {a['hi']:.4g}]"
+        print(f"    FAIL {a['model']} {a['case']} {a['road']} {a['metric']} {got} {a['op']} {a['limit']:g}")
     print(f"-> {out / 'results.parquet'}, {out / 'scores.json'}, {out / 'index.html'}")
 
 
@@ -796,6 +803,12 @@ def main(argv=None):
     su.add_argument("--scheduler", help="an existing Dask scheduler tcp://HOST:PORT instead of a LocalCluster")
     su.add_argument("--out", help="results folder (default: out/suite/<name>)")
     su.add_argument("--list", action="store_true", help="print the suite's models, roads and run counts; run nothing")
+    su.add_argument(
+        "--estimate",
+        action="store_true",
+        help="measure the CPU cost of one point of every model and road serially and extrapolate the suite's "
+        "time on an idle 2-core machine -> out/bench/suite_cost_<name>.json; run nothing else",
+    )
     su.add_argument("--no-progress", action="store_true", help="no progress bar")
     su.set_defaults(fn=cmd_suite)
     sb = sub.add_parser("sweep-bench", help="sweep rate serial vs Dask 1 and 2 workers -> out/bench/sweep_rate.json")

@@ -16,7 +16,7 @@ from .html import write_page
 
 def interval_text(ti: dict, digits: int = 3) -> str:
     """'0.683 [0.581, 0.786]' (mean [lo, hi]); one sample: the value and '(n = 1)'; none: '-'."""
-    if not ti:
+    if not ti or not ti.get("n"):
         return "-"
     if ti["n"] == 1:
         return f"{ti['mean']:.{digits}f} (n = 1)"

@@ -254,6 +254,11 @@ def load_suite(path) -> Suite:
             if pid not in box:
                 raise _err(path, f"models[{i}].points[{j}]", pid, f"not a point of the suite ({', '.join(box)})")
         for pid in m_points:  # a box axis must change every car of the model
+            if "mr_force_scale" in box[pid] and not any(
+                "mr_damper" in sw._base_params(str(root() / r.params)).devices for r in runs
+            ):
+                raise _err(path, f"models[{i}].points", pid,
+                           f"point {pid} sets mr_force_scale but no car of model {m['id']} has an MR damper")
             for a in box[pid]:
                 for r in runs:
                     try:
@@ -698,12 +703,12 @@ def judge_limits(suite: Suite, rows: list) -> list:
                     vals.append(v)
                 if missing:
                     continue
-                ti = t_interval(vals)
+                ti = t_interval(vals) or {"mean": None, "lo": None, "hi": None, "n": 0, "half_width": None}
                 out.append({"model": g.model, "case": run.run, "controller": run.controller, "road": lim.road,
                             "metric": lim.metric, "op": lim.op, "limit": lim.value,
                             "ref": lim.ref, "source": lim.source, **ti,
-                            "pass": bool(ti) and holds(ti["mean"], lim.op, lim.value),
-                            "upper_passes": bool(ti) and holds(ti["hi"], lim.op, lim.value)})
+                            "pass": ti["n"] > 0 and holds(ti["mean"], lim.op, lim.value),
+                            "upper_passes": ti["n"] > 0 and holds(ti["hi"], lim.op, lim.value)})
     return out
 
 
@@ -740,3 +745,48 @@ def group_summary(suite: Suite) -> list:
 
 
 _ = dataclasses  # (kept for Run/Sweep construction by callers)
+
+
+def estimate(path, out_json=None, points_per_group=1, progress=True) -> dict:
+    """The suite's CPU cost, measured (``damperctl suite --estimate``): the first
+    ``points_per_group`` points of every (model, road) group run serially through
+    ``sweep.run_points`` (no Dask), their CPU seconds (this process and the batch process:
+    as sweep_bench.timed_task) per run, times the group's runs. ``idle_wall_s_2_cores`` is the total
+    over 2 cores (what an idle 2-core machine needs, Dask overhead aside); ``wall_s`` what the
+    sample took here, with the load average (a busy machine stretches wall time, not CPU time)."""
+    import os
+
+    from .runner import write_json_atomic
+    suite = load_suite(path)
+    t0 = time.monotonic()
+    groups, total_cpu, total_runs = [], 0.0, 0
+    g0 = suite.groups[0]  # warm-up, not timed: imports and caches (as sweep_bench's warm-up task)
+    sw.run_points(sw.plan(g0.sweep), [(pid, vals) for pid, vals, _ in g0.points[:1]])
+    for g in suite.groups:
+        pl = sw.plan(g.sweep)
+        chunk = [(pid, vals) for pid, vals, _ in g.points[:points_per_group]]
+        t = os.times()
+        got = sw.run_points(pl, chunk)
+        u = os.times()
+        cpu = (u.user + u.system + u.children_user + u.children_system) - (
+            t.user + t.system + t.children_user + t.children_system
+        )
+        n = len(got)
+        bad = [f"{r['run']}: {r['status']} {r['message']}" for r in got if r["status"] != sw.STATUS_OK]
+        runs = len(g.points) * len(g.sweep.runs)
+        per = cpu / n
+        groups.append({"model": g.model, "road": g.road, "duration_s": g.sweep.road["duration_s"],
+                       "runs": runs, "sample_runs": n, "sample_failed": bad, "cpu_s_per_run": per, "cpu_s": per * runs})
+        total_cpu += per * runs
+        total_runs += runs
+        if progress:
+            print(f"[suite estimate] {g.model} {g.road}: {per * 1e3:.0f} ms CPU per run x {runs} runs"
+                  + (f"; FAILED in the sample: {bad}" if bad else ""), file=sys.stderr)
+    res = {"suite": suite.name, "version": suite.version, "runs": total_runs, "cpu_s": total_cpu,
+           "idle_wall_s_2_cores": total_cpu / 2.0, "idle_runs_per_s_2_cores": 2.0 * total_runs / total_cpu,
+           "wall_s": time.monotonic() - t0, "loadavg_1min": os.getloadavg()[0], "cpu_count": os.cpu_count(),
+           "points_per_group": points_per_group, "groups": groups}
+    if out_json:
+        Path(out_json).parent.mkdir(parents=True, exist_ok=True)
+        write_json_atomic(Path(out_json), res)
+    return res

@@ -1,0 +1,187 @@
+"""Benchmark suites (issue 24, host/damperctl/sil/suite.py): the interval on a known sample, the
+travel flag on synthetic results, the acceptance on ensemble means, and named errors for bad
+suite files. No runs."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from damperctl.config.errors import ConfigError, DamperctlError
+from damperctl.sil import suite as su
+
+ROOT = Path(__file__).resolve().parents[2]
+GOOD = """\
+suite: {name}
+version: 1
+seeds: [1, 2, 3, 4]
+duration_s: 5.0
+models:
+  - {{id: quarter, scenario: scenarios/quarter_hinf.yaml, cases: [hinf, hinf_act]}}
+roads:
+  - {{id: iso, base: iso_C_72kmh, classes: [C, D], speeds_kmh: [72.0]}}
+  - {{id: hump_70kmh, base: hump_70kmh}}
+points:
+  - {{id: nominal}}
+  - {{corners: {{payload_kg: [0.0, 300.0], tyre_stiffness_scale: [0.8, 1.2]}}, prefix: box}}
+scores: {{roads: [iso]}}
+limits: scenarios
+"""
+
+
+def write(tmp_path, text=None, name="t", **replace):
+    t = GOOD.format(name=name) if text is None else text
+    for old, new in replace.items():
+        t = t.replace(old.replace("__", " "), new)
+    p = tmp_path / f"{name}.yaml"
+    p.write_text(t)
+    return p
+
+
+def test_t_interval_on_a_known_sample():
+    # 1..5: mean 3, s = sqrt(2.5); t(0.975, 4) = 2.7764 (Student-t tables) -> half width 1.9632
+    ti = su.t_interval([1.0, 2.0, 3.0, 4.0, 5.0])
+    assert ti["n"] == 5 and ti["mean"] == pytest.approx(3.0)
+    assert ti["half_width"] == pytest.approx(2.7764 * math.sqrt(2.5) / math.sqrt(5), rel=1e-4)
+    assert ti["lo"] == pytest.approx(3.0 - 1.9632, abs=1e-3) and ti["hi"] == pytest.approx(3.0 + 1.9632, abs=1e-3)
+    # two samples: t(0.975, 1) = 12.706
+    ti = su.t_interval([0.9, 1.1])
+    assert ti["half_width"] == pytest.approx(12.706 * math.sqrt(0.02) / math.sqrt(2), rel=1e-4)
+    # a constant sample has no width; one sample says n = 1; NaN and None are not samples
+    assert su.t_interval([0.7] * 6)["half_width"] == pytest.approx(0.0, abs=1e-12)
+    assert su.t_interval([0.5, float("nan"), None]) == {"mean": 0.5, "lo": 0.5, "hi": 0.5, "n": 1, "half_width": 0.0}
+    assert su.t_interval([]) == {}
+
+
+def test_pct_of_bound():
+    assert su.pct_of_bound(1.0, 0.6) == pytest.approx(0.0)  # passive: none of the way
+    assert su.pct_of_bound(0.6, 0.6) == pytest.approx(100.0)  # at the bound
+    assert su.pct_of_bound(0.8, 0.6) == pytest.approx(50.0)
+
+
+def test_shipped_suites_load_and_are_versioned():
+    for f in sorted((ROOT / "suites").glob("*.yaml")):
+        s = su.load_suite(f)
+        assert s.version >= 1 and len(s.seeds) >= 2
+    d = su.load_suite(ROOT / "suites" / "default.yaml")
+    assert len(d.seeds) >= 8
+    assert {g.model for g in d.groups} >= {"quarter", "quarter_passenger", "half", "half_passenger"}
+    iso = d.roads["iso"]["conditions"]
+    assert {f"iso_{c}_{v}kmh" for c in "ABCD" for v in (36, 72, 108)} <= set(iso)
+    assert {"iso_C_72kmh_lf", "hump_70kmh", "payload_step", "accel_bias"} <= set(d.roads)
+    assert len([p for p in d.box if p.startswith("box_")]) == 4  # payload x tyre corners
+    # the realistic actuator variant reaches the batch job of the *_act and *_real cases
+    runs = {r.run: r for g in d.groups if g.model == "quarter" for r in g.sweep.runs}
+    assert runs["hinf_act"].sim_args == ["--actuator", "realistic"] and runs["hinf"].sim_args == []
+
+
+def _synthetic(suite, travel, model="quarter", case="hinf"):
+    """Rows of one design on the suite's ISO C 72 km/h nominal condition: given travel ratios per seed."""
+    rows = []
+    for seed, tr in zip(suite.seeds, travel):
+        common = {"model": model, "road": "iso", "condition": "iso_C_72kmh", "seed": seed, "box_point": "nominal",
+                  "status": "ok"}
+        rows.append({**common, "case": "passive@quarter_car", "role": "baseline", "susp_travel_rms": 0.02,
+                     "body_acc_wk_rms": 1.0, "tyre_load_rms_ratio": 0.1})
+        rows.append({**common, "case": case, "role": "design", "wk_ratio": 0.7, "susp_travel_rms": 0.02 * tr,
+                     "ratio_susp_travel_rms": tr, "body_acc_wk_rms": 0.7, "tyre_load_rms_ratio": 0.105,
+                     "ratio_tyre_load_rms_ratio": 1.05})
+    return rows
+
+
+def test_travel_flag_on_synthetic_results(tmp_path):
+    s = su.load_suite(write(tmp_path))
+    # mean below passive, but the spread puts the upper 95 % bound above it: flagged
+    wide = _synthetic(s, [0.7, 1.2, 0.75, 1.15])
+    sc = su.score(s, wide)
+    c = next(c for c in sc["controllers"] if c["case"] == "hinf")
+    assert c["headline"]["travel"]["mean"] < 1.0 < c["headline"]["travel"]["hi"]
+    assert c["travel_flag"] is True and c["travel_flag_conditions"] == ["iso_C_72kmh@nominal"]
+    # the same mean, tight: not flagged
+    tight = _synthetic(s, [0.94, 0.96, 0.95, 0.95])
+    c = next(c for c in su.score(s, tight)["controllers"] if c["case"] == "hinf")
+    assert c["headline"]["travel"]["hi"] < 1.0 and c["travel_flag"] is False
+    # the scenario's travel limit (<= 1.0 x passive on iso_C_72kmh) is judged on the mean
+    acc = {(a["case"], a["metric"]): a for a in su.score(s, wide)["acceptance"]}
+    a = acc[("hinf", "susp_travel_rms")]
+    assert a["mean"] == pytest.approx(0.95) and a["pass"] is True and a["upper_passes"] is False
+    assert acc[("hinf", "tyre_load_rms_ratio")]["mean"] == pytest.approx(1.05)
+    assert acc[("hinf", "body_acc_wk_rms")]["mean"] == pytest.approx(0.7)
+    worse = _synthetic(s, [1.05, 1.1, 1.02, 1.08])
+    assert not {(a["case"], a["metric"]): a for a in su.score(s, worse)["acceptance"]}[("hinf", "susp_travel_rms")]["pass"]
+
+
+def test_page_shows_intervals_and_the_flag(tmp_path):
+    from damperctl.reports.suite_page import suite_page
+
+    s = su.load_suite(write(tmp_path))
+    sc = su.score(s, _synthetic(s, [0.7, 1.2, 0.75, 1.15]))
+    su._attach_external(sc)
+    html = suite_page(sc, tmp_path).read_text()
+    assert "TRAVEL &gt; passive" in html
+    ti = sc["controllers"][1]["headline"]["travel"]
+    assert f"{ti['mean']:.3f} [{ti['lo']:.3f}, {ti['hi']:.3f}]" in html
+
+
+@pytest.mark.parametrize(
+    "replace, key, value",
+    [
+        ({"version: 1": "version: 0"}, "version", "0"),
+        ({"seeds: [1, 2, 3, 4]": "seeds: [1]"}, "seeds", "[1]"),
+        ({"seeds: [1, 2, 3, 4]": "seeds: [1, 1]"}, "seeds", "[1, 1]"),
+        ({"seeds: [1, 2, 3, 4]": "seeds: [1, -2]"}, "seeds[1]", "-2"),
+        ({"cases: [hinf, hinf_act]": "cases: [hinf, nope]"}, "models[0].cases[1]", "'nope'"),
+        ({"cases: [hinf, hinf_act]": "cases: [passive]"}, "models[0].cases[0]", "'passive'"),
+        ({"base: hump_70kmh": "base: belgian"}, "roads[1].base", "'belgian'"),
+        ({"classes: [C, D]": "classes: [C, Z]"}, "roads[0].classes[1]", "'Z'"),
+        ({"base: hump_70kmh}": "base: hump_70kmh, classes: [C]}"}, "roads[1].base", "'hump_70kmh'"),
+        ({"payload_kg: [0.0, 300.0]": "payload_kg: [300.0, 0.0]"}, "points[1].corners.payload_kg", "[300.0, 0.0]"),
+        ({"{id: nominal}": "{id: nominal, road_seed: 3}"}, "points[0].road_seed", "3"),
+        ({"scores: {roads: [iso]}": "scores: {roads: [isso]}"}, "scores.roads[0]", "'isso'"),
+        ({"limits: scenarios": "limits: maybe"}, "limits", "'maybe'"),
+        ({"scenario: scenarios/quarter_hinf.yaml": "scenario: scenarios/none.yaml"}, "models[0].scenario", "none.yaml"),
+        ({"duration_s: 5.0": "duration_s: 5.0\nwarp: 9"}, "warp", "9"),
+    ],
+)
+def test_bad_suite_file_names_file_key_value(tmp_path, replace, key, value):
+    p = write(tmp_path, **{k.replace(" ", "__"): v for k, v in replace.items()})
+    with pytest.raises(ConfigError) as e:
+        su.load_suite(p)
+    msg = str(e.value)
+    assert str(p) in msg or p.name in msg
+    assert e.value.key == key, msg
+    assert value in msg, msg
+
+
+def test_a_box_axis_that_changes_nothing_is_an_error(tmp_path):
+    p = write(tmp_path, **{"{id:__nominal}": "{id: nominal, mr_force_scale: 0.8}"})
+    with pytest.raises(ConfigError) as e:
+        su.load_suite(p)
+    assert e.value.key == "models[0].points" and "MR damper" in str(e.value)
+
+
+def test_name_must_match_file(tmp_path):
+    p = write(tmp_path, text=GOOD.format(name="other"), name="t")
+    with pytest.raises(ConfigError) as e:
+        su.load_suite(p)
+    assert e.value.key == "suite"
+
+
+def test_cli_reports_a_bad_file_without_a_traceback(tmp_path):
+    p = write(tmp_path, **{"cases:__[hinf,__hinf_act]": "cases: [hinf, nope]"})
+    r = subprocess.run([sys.executable, "-m", "damperctl", "suite", str(p), "--list"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr and "models[0].cases[1]" in r.stderr and "nope" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "damperctl", "suite", str(tmp_path / "missing.yaml")], cwd=ROOT,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "no such suite file" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_missing_file_is_a_damperctl_error(tmp_path):
+    with pytest.raises(DamperctlError):
+        su.load_suite(tmp_path / "nothing.yaml")
