@@ -31,6 +31,7 @@ help:
 	@echo "make gains-check - synthesize every design afresh on this machine, compare with the shipped headers -> out/gains_check.json"
 	@echo "make bench  - SIL rate over LCM and in-process, LCM round trip -> out/bench/sil_rate.json; sweep rate -> sweep_rate.json"
 	@echo "make sweep  - robustness sweep sweeps/quarter_robust.yaml on Dask -> out/sweeps/quarter_robust/ (docs/SWEEPS.md)"
+	@echo "make suite  - benchmark suite suites/default.yaml on Dask -> out/suite/default/ leaderboard (docs/SUITE.md)"
 	@echo "make fuzz   - every libFuzzer harness (tests/fuzz) for FUZZ_SECONDS (default 300) each, and on to FUZZ_MIN_EXECS (1e6) executions, in build/asan"
 	@echo "make build  - firmware, simulator, SIL (cmake --preset dev in build/cmake)"
 	@echo "make spy    - lcm-spy with the project types on LCM_URL (SPY_WITH=\"cmd\" runs beside it)"
@@ -218,6 +219,13 @@ SWEEP ?= sweeps/quarter_robust.yaml
 sweep: build
 	$(PY) -m damperctl sweep $(SWEEP) $(SWEEP_ARGS)
 .PHONY: sweep
+
+# --- benchmark suite (issue 24): suites/*.yaml on Dask -> out/suite/<name>/; docs/SUITE.md --------
+# make suite [SUITE=suites/default.yaml] [SUITE_ARGS="--workers 2 | --scheduler tcp://HOST:PORT | --estimate"]
+SUITE ?= suites/default.yaml
+suite: build
+	$(PY) -m damperctl suite $(SUITE) $(SUITE_ARGS)
+.PHONY: suite
 
 clean:
 	rm -rf $(BUILD) out firmware/gen/.stamp   # firmware/gen and sim/plants are committed (shipped controllers)

@@ -14,6 +14,7 @@ nav:
       - Interfaces (files, programs, LCM): INTERFACES.md
       - Reports and limits: REPORTS.md
       - Robustness sweeps: SWEEPS.md
+      - Benchmark suite: SUITE.md
       - LCM tools and logs: LCM_TOOLS.md
       - Design notes: DESIGN_NOTES.md
       - Models and corrections: MODELS.md

@@ -369,7 +369,7 @@ def cmd_sweep(args):
 def cmd_suite(args):
     """Benchmark suite on Dask (sil/suite.py) -> out/suite/<suite>/: results.parquet, scores.json,
     index.html (the leaderboard, reports/suite_page.py)."""
-    from .reports.suite_page import suite_page
+    from .reports.suite_scores import finish
     from .sil import suite as su
 
     if args.workers is not None and args.workers < 1:
@@ -377,9 +377,11 @@ def cmd_suite(args):
     path = Path(args.file) if args.file else root() / "suites" / "default.yaml"
     if args.estimate:
         e = su.estimate(path, root() / "out" / "bench" / f"suite_cost_{path.stem}.json")
-        print(f"suite {e['suite']} v{e['version']}: {e['runs']} runs, {e['cpu_s']:.0f} CPU s measured on a sample "
-              f"-> {e['idle_wall_s_2_cores'] / 60:.1f} min on an idle 2-core machine "
-              f"({e['idle_runs_per_s_2_cores']:.1f} runs/s); -> out/bench/suite_cost_{path.stem}.json")
+        print(
+            f"suite {e['suite']} v{e['version']}: {e['runs']} runs, {e['cpu_s']:.0f} CPU s measured on a sample "
+            f"-> {e['idle_wall_s_2_cores'] / 60:.1f} min on an idle 2-core machine "
+            f"({e['idle_runs_per_s_2_cores']:.1f} runs/s); -> out/bench/suite_cost_{path.stem}.json"
+        )
         return
     if args.list:
         s = su.load_suite(path)
@@ -387,19 +389,29 @@ def cmd_suite(args):
             print(f"{model:<18} {road:<16} {pts:>5} points x {runs} runs")
         print(f"suite {s.name} v{s.version}: {su.n_runs(s)} runs, seeds {s.seeds}")
         return
-    s, out = su.run_suite(path, workers=args.workers, scheduler=args.scheduler, out=args.out,
-                          progress=not args.no_progress, page=suite_page)
+    suite, rows, info, out = su.run_suite(
+        path, workers=args.workers, scheduler=args.scheduler, out=args.out, progress=not args.no_progress
+    )
+    s = finish(suite, rows, info, out)
     r = s["run"]
-    print(f"suite {s['suite']} v{s['version']}: {r['runs']} runs ({s['runs_failed']} failed) in {r['wall_s']:.1f} s, "
-          f"{r['runs_per_s']:.1f} runs/s on {r['workers']} workers")
+    print(
+        f"suite {s['suite']} v{s['version']}: {r['runs']} runs ({s['runs_failed']} failed) in {r['wall_s']:.1f} s, "
+        f"{r['runs_per_s']:.1f} runs/s on {r['workers']} workers"
+    )
     for c in s["controllers"]:
         if c["role"] != "design":
             continue
         h = c["headline"]
-        txt = "  ".join(f"{k} {h[k]['mean']:.3f} [{h[k]['lo']:.3f}, {h[k]['hi']:.3f}]" for k in ("comfort", "travel", "tyre") if h.get(k))
+        txt = "  ".join(
+            f"{k} {h[k]['mean']:.3f} [{h[k]['lo']:.3f}, {h[k]['hi']:.3f}]"
+            for k in ("comfort", "travel", "tyre")
+            if h.get(k)
+        )
         print(f"  {c['model']:<18} {c['case']:<10} {txt}{'  TRAVEL FLAG' if c['travel_flag'] else ''}")
     fails = [a for a in s["acceptance"] if not a["pass"]]
-    print(f"  acceptance on the ensemble means: {len(s['acceptance']) - len(fails)} of {len(s['acceptance'])} limits met")
+    print(
+        f"  acceptance on the ensemble means: {len(s['acceptance']) - len(fails)} of {len(s['acceptance'])} limits met"
+    )
     for a in fails:
         got = "no runs" if a["mean"] is None else f"{a['mean']:.4g} [{a['lo']:.4g}, {a['hi']:.4g}]"
         print(f"    FAIL {a['model']} {a['case']} {a['road']} {a['metric']} {got} {a['op']} {a['limit']:g}")

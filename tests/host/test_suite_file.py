@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from damperctl.config.errors import ConfigError, DamperctlError
+from damperctl.reports import suite_scores as sc_
 from damperctl.sil import suite as su
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -44,23 +45,23 @@ def write(tmp_path, text=None, name="t", **replace):
 
 def test_t_interval_on_a_known_sample():
     # 1..5: mean 3, s = sqrt(2.5); t(0.975, 4) = 2.7764 (Student-t tables) -> half width 1.9632
-    ti = su.t_interval([1.0, 2.0, 3.0, 4.0, 5.0])
+    ti = sc_.t_interval([1.0, 2.0, 3.0, 4.0, 5.0])
     assert ti["n"] == 5 and ti["mean"] == pytest.approx(3.0)
     assert ti["half_width"] == pytest.approx(2.7764 * math.sqrt(2.5) / math.sqrt(5), rel=1e-4)
     assert ti["lo"] == pytest.approx(3.0 - 1.9632, abs=1e-3) and ti["hi"] == pytest.approx(3.0 + 1.9632, abs=1e-3)
     # two samples: t(0.975, 1) = 12.706
-    ti = su.t_interval([0.9, 1.1])
+    ti = sc_.t_interval([0.9, 1.1])
     assert ti["half_width"] == pytest.approx(12.706 * math.sqrt(0.02) / math.sqrt(2), rel=1e-4)
     # a constant sample has no width; one sample says n = 1; NaN and None are not samples
-    assert su.t_interval([0.7] * 6)["half_width"] == pytest.approx(0.0, abs=1e-12)
-    assert su.t_interval([0.5, float("nan"), None]) == {"mean": 0.5, "lo": 0.5, "hi": 0.5, "n": 1, "half_width": 0.0}
-    assert su.t_interval([]) == {}
+    assert sc_.t_interval([0.7] * 6)["half_width"] == pytest.approx(0.0, abs=1e-12)
+    assert sc_.t_interval([0.5, float("nan"), None]) == {"mean": 0.5, "lo": 0.5, "hi": 0.5, "n": 1, "half_width": 0.0}
+    assert sc_.t_interval([]) == {}
 
 
 def test_pct_of_bound():
-    assert su.pct_of_bound(1.0, 0.6) == pytest.approx(0.0)  # passive: none of the way
-    assert su.pct_of_bound(0.6, 0.6) == pytest.approx(100.0)  # at the bound
-    assert su.pct_of_bound(0.8, 0.6) == pytest.approx(50.0)
+    assert sc_.pct_of_bound(1.0, 0.6) == pytest.approx(0.0)  # passive: none of the way
+    assert sc_.pct_of_bound(0.6, 0.6) == pytest.approx(100.0)  # at the bound
+    assert sc_.pct_of_bound(0.8, 0.6) == pytest.approx(50.0)
 
 
 def test_shipped_suites_load_and_are_versioned():
@@ -83,13 +84,37 @@ def _synthetic(suite, travel, model="quarter", case="hinf"):
     """Rows of one design on the suite's ISO C 72 km/h nominal condition: given travel ratios per seed."""
     rows = []
     for seed, tr in zip(suite.seeds, travel):
-        common = {"model": model, "road": "iso", "condition": "iso_C_72kmh", "seed": seed, "box_point": "nominal",
-                  "status": "ok"}
-        rows.append({**common, "case": "passive@quarter_car", "role": "baseline", "susp_travel_rms": 0.02,
-                     "body_acc_wk_rms": 1.0, "tyre_load_rms_ratio": 0.1})
-        rows.append({**common, "case": case, "role": "design", "wk_ratio": 0.7, "susp_travel_rms": 0.02 * tr,
-                     "ratio_susp_travel_rms": tr, "body_acc_wk_rms": 0.7, "tyre_load_rms_ratio": 0.105,
-                     "ratio_tyre_load_rms_ratio": 1.05})
+        common = {
+            "model": model,
+            "road": "iso",
+            "condition": "iso_C_72kmh",
+            "seed": seed,
+            "box_point": "nominal",
+            "status": "ok",
+        }
+        rows.append(
+            {
+                **common,
+                "case": "passive@quarter_car",
+                "role": "baseline",
+                "susp_travel_rms": 0.02,
+                "body_acc_wk_rms": 1.0,
+                "tyre_load_rms_ratio": 0.1,
+            }
+        )
+        rows.append(
+            {
+                **common,
+                "case": case,
+                "role": "design",
+                "wk_ratio": 0.7,
+                "susp_travel_rms": 0.02 * tr,
+                "ratio_susp_travel_rms": tr,
+                "body_acc_wk_rms": 0.7,
+                "tyre_load_rms_ratio": 0.105,
+                "ratio_tyre_load_rms_ratio": 1.05,
+            }
+        )
     return rows
 
 
@@ -97,30 +122,32 @@ def test_travel_flag_on_synthetic_results(tmp_path):
     s = su.load_suite(write(tmp_path))
     # mean below passive, but the spread puts the upper 95 % bound above it: flagged
     wide = _synthetic(s, [0.7, 1.2, 0.75, 1.15])
-    sc = su.score(s, wide)
+    sc = sc_.score(s, wide)
     c = next(c for c in sc["controllers"] if c["case"] == "hinf")
     assert c["headline"]["travel"]["mean"] < 1.0 < c["headline"]["travel"]["hi"]
     assert c["travel_flag"] is True and c["travel_flag_conditions"] == ["iso_C_72kmh@nominal"]
     # the same mean, tight: not flagged
     tight = _synthetic(s, [0.94, 0.96, 0.95, 0.95])
-    c = next(c for c in su.score(s, tight)["controllers"] if c["case"] == "hinf")
+    c = next(c for c in sc_.score(s, tight)["controllers"] if c["case"] == "hinf")
     assert c["headline"]["travel"]["hi"] < 1.0 and c["travel_flag"] is False
     # the scenario's travel limit (<= 1.0 x passive on iso_C_72kmh) is judged on the mean
-    acc = {(a["case"], a["metric"]): a for a in su.score(s, wide)["acceptance"]}
+    acc = {(a["case"], a["metric"]): a for a in sc_.score(s, wide)["acceptance"]}
     a = acc[("hinf", "susp_travel_rms")]
     assert a["mean"] == pytest.approx(0.95) and a["pass"] is True and a["upper_passes"] is False
     assert acc[("hinf", "tyre_load_rms_ratio")]["mean"] == pytest.approx(1.05)
     assert acc[("hinf", "body_acc_wk_rms")]["mean"] == pytest.approx(0.7)
     worse = _synthetic(s, [1.05, 1.1, 1.02, 1.08])
-    assert not {(a["case"], a["metric"]): a for a in su.score(s, worse)["acceptance"]}[("hinf", "susp_travel_rms")]["pass"]
+    assert not {(a["case"], a["metric"]): a for a in sc_.score(s, worse)["acceptance"]}[("hinf", "susp_travel_rms")][
+        "pass"
+    ]
 
 
 def test_page_shows_intervals_and_the_flag(tmp_path):
     from damperctl.reports.suite_page import suite_page
 
     s = su.load_suite(write(tmp_path))
-    sc = su.score(s, _synthetic(s, [0.7, 1.2, 0.75, 1.15]))
-    su._attach_external(sc)
+    sc = sc_.score(s, _synthetic(s, [0.7, 1.2, 0.75, 1.15]))
+    sc_._attach_external(sc)
     html = suite_page(sc, tmp_path).read_text()
     assert "TRAVEL &gt; passive" in html
     ti = sc["controllers"][1]["headline"]["travel"]
@@ -173,12 +200,22 @@ def test_name_must_match_file(tmp_path):
 
 def test_cli_reports_a_bad_file_without_a_traceback(tmp_path):
     p = write(tmp_path, **{"cases:__[hinf,__hinf_act]": "cases: [hinf, nope]"})
-    r = subprocess.run([sys.executable, "-m", "damperctl", "suite", str(p), "--list"], cwd=ROOT, capture_output=True,
-                       text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "damperctl", "suite", str(p), "--list"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 2, r.stderr
     assert "Traceback" not in r.stderr and "models[0].cases[1]" in r.stderr and "nope" in r.stderr
-    r = subprocess.run([sys.executable, "-m", "damperctl", "suite", str(tmp_path / "missing.yaml")], cwd=ROOT,
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "damperctl", "suite", str(tmp_path / "missing.yaml")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 2 and "no such suite file" in r.stderr and "Traceback" not in r.stderr
 
 

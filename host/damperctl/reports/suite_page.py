@@ -25,31 +25,76 @@ def interval_text(ti: dict, digits: int = 3) -> str:
 
 def leaderboard_rows(scores: dict) -> tuple:
     """(head, rows, row classes) of the leaderboard table."""
-    head = ["model", "case", "controller", "actuator", "comfort", "travel", "tyre", "% of bound",
-            "travel flag", "robustness", "firmware cost", "runs failed"]
+    head = [
+        "model",
+        "case",
+        "controller",
+        "actuator",
+        "comfort",
+        "travel",
+        "tyre",
+        "% of bound",
+        "travel flag",
+        "robustness",
+        "firmware cost",
+        "runs failed",
+    ]
     rows, cls = [], []
     for c in scores["controllers"]:
         if c["role"] == "baseline":
-            rows.append([c["model"], {"text": c["case"], "cls": "l"}, "passive", "-", "1 (reference)", "1 (reference)",
-                         "1 (reference)", "-", "-", "-", "-", c["runs_failed"]])
+            rows.append(
+                [
+                    c["model"],
+                    {"text": c["case"], "cls": "l"},
+                    "passive",
+                    "-",
+                    "1 (reference)",
+                    "1 (reference)",
+                    "1 (reference)",
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    c["runs_failed"],
+                ]
+            )
             cls.append("ref")
             continue
         h = c.get("headline", {})
         b = c.get("bound")
-        bound = f"{interval_text(b['pct_of_bound'], 1)} ({b['condition']})" if b and b["pct_of_bound"] else "no bound file"
+        bound = (
+            f"{interval_text(b['pct_of_bound'], 1)} ({b['condition']})" if b and b["pct_of_bound"] else "no bound file"
+        )
         rob = c.get("robustness")
-        rob_cell = ({"text": "PASS" if rob["pass"] else "FAIL", "cls": "pass" if rob["pass"] else "fail"}
-                    if rob else "no robustness file")
+        rob_cell = (
+            {"text": "PASS" if rob["pass"] else "FAIL", "cls": "pass" if rob["pass"] else "fail"}
+            if rob
+            else "no robustness file"
+        )
         fc = c.get("firmware_cost")
-        cost = (f"{fc['controller_instructions']} instr, {fc['app_us_at_168mhz_lower_bound']:.2f} us app @168 MHz"
-                if fc and fc.get("controller_instructions") is not None else "no cost file entry")
+        cost = (
+            f"{fc['controller_instructions']} instr, {fc['app_us_at_168mhz_lower_bound']:.2f} us app @168 MHz"
+            if fc and fc.get("controller_instructions") is not None
+            else "no cost file entry"
+        )
         flag = {"text": "TRAVEL > passive", "cls": "fail"} if c.get("travel_flag") else {"text": "ok", "cls": "pass"}
         n_flag = len(c.get("travel_flag_conditions", []))
-        rows.append([c["model"], {"text": c["case"], "cls": "l"}, {"text": c["controller"], "cls": "l"}, c["actuator"],
-                     interval_text(h.get("comfort", {})), interval_text(h.get("travel", {})),
-                     interval_text(h.get("tyre", {})), bound,
-                     {"text": f"{flag['text']} ({n_flag} conditions)", "cls": flag["cls"]},
-                     rob_cell, cost, c["runs_failed"]])
+        rows.append(
+            [
+                c["model"],
+                {"text": c["case"], "cls": "l"},
+                {"text": c["controller"], "cls": "l"},
+                c["actuator"],
+                interval_text(h.get("comfort", {})),
+                interval_text(h.get("travel", {})),
+                interval_text(h.get("tyre", {})),
+                bound,
+                {"text": f"{flag['text']} ({n_flag} conditions)", "cls": flag["cls"]},
+                rob_cell,
+                cost,
+                c["runs_failed"],
+            ]
+        )
         cls.append("fail" if c.get("travel_flag") else "")
     return head, rows, cls
 
@@ -60,42 +105,87 @@ def suite_page(scores: dict, out: Path) -> Path:
     out = Path(out)
     run = scores.get("run", {})
     blocks = [
-        {"p": ["Suite ", scores["suite"], f" version {scores['version']} (", scores["file"], ", sha256 ",
-               scores["suite_sha256"][:12], f"): {scores['description']}"]},
-        {"p": f"Every figure is a ratio to the passive car of the model's scenario on the same car, road and "
-              f"seed; scores are the mean over the {len(scores['seeds'])} road seeds "
-              f"({', '.join(map(str, scores['seeds']))}) with the {100 * scores['confidence']:.0f} % interval "
-              f"in brackets ({scores['interval']}). The headline averages, per seed, the roads "
-              f"{', '.join(scores['score_roads'])} over their conditions and the parameter-box points. "
-              "Lower is better for all three; a design whose upper 95 % bound of travel exceeds passive (1) "
-              "is flagged. Deterministic roads (hump, payload, bias) run once: n = 1, no interval."},
+        {
+            "p": [
+                "Suite ",
+                scores["suite"],
+                f" version {scores['version']} (",
+                scores["file"],
+                ", sha256 ",
+                scores["suite_sha256"][:12],
+                f"): {scores['description']}",
+            ]
+        },
+        {
+            "p": f"Every figure is a ratio to the passive car of the model's scenario on the same car, road and "
+            f"seed; scores are the mean over the {len(scores['seeds'])} road seeds "
+            f"({', '.join(map(str, scores['seeds']))}) with the {100 * scores['confidence']:.0f} % interval "
+            f"in brackets ({scores['interval']}). The headline averages, per seed, the roads "
+            f"{', '.join(scores['score_roads'])} over their conditions and the parameter-box points. "
+            "Lower is better for all three; a design whose upper 95 % bound of travel exceeds passive (1) "
+            "is flagged. Deterministic roads (hump, payload, bias) run once: n = 1, no interval."
+        },
         {"ul": [f"{k}: {v}" for k, v in scores["scores"].items()]},
         {"h2": "Leaderboard", "id": "leaderboard"},
     ]
     head, rows, cls = leaderboard_rows(scores)
     blocks.append({"table": (head, rows), "cls": cls, "id": "leaderboard-table"})
     if run:
-        blocks.append({"p": f"{run['runs']} runs in {run['wall_s']:.0f} s ({run['runs_per_s']:.1f} runs/s on "
-                            f"{run['workers']} workers, {run['cluster']}; load average {run.get('loadavg_1min') or 0:.1f}); "
-                            f"{scores['runs_failed']} failed."})
+        blocks.append(
+            {
+                "p": f"{run['runs']} runs in {run['wall_s']:.0f} s ({run['runs_per_s']:.1f} runs/s on "
+                f"{run['workers']} workers, {run['cluster']}; load average {run.get('loadavg_1min') or 0:.1f}); "
+                f"{scores['runs_failed']} failed."
+            }
+        )
     acc = scores.get("acceptance", [])
     blocks.append({"h2": "Acceptance on the ensemble means", "id": "acceptance"})
     if acc:
         arows, acls = [], []
         for a in acc:
             ok = a["pass"]
-            arows.append([a["model"], {"text": a["case"], "cls": "l"}, a["road"], {"text": a["metric"], "cls": "l"},
-                          f"{a['op']} {a['limit']:g}" + (" x passive" if a["ref"] else " (absolute)"),
-                          interval_text(a, 4), {"text": "PASS" if ok else "FAIL", "cls": "pass" if ok else "fail"},
-                          "yes" if a["upper_passes"] else "no", {"text": a["source"], "cls": "l"}])
+            arows.append(
+                [
+                    a["model"],
+                    {"text": a["case"], "cls": "l"},
+                    a["road"],
+                    {"text": a["metric"], "cls": "l"},
+                    f"{a['op']} {a['limit']:g}" + (" x passive" if a["ref"] else " (absolute)"),
+                    interval_text(a, 4),
+                    {"text": "PASS" if ok else "FAIL", "cls": "pass" if ok else "fail"},
+                    "yes" if a["upper_passes"] else "no",
+                    {"text": a["source"], "cls": "l"},
+                ]
+            )
             acls.append("" if ok else "fail")
-        blocks.append({"p": "Each model scenario's limits whose road is a condition of the suite, at the nominal "
-                            "car: the mean over the seeds of the figure (worst corner / seat), its interval, PASS "
-                            "when the mean meets the limit; 'upper bound passes' says whether the whole interval "
-                            "does. Limits the batch path cannot figure (frf_check_db, log_mb, sa_bound_pct) are "
-                            "judged by `make run` only."})
-        blocks.append({"table": (["model", "case", "road", "metric", "limit", "mean [95 % interval]", "verdict",
-                                  "upper bound passes", "source"], arows), "cls": acls})
+        blocks.append(
+            {
+                "p": "Each model scenario's limits whose road is a condition of the suite, at the nominal "
+                "car: the mean over the seeds of the figure (worst corner / seat), its interval, PASS "
+                "when the mean meets the limit; 'upper bound passes' says whether the whole interval "
+                "does. Limits the batch path cannot figure (frf_check_db, log_mb, sa_bound_pct) are "
+                "judged by `make run` only."
+            }
+        )
+        blocks.append(
+            {
+                "table": (
+                    [
+                        "model",
+                        "case",
+                        "road",
+                        "metric",
+                        "limit",
+                        "mean [95 % interval]",
+                        "verdict",
+                        "upper bound passes",
+                        "source",
+                    ],
+                    arows,
+                ),
+                "cls": acls,
+            }
+        )
     else:
         blocks.append({"p": "no limits judged (suite file: limits: none)"})
     blocks.append({"h2": "Every condition", "id": "conditions"})
@@ -103,11 +193,21 @@ def suite_page(scores: dict, out: Path) -> Path:
     for c in scores["controllers"]:
         for x in c.get("conditions", []):
             fl = x.get("travel", {}).get("hi", 0.0) > 1.0
-            crow.append([c["model"], {"text": c["case"], "cls": "l"}, x["condition"], {"text": x["box_point"], "cls": "l"},
-                         interval_text(x["comfort"]), interval_text(x["travel"]), interval_text(x["tyre"])])
+            crow.append(
+                [
+                    c["model"],
+                    {"text": c["case"], "cls": "l"},
+                    x["condition"],
+                    {"text": x["box_point"], "cls": "l"},
+                    interval_text(x["comfort"]),
+                    interval_text(x["travel"]),
+                    interval_text(x["tyre"]),
+                ]
+            )
             ccls.append("fail" if fl else "")
-    blocks.append({"table": (["model", "case", "condition", "box point", "comfort", "travel", "tyre"], crow),
-                   "cls": ccls})
+    blocks.append(
+        {"table": (["model", "case", "condition", "box point", "comfort", "travel", "tyre"], crow), "cls": ccls}
+    )
     blocks.append({"h2": "Passive (absolute, nominal car)", "id": "passive"})
     prow = []
     for c in scores["controllers"]:
@@ -119,4 +219,6 @@ def suite_page(scores: dict, out: Path) -> Path:
                     continue
                 prow.append([c["model"], x["condition"], {"text": k, "cls": "l"}, interval_text(ti, 5)])
     blocks.append({"table": (["model", "condition", "metric (SI)", "mean [95 % interval]"], prow)})
-    return write_page(out / "index.html", f"damperctl suite {scores['suite']} v{scores['version']}: leaderboard", blocks)
+    return write_page(
+        out / "index.html", f"damperctl suite {scores['suite']} v{scores['version']}: leaderboard", blocks
+    )
