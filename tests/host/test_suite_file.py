@@ -222,3 +222,35 @@ def test_cli_reports_a_bad_file_without_a_traceback(tmp_path):
 def test_missing_file_is_a_damperctl_error(tmp_path):
     with pytest.raises(DamperctlError):
         su.load_suite(tmp_path / "nothing.yaml")
+
+
+def test_sweep_design_on_the_realistic_actuator_runs_it(tmp_path):
+    """A sweep (or suite) case with ``actuator: realistic`` passes --actuator to the batch job and to
+    the point's scenario (before, the variant was dropped and the ideal actuator ran)."""
+    import json
+
+    from damperctl.sil import sweep as sw
+    from damperctl.sil.sweep_point import write_point_scenario
+
+    p = tmp_path / "act.yaml"
+    p.write_text(
+        "sweep: act\ndesigns:\n  - {scenario: scenarios/quarter_hinf.yaml, case: hinf_act}\nroad: iso_C_72kmh\n"
+        "duration_s: 4.0\nsampling: grid\naxes:\n  road_seed: [1]\n"
+    )
+    s = sw.load_sweep(p)
+    run = next(r for r in s.runs if r.role == "design")
+    assert run.controller == "quarter_hinf_act" and run.sim_args == ["--actuator", "realistic"]
+    pl = sw.plan(s)
+    d = next(r for r in pl["runs"] if r["role"] == "design")
+    text = sw.plant_json(ROOT, d["params"], {})
+    job = sw.job_of(pl, d, {"road_seed": 1}, text, 0)
+    i = job["args"].index("--actuator")
+    assert job["args"][i + 1] == "realistic"
+    base = next(r for r in pl["runs"] if r["role"] == "baseline")
+    assert "--actuator" not in sw.job_of(pl, base, {"road_seed": 1}, text, 1)["args"]
+    scn = write_point_scenario(s, 0, tmp_path / "pt" / "act_p0.yaml")
+    import yaml
+
+    cases = {c["id"]: c for c in yaml.safe_load(scn.read_text())["cases"]}
+    assert cases["quarter_hinf_act"]["actuator"] == "realistic" and "actuator" not in cases["passive_quarter_car"]
+    assert json.loads((tmp_path / "pt" / "act_p0__quarter_hinf_act.plant.json").read_text())["actuators"]
