@@ -79,6 +79,7 @@ def leaderboard_rows(scores: dict) -> tuple:
         )
         flag = {"text": "TRAVEL > passive", "cls": "fail"} if c.get("travel_flag") else {"text": "ok", "cls": "pass"}
         n_flag = len(c.get("travel_flag_conditions", []))
+        n_cond = len(c.get("conditions", []))
         rows.append(
             [
                 c["model"],
@@ -89,7 +90,7 @@ def leaderboard_rows(scores: dict) -> tuple:
                 interval_text(h.get("travel", {})),
                 interval_text(h.get("tyre", {})),
                 bound,
-                {"text": f"{flag['text']} ({n_flag} conditions)", "cls": flag["cls"]},
+                {"text": f"{flag['text']}; above passive on {n_flag} of {n_cond} conditions", "cls": flag["cls"]},
                 rob_cell,
                 cost,
                 c["runs_failed"],
