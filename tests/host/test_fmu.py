@@ -25,7 +25,13 @@ pytestmark = pytest.mark.slow  # an FMU built and simulated per design (not in m
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden"
-MANIFEST = json.loads((GOLDEN / "MANIFEST.json").read_text())
+ALL = json.loads((GOLDEN / "MANIFEST.json").read_text())
+# a design with a road-preview feedforward is refused (its FMU would lack the ROAD_PREVIEW input):
+# test_preview_design_is_refused; every other golden log's design is exported and replayed
+PREVIEW = sorted(
+    {m["controller"] for m in ALL if F.has_preview(ROOT / "firmware" / "gen" / f"{m['controller']}_gains.h")}
+)
+MANIFEST = [m for m in ALL if m["controller"] not in PREVIEW]
 DESIGNS = sorted({m["controller"] for m in MANIFEST})
 
 
@@ -148,3 +154,14 @@ def test_export_is_reproducible(fmus, tmp_path):
     a = fmus("quarter_hinf")
     b = F.export_fmu("quarter_hinf", tmp_path / "b.fmu", progress=False)
     assert a.read_bytes() == b.read_bytes()
+
+
+@pytest.mark.parametrize("design", PREVIEW)
+def test_preview_design_is_refused(tmp_path, design):
+    with pytest.raises(F.FmuError, match="road-preview feedforward"):
+        F.export_fmu(design, tmp_path / "x.fmu", progress=False)
+    assert not (tmp_path / "x.fmu").exists()
+
+
+def test_the_golden_logs_hold_a_preview_design():
+    assert PREVIEW, "no golden log of a preview design: test_preview_design_is_refused tests nothing"

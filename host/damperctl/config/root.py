@@ -62,3 +62,10 @@ def root() -> Path:
     if _root is None:
         _root = find_root()
     return _root
+
+
+def firmware_core_files(suffix: str) -> tuple[str, ...]:
+    """The names of firmware/core's files ending in suffix (".c", ".h"), sorted: the portable core
+    every firmware build compiles whole (the damperctl_fw_core library of firmware/CMakeLists.txt,
+    an FMU's sources, an out-of-tree controller's firmware), so a new core file needs no list."""
+    return tuple(sorted(p.name for p in (root() / "firmware" / "core").glob("*" + suffix)))

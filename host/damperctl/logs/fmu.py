@@ -32,19 +32,8 @@ from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 from ..config.errors import DamperctlError
-from ..config.root import root
+from ..config.root import firmware_core_files, root
 
-# firmware/core files the FMU compiles (the damperctl_fw_core library of firmware/CMakeLists.txt)
-CORE_SOURCES = ("controller.c", "fw_app.c", "ss_controller.c", "supervisor.c")
-CORE_HEADERS = (
-    "controller.h",
-    "fw_app.h",
-    "fw_config.h",
-    "fw_gains.h",
-    "fw_types.h",
-    "ss_controller.h",
-    "supervisor.h",
-)
 WRAPPER = "damperctl_fmi2.c"
 # value references of damperctl_fmi2.c
 VR_FORCE, VR_VOLTAGE, VR_MODE, VR_FAULT = 100, 200, 300, 301
@@ -287,6 +276,12 @@ def build_binary(src: Path, out: Path, model_identifier: str) -> Path:
     return so
 
 
+def has_preview(header: Path) -> bool:
+    """Whether a gains header carries a road-preview feedforward (the generator writes a
+    fw_preview_gains_t <design>_preview beside the design's gains)."""
+    return "static const fw_preview_gains_t " in header.read_text()
+
+
 def export_fmu(design: str, out: Path | str | None = None, plant: str | None = None, progress: bool = True) -> Path:
     """Export the firmware controller of ``design`` as an FMI 2.0 co-simulation FMU.
 
@@ -314,6 +309,12 @@ def export_fmu(design: str, out: Path | str | None = None, plant: str | None = N
     if not header.is_file():
         known = sorted(p.name[: -len("_gains.h")] for p in (r / "firmware" / "gen").glob("*_gains.h"))
         raise FmuError(f"{header}: no such design in the firmware (known: {', '.join(known)})")
+    if has_preview(header):
+        raise FmuError(
+            f"{header}: {design} adds a road-preview feedforward (fw_preview_gains_t {design}_preview) to its "
+            "feedback; the FMU has inputs for the measurements only, no ROAD_PREVIEW frames: not exported "
+            "(its feedback alone would not be the firmware's controller)"
+        )
     fields = _header_fields(header)
     plant = plant or plant_for(design)
     pf = r / "sim" / "plants" / f"{plant}.json"
@@ -330,7 +331,7 @@ def export_fmu(design: str, out: Path | str | None = None, plant: str | None = N
         t = Path(tmp)
         src = t / "sources"
         src.mkdir()
-        for f in CORE_SOURCES + CORE_HEADERS:
+        for f in firmware_core_files(".c") + firmware_core_files(".h"):  # the whole core
             shutil.copy2(r / "firmware" / "core" / f, src / f)
         shutil.copy2(header, src / header.name)
         shutil.copy2(r / "firmware" / "fmi" / WRAPPER, src / WRAPPER)

@@ -31,11 +31,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config.errors import DamperctlError
-from ..config.root import root
+from ..config.root import firmware_core_files, root
 
 MANIFEST = "controller.yaml"
 KEYS = {"name", "plant", "source", "ny", "nu", "u_max", "description", "v_max"}
-CORE = ("controller.c", "fw_app.c", "ss_controller.c", "supervisor.c")
 CFLAGS = ("-std=c99", "-O3", "-DNDEBUG", "-Wall", "-Wextra")
 BENCH_STEPS = 2000
 BUDGET_FRACTION = 0.5  # of the firmware period: the step's share of it (the rest: HAL, LCM, supervisor)
@@ -139,6 +138,7 @@ def _gains_c(c: Controller, plant: dict) -> str:
         "#include <stddef.h>\n"
         '#include "fw_config.h"\n'
         '#include "fw_gains.h"\n'
+        '#include "preview.h"\n'
         f"static const float u_min[{c.nu}] = {arr([-x for x in c.u_max])};\n"
         f"static const float u_max[{c.nu}] = {arr(c.u_max)};\n"
         f"static const float y_min[{c.ny}] = {arr([-x for x in y_lim])};\n"
@@ -151,6 +151,9 @@ def _gains_c(c: Controller, plant: dict) -> str:
         "};\n"
         "const fw_gains_t *const fw_designs[] = {&oot_gains};\n"
         "const unsigned fw_n_designs = 1;\n"
+        "/* no road preview: the table firmware/core/preview.h declares, empty (C99: one NULL entry) */\n"
+        "const fw_preview_gains_t *const fw_previews[] = {NULL};\n"
+        "const unsigned fw_n_previews = 0u;\n"
     )
 
 
@@ -281,7 +284,7 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
             f"period at {_rate():.0f} Hz)"
         )
     objs = [str(main_o)]
-    for f in CORE:
+    for f in firmware_core_files(".c"):
         o = out / f"core_{f[:-2]}.o"
         _run(
             [_cc(), *CFLAGS, "-Werror", "-DFW_OUT_OF_TREE", *inc, "-c", str(fw / "core" / f), "-o", str(o)],
