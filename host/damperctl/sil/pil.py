@@ -153,7 +153,11 @@ def run_pil(
             "image": str(image.relative_to(root()) if image.is_relative_to(root()) else image),
             "machine": "qemu-system-arm -M mps2-an386 -cpu cortex-m4 -icount shift=0",
             "link": "CAN frames (can/damperctl.dbc) "
-            + ("in Ethernet packets, LAN9118 on a QEMU socket netdev" if link == "eth" else "SLIP-framed over CMSDK UART0"),
+            + (
+                "in Ethernet packets, LAN9118 on a QEMU socket netdev"
+                if link == "eth"
+                else "SLIP-framed over CMSDK UART0"
+            ),
         }
     }
     return run_in_loop(
