@@ -108,16 +108,19 @@ def test_documents_cite_only_files_in_the_repository():
 
 
 def test_the_check_finds_a_missing_file(tmp_path):
+    # the fixture's file names are put together here, so this test file itself cites no document
+    # (the repository-wide check above reads every file of the repository, this one included)
+    present, missing, in_code = (f"docs/{n}.{'md'}" for n in ("present", "missing", "in_a_code_block"))
     (tmp_path / "docs").mkdir()
-    (tmp_path / "docs" / "here.md").write_text("x")
+    (tmp_path / present).write_text("x")
     (tmp_path / "params").mkdir()
     (tmp_path / "params" / "a.yaml").write_text("x")
     (tmp_path / "README.md").write_text(
-        "See [here](docs/here.md), `params/*.yaml`, `out/x/metrics.json` (generated), `<scenario>.yaml`.\n"
-        "But [gone](docs/gone.md) and `docs/MODELS.md` and `designs/*.yaml` are not there.\n"
-        "```\ncat docs/in_a_code_block.md\n```\n"
+        f"See [it]({present}), `params/*.yaml`, `out/x/metrics.json` (generated), `<scenario>.yaml`.\n"
+        f"But [that]({missing}) and `docs/MODELS.md` and `designs/*.yaml` are not there.\n"
+        f"```\ncat {in_code}\n```\n"
     )
     bad = problems(tmp_path)
     assert len(bad) == 3, bad
-    assert any("docs/gone.md" in b for b in bad) and any("docs/MODELS.md" in b for b in bad)
+    assert any(missing in b for b in bad) and any("docs/MODELS.md" in b for b in bad)
     assert any("designs/*.yaml" in b for b in bad)
