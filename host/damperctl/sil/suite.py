@@ -455,24 +455,11 @@ def _run(client, suite, todo, progress, total):
             desc=f"suite {suite.name}",
             smoothing=0.1,
         )
+    from .sweep_run import future_rows
+
     rows, failed = [], 0
     for fut in as_completed(futures):
-        if fut.status == "finished":
-            got = fut.result()
-        else:
-            from .sweep_run import _task_error_row
-
-            try:
-                err = fut.exception()
-            except BaseException as e:  # noqa: BLE001 (cancelled: the scheduler lost it)
-                err = e
-            pl, chunk = chunk_of[fut.key]
-            got = [
-                _task_error_row(pl, pid, vals, run, f"{type(err).__name__}: {err}")
-                for pid, vals in chunk
-                for run in pl["runs"]
-            ]
-        got = _annotate(suite, group_of[fut.key], got)
+        got = _annotate(suite, group_of[fut.key], future_rows(fut, *chunk_of[fut.key]))
         rows.extend(got)
         failed += sum(1 for r in got if r["status"] != sw.STATUS_OK)
         if bar:

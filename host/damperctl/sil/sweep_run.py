@@ -356,18 +356,7 @@ def _run_tasks(client, pl, chunks, parts: Path, progress, total, initial, name):
     try:
         with parts.open("a") as f:
             for fut in as_completed(futures):
-                if fut.status == "finished":
-                    got = fut.result()
-                else:
-                    try:
-                        err = fut.exception()
-                    except BaseException as e:  # noqa: BLE001 (cancelled: the scheduler lost it)
-                        err = e
-                    got = [
-                        _task_error_row(pl, pid, vals, run, f"{type(err).__name__}: {err}")
-                        for pid, vals in chunk_of[fut.key]
-                        for run in pl["runs"]
-                    ]
+                got = future_rows(fut, pl, chunk_of[fut.key])
                 f.write(json.dumps({"rows": got}) + "\n")
                 f.flush()
                 rows.extend(got)
@@ -389,6 +378,20 @@ def _run_tasks(client, pl, chunks, parts: Path, progress, total, initial, name):
     if bar:
         bar.close()
     return rows, False
+
+
+def future_rows(fut, pl, chunk):
+    """The rows of one finished Dask task of run_points(pl, chunk): its result, or one task_error
+    row per (point, run) it held when the task failed or the scheduler lost it."""
+    if fut.status == "finished":
+        return fut.result()
+    try:
+        err = fut.exception()
+    except BaseException as e:  # noqa: BLE001 (cancelled: the scheduler lost it)
+        err = e
+    return [
+        _task_error_row(pl, pid, vals, run, f"{type(err).__name__}: {err}") for pid, vals in chunk for run in pl["runs"]
+    ]
 
 
 def _task_error_row(pl, pid, values, run, message):
