@@ -71,8 +71,9 @@ def test_realized_frequency_response_equals_synthesized(designs, name):
 
 @pytest.mark.parametrize("name", DESIGNS)
 def test_realized_structure(designs, name):
-    """A is block-diagonal (modal) or quasi-upper-triangular (Schur) as its row groups say: every
-    entry outside the stored ones is exactly zero, and the groups tile the states."""
+    """A is block-diagonal (modal, or block: modal with real Schur blocks of repeated eigenvalues) or
+    quasi-upper-triangular (Schur) as its row groups say: every entry outside the stored ones is
+    exactly zero, and the groups tile the states."""
     real = firmware_controller(designs[name])[4]
     n = real.order
     stored = np.zeros((n, n), bool)
@@ -86,7 +87,58 @@ def test_realized_structure(designs, name):
     if real.form == "modal":
         assert all(nc == rows for rows, _, nc in real.groups)  # block-diagonal
         assert real.packed_A().size <= 2 * n
-    assert real.form in ("modal", "schur")
+    if real.form == "block":  # every group's columns end where its (cluster) block ends
+        assert real.packed_A().size <= 4 * n
+    assert real.form in ("modal", "block", "schur")
+    assert real.form != "schur" or real.notes, f"{name}: Schur form without a note saying why"
+
+
+def _two_copies(rng, eps):
+    """A 10-state controller holding two copies of one 4-state subsystem (a weighting filter per
+    channel: the same poles twice), the second's poles moved by eps (relative), and two more modes."""
+    a1 = np.array([[0.995, 0.02], [-0.02, 0.995]])
+    a2 = np.array([[0.9, 0.1], [-0.1, 0.9]])
+    sub = np.block([[a1, np.zeros((2, 2))], [0.1 * np.eye(2), a2]])
+    A = np.zeros((10, 10))
+    A[:4, :4] = sub
+    A[4:8, 4:8] = sub * (1 + eps)
+    A[8:, 8:] = np.diag([0.97, 0.5])
+    T = rng.normal(size=(10, 10))
+    return T @ A @ np.linalg.inv(T), rng.normal(size=(10, 2)), rng.normal(size=(2, 10)), rng.normal(size=(2, 2))
+
+
+def test_repeated_eigenvalues_get_schur_blocks_not_a_dense_schur_form():
+    """Poles that are the same twice (numerically: 1e-9 apart) have no eigenvectors rounding does
+    not choose: each repeated pair becomes one real Schur block of its own (form "block"), the rest
+    stays modal, so A holds about 2 entries per state instead of n (n + 1) / 2; the structure is
+    the same whatever the rounding (another similarity transform, another tiny split), and the map
+    is the controller's."""
+    rng = np.random.default_rng(3)
+    structures = set()
+    for eps in (1e-9, -3e-10, 0.0):
+        A, B, C, D = _two_copies(rng, eps)
+        r = realize(A, B, C, D, anti_windup=False)
+        assert r.form == "block" and not r.notes
+        assert r.packed_A().size <= 2 * 10 + 8  # two 4x4 clusters, upper block-triangular
+        assert r.cond < 1e2
+        G0 = freq_response(A, B, C, D, 1e-3, F_HZ)
+        assert _rel_err(freq_response(*r.original_form(), 1e-3, F_HZ), G0) < 1e-8
+        structures.add(tuple(r.groups))
+    assert len(structures) == 1
+
+
+def test_separation_inside_every_cluster_band_falls_back_to_schur_with_a_note():
+    """Eigenvalue pairs 1e-6, 1e-5 and 1e-4 apart (relative) leave no cluster threshold with half a
+    decade of margin: the Schur form, and the header's note says why."""
+    lam = [0.9, 0.9 + 0.9e-6, 0.8, 0.8 + 0.9e-5, 0.7, 0.7 + 0.9e-4]
+    rng = np.random.default_rng(5)
+    T = rng.normal(size=(6, 6))
+    A = T @ np.diag(lam) @ np.linalg.inv(T)
+    B, C, D = rng.normal(size=(6, 1)), rng.normal(size=(1, 6)), np.zeros((1, 1))
+    r = realize(A, B, C, D, anti_windup=False)
+    assert r.form == "schur" and any("CLUSTER_SEPS" in n for n in r.notes)
+    G0 = freq_response(A, B, C, D, 1e-3, F_HZ)
+    assert _rel_err(freq_response(*r.original_form(), 1e-3, F_HZ), G0) < 1e-6
 
 
 def test_schur_fallback_and_unstable_controller():

@@ -21,7 +21,7 @@ import numpy as np
 from damperctl.codegen import generate
 from damperctl.codegen.realize import HSV_KEEP, HSV_ZERO, numerical_order, realize
 
-DESIGNS = ["quarter_hinf", "half_hinf"]
+DESIGNS = ["quarter_hinf", "half_passenger_hinf"]  # modal; block (a repeated pole pair)
 FRF_TOL_DB = 0.01
 
 _PROBE = r"""

@@ -27,10 +27,15 @@ From the synthesized discrete controller (Ak, Bk, Ck, Dk), x+ = Ak x + Bk y, u =
 3. Block-diagonal real modal form of Ak in those coordinates (2x2 rotation-scaling blocks for
    complex pairs, 1x1 for real eigenvalues) when the real eigenvector matrix has condition number
    <= COND_MAX, else real Schur form (orthogonal, quasi-upper-triangular). Real 1x1 blocks are
-   stored in pairs (one 2-row group) so the firmware loads each input once for two rows. Whether
-   an eigenvalue pair is real or complex is a structural decision too: eigenvalues closer than
-   EIG_SEP (relative) to each other or to the real axis make it a rounding decision, so such a
-   controller gets the Schur form and a note; a condition number within 10x of COND_MAX is noted.
+   stored in pairs (one 2-row group) so the firmware loads each input once for two rows. Repeated
+   eigenvalues (a weighting filter per channel gives the same poles twice; rounding splits them by
+   ~1e-8) have no eigenvectors that rounding does not choose: eigenvalues closer than a cluster
+   threshold form one cluster, realized as the real Schur form of its invariant subspace (an
+   ordered Schur decomposition with the cluster first), a block of its own among the modal ones
+   (form "block"). Whether two eigenvalues are one cluster, and whether a pair is real or
+   complex, is a structural decision: the threshold is the first of CLUSTER_SEPS with no
+   separation within half a decade of it; with none, the whole controller gets the Schur form and
+   a note. A condition number within 10x of COND_MAX is noted.
 
 The result is what firmware/core/fw_gains.h describes: A by row groups, B = [Bk L], C, D.
 """
@@ -45,7 +50,8 @@ import scipy.linalg as sla
 COND_MAX = 1.0e3  # modal form only when cond(V) <= this (DESIGN_NOTES.md, "Realization")
 HSV_ZERO = 1.0e-12  # Hankel singular values below this x the largest: non-minimal states
 HSV_KEEP = 1.0e-9  # above this x the largest: states kept; in between: no clean gap, keep all
-EIG_SEP = 1.0e-7  # eigenvalues closer than this (relative): real/complex structure not decided
+# cluster thresholds (relative eigenvalue separation), tried in order (_clusters): half decades
+CLUSTER_SEPS = (1.0e-6, 3.16e-6, 1.0e-5, 3.16e-5, 1.0e-4)
 
 
 @dataclass
@@ -171,22 +177,64 @@ def anti_windup_gain(A, C):
     return _dare_gain(A, C, np.eye(A.shape[0]), np.eye(C.shape[0]))
 
 
+def _clusters(w, scale):
+    """(Eigenvalue clusters: index lists, closed under conjugation; the threshold used) or
+    (None, None). The threshold is the first of CLUSTER_SEPS with no separation within half a
+    decade of it either way: eigenvalues closer than it are one cluster (transitively; a conjugate
+    pair that close to the real axis too), those farther are apart by > 3x the threshold, so no
+    separation rounding can move decides. No such threshold: (None, None)."""
+    n = len(w)
+    near = np.abs(w[:, None] - w[None, :]) / scale
+    np.fill_diagonal(near, np.inf)
+    band = np.sqrt(10.0)
+    free = [t for t in CLUSTER_SEPS if not np.any((near >= t / band) & (near < t * band))]
+    if not free:
+        return None, None
+    sep = free[0]
+    parent = list(range(n))
+
+    def find(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for i in range(n):
+        for j in range(i + 1, n):
+            if near[i, j] < sep:
+                parent[find(j)] = find(i)
+    conj = [int(np.argmin(np.abs(w - np.conj(w[i])))) for i in range(n)]
+    for i in range(n):  # the cluster of an eigenvalue and that of its conjugate: one real block
+        parent[find(conj[i])] = find(i)
+    groups: dict[int, list[int]] = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return list(groups.values()), sep
+
+
 def _real_modal(F):
-    """(V, blocks, cond): F V = V Blk with Blk block-diagonal, blocks [(size, block matrix)] in a
-    fixed order: complex pairs (by increasing frequency), then real eigenvalues (decreasing)."""
+    """(V, blocks, cond): F V = V Blk with Blk block-diagonal, blocks [(size, block matrix, kind)]
+    in a fixed order: complex pairs (by increasing frequency), real eigenvalues (decreasing), then
+    the clusters of (numerically) repeated eigenvalues (kind "cluster": the real Schur form of
+    their invariant subspace, quasi-upper-triangular; whose eigenvectors rounding decides)."""
     w, X = np.linalg.eig(F)
     scale = max(1.0, float(np.max(np.abs(w))))
-    near = np.abs(w[:, None] - w[None, :])
-    np.fill_diagonal(near, np.inf)
-    if np.any(near < EIG_SEP * scale) or np.any((w.imag != 0) & (np.abs(w.imag) < EIG_SEP * scale)):
-        return None, None, np.inf  # real/complex structure within rounding: no modal form
-    cplx = [i for i in range(len(w)) if w[i].imag > 0]
-    real = [i for i in range(len(w)) if w[i].imag == 0]
-    n_pairs = sum(1 for v in w if v.imag < 0)
-    if n_pairs != len(cplx):
+    clusters, sep = _clusters(w, scale)
+    if clusters is None:
+        return None, None, np.inf
+    single = {c[0] for c in clusters if len(c) == 1} | {
+        i
+        for c in clusters
+        if len(c) == 2 and np.conj(w[c[0]]) == w[c[1]] and 2 * abs(w[c[0]].imag) >= sep * scale
+        for i in c
+    }  # a conjugate pair: its own cluster; one this close to the real axis is a cluster of two
+    cplx = [i for i in single if w[i].imag > 0]
+    real = [i for i in single if w[i].imag == 0]
+    if sum(1 for i in single if w[i].imag < 0) != len(cplx):
         return None, None, np.inf
     cplx.sort(key=lambda i: (abs(np.angle(w[i])), w[i].real))
     real.sort(key=lambda i: -w[i].real)
+    multi = [c for c in clusters if not set(c) <= single]
+    multi.sort(key=lambda c: (float(np.min(np.abs(np.angle(w[c])))), -float(np.max(w[c].real))))
     cols, blocks = [], []
     for i in cplx:
         v = X[:, i]
@@ -199,13 +247,38 @@ def _real_modal(F):
         cols += [vr / sc, vi / sc]
         lam = w[i]
         # F (vr + i vi) = (a + i b)(vr + i vi)  ->  F [vr vi] = [vr vi] [[a, b], [-b, a]]
-        blocks.append((2, np.array([[lam.real, lam.imag], [-lam.imag, lam.real]])))
+        blocks.append((2, np.array([[lam.real, lam.imag], [-lam.imag, lam.real]]), "modal"))
     for i in real:
         v = X[:, i].real
         cols.append(v / np.linalg.norm(v))
-        blocks.append((1, np.array([[w[i].real]])))
+        blocks.append((1, np.array([[w[i].real]]), "modal"))
+    for c in multi:
+        # the cluster's invariant subspace: an ordered real Schur form with the cluster first
+        # (selected by distance, which the decade of margin in _clusters makes unambiguous)
+        centre = w[c]
+
+        def pick(re, im, centre=centre):
+            return bool(np.min(np.abs(centre - complex(re, im))) < np.sqrt(10.0) * sep * scale)
+
+        T, Z, sdim = sla.schur(F, output="real", sort=pick)
+        if sdim != len(c):
+            return None, None, np.inf
+        k = len(c)
+        Tc = np.triu(T[:k, :k], -1)
+        cols += list(Z[:, :k].T)
+        blocks.append((k, Tc, "cluster"))
     V = np.column_stack(cols)
     return V, blocks, np.linalg.cond(V)
+
+
+def _block_rows(T):
+    """Row sizes (1 or 2) of a quasi-upper-triangular block: 2 for its 2x2 diagonal blocks."""
+    sizes, i, n = [], 0, T.shape[0]
+    while i < n:
+        b = 2 if i + 1 < n and T[i + 1, i] != 0.0 else 1
+        sizes.append(b)
+        i += b
+    return sizes
 
 
 def _pair_rows(sizes):
@@ -288,18 +361,26 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
     L_synth = (T @ T2 @ Ti2 @ L) if anti_windup else None  # in the synthesized coordinates (x = T z)
     V, blocks, cond = _real_modal(F)
     if V is None:
-        notes.append("eigenvalues of the controller closer than EIG_SEP: real Schur form")
+        notes.append(
+            "eigenvalue separations inside every band of CLUSTER_SEPS (or no ordered Schur split): real Schur form"
+        )
     elif cond_max / 10 < cond <= cond_max:
         notes.append(f"modal eigenvector condition number {cond:.3g} within 10x of COND_MAX ({cond_max:.0e})")
     if V is not None and cond <= cond_max:
         Vi = np.linalg.inv(V)
-        Fz = sla.block_diag(*[b for _, b in blocks])
+        Fz = sla.block_diag(*[b for _, b, _ in blocks])
         Hz, Cz = Vi @ H, C @ V
         groups, r = [], 0
-        for rows, merged in _pair_rows([s for s, _ in blocks]):
+        n_modal = sum(1 for _, _, kind in blocks if kind == "modal")
+        for rows, merged in _pair_rows([sz for sz, _, _ in blocks[:n_modal]]):
             groups.append((rows, r, rows))
             r += rows
-        form = "modal"
+        for sz, Tc, _ in blocks[n_modal:]:  # a cluster: its rows read its columns from their own on
+            end = r + sz
+            for rows, merged in _pair_rows(_block_rows(Tc)):
+                groups.append((rows, r, end - r))
+                r += rows
+        form = "modal" if n_modal == len(blocks) else "block"  # block: modal with Schur blocks of clusters
     else:
         Ts, Z = sla.schur(F, output="real")
         Hz, Cz = Z.T @ H, C @ Z
