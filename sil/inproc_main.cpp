@@ -257,6 +257,11 @@ RunOutcome run_one(const RunSpec& spec) {
   }
   s.wall_s = monotonic_s() - wall0;
   s.sim_s = static_cast<double>(s.steps) * session->period_s();
+  fw_status_t status{};
+  fw_app_status(&g_app, 0, &status);
+  s.fw_faults = status.faults;
+  s.fw_state = status.state;
+  s.fw_fault_reason = status.fault_reason;
   if (truth_file && std::fclose(truth_file) != 0 && out.rc == kExitOk)
     out = fail(kExitRuntime, "error", "--truth-csv: error writing '" + spec.truth_csv + "'");
   if (io_file && std::fclose(io_file) != 0 && out.rc == kExitOk)

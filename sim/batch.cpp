@@ -250,6 +250,9 @@ std::string format_batch_result(const BatchResult& r) {
   out["wall_s"] = num(r.summary.wall_s);
   out["controller"] = r.summary.controller;
   out["speed_mps"] = r.speed_mps > 0.0 ? num(r.speed_mps) : json(nullptr);
+  if (r.summary.fw_faults >= 0)
+    out["supervisor"] = {{"state", r.summary.fw_state}, {"faults", r.summary.fw_faults},
+                         {"fault_reason", r.summary.fw_fault_reason}};
   if (r.stats) {
     const RunStats& s = *r.stats;
     json outputs = json::object(), forces = json::object(), filtered = json::object(), fstats = json::object();

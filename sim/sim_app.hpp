@@ -204,6 +204,10 @@ struct RunSummary {
   double sim_step_us = -1.0;   // [us] plant compute per step (< 0: not measured)
   std::int64_t deadline_overruns = -1;  // real-time mode only
   std::string controller;      // in-process bench only
+  // in-process SIL: the firmware's status at the end of the run (fw_app_status; fw_faults < 0: n/a)
+  std::int64_t fw_faults = -1;  // supervisor trips (entries into FAILSAFE)
+  int fw_state = -1;            // fw_state_t: 0 INIT, 1 RUN, 2 FAILSAFE, 3 PASSIVE
+  int fw_fault_reason = 0;      // FW_FAULT_* bits of the latest fault, 0 if none
   double realtime_factor() const { return wall_s > 0.0 ? sim_s / wall_s : 0.0; }
 };
 void print_summary(const char* program, const RunSummary& s);

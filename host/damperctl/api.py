@@ -860,7 +860,8 @@ def build_controller(folder: PathLike, out: PathLike | None = None, progress: bo
     Returns
     -------
     damperctl.sil.external.Controller
-        The checked controller; ``.binary`` is its SIL firmware, ``.bench`` its measured step cost
+        The checked controller; ``.binary`` is its SIL firmware (over LCM), ``.inproc`` the
+        in-process SIL with it (``damperctl suite --controller``), ``.bench`` its measured step cost
         (``median_ns``). A broken controller (compile error, wrong sizes, too slow for the rate)
         raises ``DamperctlError`` naming the file and the reason.
     """

@@ -397,6 +397,20 @@ def cmd_suite(args):
     if args.workers is not None and args.workers < 1:
         raise DamperctlError(f"--workers {args.workers}: must be >= 1")
     path = Path(args.file) if args.file else root() / "suites" / "default.yaml"
+    ctl = None
+    if args.controller:
+        from .sil import external
+
+        if args.estimate or args.list:
+            raise DamperctlError("--controller: not with --estimate / --list (they describe the suite file alone)")
+        c = external.load(args.controller)
+        name = su.load_suite(path).name
+        try:
+            folder = Path(args.out) if args.out else root() / "out" / "suite" / f"{name}+{c.name}"
+            ctl = external.build(c, folder / "build")
+        except external.ControllerError as e:
+            print(f"damperctl suite: {c.name}: FAIL (not built)\n  {e}")
+            return 1
     if args.estimate:
         e = su.estimate(path, root() / "out" / "bench" / f"suite_cost_{path.stem}.json")
         print(
@@ -412,7 +426,12 @@ def cmd_suite(args):
         print(f"suite {s.name} v{s.version}: {su.n_runs(s)} runs, seeds {s.seeds}")
         return
     suite, rows, info, out = su.run_suite(
-        path, workers=args.workers, scheduler=args.scheduler, out=args.out, progress=not args.no_progress
+        path,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        out=args.out,
+        progress=not args.no_progress,
+        controller=ctl,
     )
     s = finish(suite, rows, info, out)
     r = s["run"]
@@ -429,7 +448,9 @@ def cmd_suite(args):
             for k in ("comfort", "travel", "tyre")
             if h.get(k)
         )
-        print(f"  {c['model']:<18} {c['case']:<10} {txt}{'  TRAVEL FLAG' if c['travel_flag'] else ''}")
+        sup = c.get("supervisor", {})
+        trip = f"  SUPERVISOR TRIPPED on {sup['runs_tripped']} runs" if sup.get("runs_tripped") else ""
+        print(f"  {c['model']:<18} {c['case']:<10} {txt}{'  TRAVEL FLAG' if c['travel_flag'] else ''}{trip}")
     fails = [a for a in s["acceptance"] if not a["pass"]]
     print(
         f"  acceptance on the ensemble means: {len(s['acceptance']) - len(fails)} of {len(s['acceptance'])} limits met"
@@ -438,6 +459,12 @@ def cmd_suite(args):
         got = "no runs" if a["mean"] is None else f"{a['mean']:.4g} [{a['lo']:.4g}, {a['hi']:.4g}]"
         print(f"    FAIL {a['model']} {a['case']} {a['road']} {a['metric']} {got} {a['op']} {a['limit']:g}")
     print(f"-> {out / 'results.parquet'}, {out / 'scores.json'}, {out / 'index.html'}")
+    verdicts = [c for c in s["controllers"] if "verdict" in c]
+    for c in verdicts:
+        print(f"out-of-tree controller {c['case']} on model {c['model']}: {c['verdict']}")
+        for x in c["reasons"]:
+            print(f"  {x}")
+    return 1 if any(c["verdict"] != "PASS" for c in verdicts) else 0
 
 
 def cmd_sweep_bench(args):
@@ -958,6 +985,13 @@ def main(argv=None):
         action="store_true",
         help="measure the CPU cost of one point of every model and road serially and extrapolate the suite's "
         "time on an idle 2-core machine -> out/bench/suite_cost_<name>.json; run nothing else",
+    )
+    su.add_argument(
+        "--controller",
+        metavar="DIR",
+        help="an out-of-tree C controller folder (controller.yaml + one C file, docs/CONTROLLERS.md): build it "
+        "with the firmware core and score it beside the project's designs on the suite's models of its plant "
+        "-> out/suite/<name>+<controller>/ (exit 1: not built, a run failed or the supervisor tripped)",
     )
     su.add_argument("--no-progress", action="store_true", help="no progress bar")
     su.set_defaults(fn=cmd_suite)

@@ -254,3 +254,112 @@ def test_sweep_design_on_the_realistic_actuator_runs_it(tmp_path):
     cases = {c["id"]: c for c in yaml.safe_load(scn.read_text())["cases"]}
     assert cases["quarter_hinf_act"]["actuator"] == "realistic" and "actuator" not in cases["passive_quarter_car"]
     assert json.loads((tmp_path / "pt" / "act_p0__quarter_hinf_act.plant.json").read_text())["actuators"]
+
+
+# --- an out-of-tree controller on the suite (damperctl suite --controller; sil/external.py) -----
+
+
+def _ctl(tmp_path, name="my_ctl", plant="quarter_car"):
+    from damperctl.sil.external import Controller
+
+    exe = tmp_path / "damperctl-sil-inproc"
+    exe.write_bytes(b"not run here")
+    return Controller(tmp_path, name, plant, tmp_path / "controller.c", 2, 1, [3000.0], 2.25, False, inproc=exe)
+
+
+def test_add_controller_adds_one_group_per_model_road_of_its_plant(tmp_path):
+    text = GOOD.format(name="t").replace(
+        "models:\n",
+        "models:\n  - {id: half, scenario: scenarios/half_hinf.yaml, cases: [hinf]}\n",
+    )
+    s = su.load_suite(write(tmp_path, text))
+    assert [g.model for g in s.groups] == ["half", "half", "quarter", "quarter"]
+    t = su.add_controller(s, _ctl(tmp_path))
+    # the half car's plant is not the controller's: its groups are left out; the quarter car's
+    # two roads get a group each: its passive car and the controller, through the controller's build
+    assert [(g.model, g.road, g.binary is not None) for g in t.groups] == [
+        ("quarter", "iso", False),
+        ("quarter", "hump_70kmh", False),
+        ("quarter", "iso", True),
+        ("quarter", "hump_70kmh", True),
+    ]
+    g = t.groups[2]
+    assert [(r.run, r.role, r.controller, r.plant, r.baseline) for r in g.sweep.runs] == [
+        ("passive@quarter_car", "baseline", "passive", "quarter_car", None),
+        ("my_ctl", "design", "my_ctl", "quarter_car", "passive@quarter_car"),
+    ]
+    assert g.points == t.groups[0].points and g.binary == str(tmp_path / "damperctl-sil-inproc")
+    (pl, chunk, gi), *_ = [x for x in su.tasks(t) if x[2] == 2]
+    assert pl["binary"] == g.binary and pl["binary_sha256"] != su.tasks(t)[0][0]["binary_sha256"]
+    # scored as one more case of the model, with its verdict
+    sc = sc_.score(t, [])
+    c = next(c for c in sc["controllers"] if c["case"] == "my_ctl")
+    assert c["external"]["dir"] == str(tmp_path) and c["verdict"] == "PASS"
+
+
+def test_add_controller_names_a_plant_no_model_runs_and_a_taken_name(tmp_path):
+    from damperctl.sil.external import ControllerError
+
+    s = su.load_suite(write(tmp_path))
+    with pytest.raises(ControllerError, match=r"no model of suite t runs plant half_car .*quarter: quarter_car"):
+        su.add_controller(s, _ctl(tmp_path, plant="half_car"))
+    with pytest.raises(ControllerError, match=r"name: hinf is a case of model quarter"):
+        su.add_controller(s, _ctl(tmp_path, name="hinf"))
+
+
+def _rows_of(t, gi, case, role, value, trips=0, status="ok"):
+    g = t.groups[gi]
+    return {
+        "_group": gi,
+        "model": g.model,
+        "road": g.road,
+        "condition": "iso_C_72kmh",
+        "seed": 1,
+        "box_point": "nominal",
+        "case": case,
+        "role": role,
+        "status": status,
+        "message": "",
+        "body_acc_wk_rms": value,
+        "supervisor_trips": trips,
+        "supervisor_state": 2 if trips else 1,
+        "supervisor_fault_reason": 16 if trips else 0,
+    }
+
+
+def test_merge_external_keeps_one_passive_car_and_checks_the_builds_agree(tmp_path):
+    s = su.load_suite(write(tmp_path))
+    t = su.add_controller(s, _ctl(tmp_path))
+    rows = [
+        _rows_of(t, 0, "passive@quarter_car", "baseline", 1.0),
+        _rows_of(t, 2, "passive@quarter_car", "baseline", 1.0),
+        _rows_of(t, 2, "my_ctl", "design", 0.9),
+    ]
+    out = su.merge_external(t, [dict(r) for r in rows])
+    assert [(r["case"], r["body_acc_wk_rms"]) for r in out] == [("passive@quarter_car", 1.0), ("my_ctl", 0.9)]
+    assert all("_group" not in r for r in out)
+    rows[1]["body_acc_wk_rms"] = 1.0 + 1e-12  # the controller's build drives another passive car
+    with pytest.raises(DamperctlError, match=r"passive car of quarter iso_C_72kmh seed 1 nominal differs"):
+        su.merge_external(t, [dict(r) for r in rows])
+
+
+def test_a_tripping_controller_fails_with_the_supervisor_verdict(tmp_path):
+    from damperctl.reports.suite_page import suite_page
+
+    s = su.load_suite(write(tmp_path))
+    t = su.add_controller(s, _ctl(tmp_path))
+    rows = [_rows_of(t, 0, "passive@quarter_car", "baseline", 1.0)]
+    rows += [dict(_rows_of(t, 2, "my_ctl", "design", 1.0, trips=n), seed=k) for k, n in ((1, 15), (2, 0), (3, 7))]
+    sc = sc_.score(t, su.merge_external(t, rows))
+    c = next(c for c in sc["controllers"] if c["case"] == "my_ctl")
+    assert c["supervisor"]["runs_tripped"] == 2 and c["supervisor"]["trips"] == 22
+    assert c["verdict"] == "FAIL"
+    assert c["reasons"][0] == (
+        "the firmware supervisor tripped on 2 of 3 runs (22 trips): fault OUTPUT (the controller's output was not finite)"
+    )
+    assert c["reasons"][1] == (
+        "iso_C_72kmh seed 1 nominal: the firmware supervisor tripped 15 times on my_ctl: fault OUTPUT "
+        "(the controller's output was not finite) (state at the end FAILSAFE)"
+    )
+    html = suite_page(sc, tmp_path).read_text()
+    assert "tripped on 2 of 3 runs" in html and "Out-of-tree controller my_ctl" in html

@@ -37,6 +37,7 @@ def leaderboard_rows(scores: dict) -> tuple:
         "travel flag",
         "robustness",
         "firmware cost",
+        "supervisor",
         "runs failed",
     ]
     rows, cls = [], []
@@ -51,6 +52,7 @@ def leaderboard_rows(scores: dict) -> tuple:
                     "1 (reference)",
                     "1 (reference)",
                     "1 (reference)",
+                    "-",
                     "-",
                     "-",
                     "-",
@@ -77,6 +79,10 @@ def leaderboard_rows(scores: dict) -> tuple:
             if fc and fc.get("controller_instructions") is not None
             else "no cost file entry"
         )
+        ext = c.get("external")
+        if ext and ext.get("bench", {}).get("median_ns") is not None:
+            cost = f"median step {ext['bench']['median_ns'] / 1e3:.2f} us (host bench, out of tree)"
+        sup = supervisor_cell(c.get("supervisor"))
         flag = {"text": "TRAVEL > passive", "cls": "fail"} if c.get("travel_flag") else {"text": "ok", "cls": "pass"}
         n_flag = len(c.get("travel_flag_conditions", []))
         n_cond = len(c.get("conditions", []))
@@ -84,7 +90,7 @@ def leaderboard_rows(scores: dict) -> tuple:
             [
                 c["model"],
                 {"text": c["case"], "cls": "l"},
-                {"text": c["controller"], "cls": "l"},
+                {"text": c["controller"] + (f" (out of tree: {ext['dir']})" if ext else ""), "cls": "l"},
                 c["actuator"],
                 interval_text(h.get("comfort", {})),
                 interval_text(h.get("travel", {})),
@@ -93,11 +99,25 @@ def leaderboard_rows(scores: dict) -> tuple:
                 {"text": f"{flag['text']}; above passive on {n_flag} of {n_cond} conditions", "cls": flag["cls"]},
                 rob_cell,
                 cost,
+                sup,
                 c["runs_failed"],
             ]
         )
-        cls.append("fail" if c.get("travel_flag") else "")
+        cls.append("fail" if c.get("travel_flag") or c.get("verdict") == "FAIL" else "")
     return head, rows, cls
+
+
+def supervisor_cell(sup) -> dict | str:
+    """The leaderboard's supervisor cell: 'no trips', or the runs it tripped on and the fault."""
+    if not sup or not sup.get("reported"):
+        return "not reported"
+    if not sup["runs_tripped"]:
+        return {"text": f"no trips in {sup['reported']} runs", "cls": "pass"}
+    return {
+        "text": f"tripped on {sup['runs_tripped']} of {sup['reported']} runs ({sup['trips']} trips, "
+        f"fault {sup['faults_text']}; at the end {', '.join(sup['states_at_end'])})",
+        "cls": "fail",
+    }
 
 
 def suite_page(scores: dict, out: Path) -> Path:
@@ -131,6 +151,16 @@ def suite_page(scores: dict, out: Path) -> Path:
     ]
     head, rows, cls = leaderboard_rows(scores)
     blocks.append({"table": (head, rows), "cls": cls, "id": "leaderboard-table"})
+    for c in scores["controllers"]:
+        if "verdict" in c:
+            blocks.append(
+                {
+                    "p": f"Out-of-tree controller {c['case']} ({c['external']['dir']}) on model {c['model']}: "
+                    f"{c['verdict']}" + ("" if not c["reasons"] else ":")
+                }
+            )
+            if c["reasons"]:
+                blocks.append({"ul": c["reasons"]})
     if run:
         blocks.append(
             {

@@ -114,6 +114,7 @@ def score(suite: Suite, rows: list) -> dict:
                     "params": run.params,
                     "scenario": g.scenario,
                     "actuator": run.sim_args[1] if run.sim_args else "ideal",
+                    **({"external": g.external} if g.external and run.role == "design" else {}),
                 }
             )
     out_ctl = []
@@ -124,6 +125,9 @@ def score(suite: Suite, rows: list) -> dict:
             entry["absolute"] = _passive_absolute(suite, rs)
             out_ctl.append(entry)
             continue
+        entry["supervisor"] = supervisor_summary(rs)
+        if "external" in c:
+            entry["verdict"], entry["reasons"] = external_verdict(entry, rs)
         entry["headline"] = _headline(suite, [r for r in rs if ok(r)])
         entry["conditions"] = _conditions(suite, [r for r in rs if ok(r)])
         b = _bound_of(c["params"])
@@ -174,6 +178,65 @@ def score(suite: Suite, rows: list) -> dict:
         "controllers": out_ctl,
         "acceptance": acceptance,
     }
+
+
+def supervisor_summary(rows: list) -> dict:
+    """The firmware supervisor over a controller's runs (the rows' ``supervisor_*`` columns,
+    sil.sweep.SUPERVISOR): runs in which it tripped, the trips, the fault bits of those runs
+    (OR'ed) and their states at the end; ``reported``: runs whose batch result carried the status."""
+    from ..sil.external import STATES, fault_text
+
+    rep = [r for r in rows if r.get("status") == sw.STATUS_OK and (r.get("supervisor_trips") or 0) >= 0]
+    hit = [r for r in rep if (r.get("supervisor_trips") or 0) > 0]
+    bits = 0
+    for r in hit:
+        bits |= int(r.get("supervisor_fault_reason") or 0)
+    return {
+        "reported": len(rep),
+        "runs_tripped": len(hit),
+        "trips": sum(int(r["supervisor_trips"]) for r in hit),
+        "fault_reason": bits,
+        "faults_text": fault_text(bits),
+        "states_at_end": sorted({STATES.get(r.get("supervisor_state"), str(r.get("supervisor_state"))) for r in hit}),
+    }
+
+
+def external_verdict(entry: dict, rows: list) -> tuple:
+    """PASS / FAIL and the reasons of an out-of-tree controller on the suite (``damperctl suite
+    --controller``): FAIL when a run failed or the firmware supervisor tripped on one (the reason
+    names where, how often, the fault and the state at the end: sil.external_run.supervisor_reason,
+    as ``damperctl try`` says it), the worst runs first."""
+    from ..sil.external_run import supervisor_reason
+
+    name = entry["case"]
+    reasons = []
+    bad = [r for r in rows if r["status"] != sw.STATUS_OK]
+    for r in bad[:5]:
+        reasons.append(f"{_where(r)}: run failed ({r['status']}): {r.get('message')}")
+    if len(bad) > 5:
+        reasons.append(f"... {len(bad)} runs failed in all")
+    sup = entry["supervisor"]
+    if sup["runs_tripped"]:
+        hit = sorted(
+            (r for r in rows if r["status"] == sw.STATUS_OK and (r.get("supervisor_trips") or 0) > 0),
+            key=lambda r: (-r["supervisor_trips"], _where(r)),
+        )
+        reasons.append(
+            f"the firmware supervisor tripped on {sup['runs_tripped']} of {sup['reported']} runs "
+            f"({sup['trips']} trips): fault {sup['faults_text']}"
+        )
+        for r in hit[:3]:
+            reasons.append(
+                supervisor_reason(
+                    _where(r), name, r["supervisor_trips"], int(r["supervisor_fault_reason"]), r["supervisor_state"]
+                )
+            )
+    return ("FAIL" if reasons else "PASS"), reasons
+
+
+def _where(r: dict) -> str:
+    seed = "" if r.get("seed") is None else f" seed {r['seed']}"
+    return f"{r['condition']}{seed} {r['box_point']}"
 
 
 def _rel(p):
@@ -336,6 +399,10 @@ def _attach_external(scores: dict) -> None:
             cost = {}
     for c in scores["controllers"]:
         if c["role"] != "design":
+            continue
+        if "external" in c:  # an out-of-tree controller: no robustness file; its cost is its bench's
+            c["robustness"] = None
+            c["firmware_cost"] = None
             continue
         rf = root() / "out" / "robustness" / f"{c['controller']}.json"
         c["robustness"] = None

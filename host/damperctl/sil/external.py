@@ -65,7 +65,8 @@ class Controller:
     u_max: list
     v_max: float
     mr: bool
-    binary: Path | None = None
+    binary: Path | None = None  # the firmware over LCM (damperctl try)
+    inproc: Path | None = None  # the in-process SIL with this controller (damperctl suite --controller)
     bench: dict = field(default_factory=dict)
 
 
@@ -199,6 +200,15 @@ def _cc() -> str:
     return cc
 
 
+def _cxx() -> str:
+    import os
+
+    cxx = os.environ.get("CXX") or shutil.which("c++") or shutil.which("g++")
+    if not cxx:
+        raise ControllerError("no C++ compiler found (c++, g++ or $CXX) to link the in-process SIL")
+    return cxx
+
+
 def _run(cmd, what: str, c: Controller, cwd: Path, timeout: float = 300.0):
     try:
         r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=timeout)
@@ -211,9 +221,11 @@ def _run(cmd, what: str, c: Controller, cwd: Path, timeout: float = 300.0):
 
 
 def build(c: Controller, out: Path, progress: bool = True) -> Controller:
-    """Compile the controller with the firmware core (-DFW_OUT_OF_TREE) into out/damperctl-fw,
-    after the compile check and the bench (module doc). Needs the project's CMake build (make
-    build) for the firmware's HAL, LCM and auth libraries."""
+    """Compile the controller with the firmware core (-DFW_OUT_OF_TREE) into out/damperctl-fw (the
+    firmware over LCM, ``damperctl try``) and out/damperctl-sil-inproc (the same objects linked
+    with the plant loop of the in-process SIL, ``damperctl suite --controller``), after the compile
+    check and the bench (module doc). Needs the project's CMake build (make build) for the
+    firmware's HAL, LCM and auth libraries and the simulator's library."""
     r = root()
     fw = r / "firmware"
     bdir = r / "build" / "cmake"
@@ -225,7 +237,10 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
         bdir / "auth" / "libdamperctl_auth.a",
         bdir / "libdamperctl_msgs_c.a",
     ]
-    missing = [p for p in [main_o, *libs] if not p.is_file()]
+    msgs_lib = libs[-1]  # the messages' encoders and decoders (the in-process SIL's too, as over LCM)
+    inproc_o = bdir / "sil" / "CMakeFiles" / "damperctl-sil-inproc.dir" / "inproc_main.cpp.o"
+    sim_lib = bdir / "sim" / "libdamperctl_sim.a"
+    missing = [p for p in [main_o, inproc_o, sim_lib, *libs] if not p.is_file()]
     if missing:
         raise ControllerError(f"{missing[0]}: missing: build the firmware first (make build)")
     import lcm
@@ -283,7 +298,7 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
             f"budget {BUDGET_FRACTION * period_ns / 1e3:.0f} us ({BUDGET_FRACTION:.0%} of the {period_ns / 1e3:.0f} us "
             f"period at {_rate():.0f} Hz)"
         )
-    objs = [str(main_o)]
+    objs = []
     for f in firmware_core_files(".c"):
         o = out / f"core_{f[:-2]}.o"
         _run(
@@ -304,6 +319,7 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
         [
             _cc(),
             "-O3",
+            str(main_o),
             *objs,
             str(out / "user.o"),
             str(out / "oot_designs.o"),
@@ -319,8 +335,27 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
         c,
         out,
     )
-    c.binary = binary
-    say(f"[controller] {c.name}: firmware {binary}", flush=True)
+    inproc = out / "damperctl-sil-inproc"
+    _run(
+        [
+            _cxx(),
+            "-O3",
+            str(inproc_o),
+            *objs,
+            str(out / "user.o"),
+            str(out / "oot_designs.o"),
+            str(sim_lib),
+            str(msgs_lib),
+            "-lm",
+            "-o",
+            str(inproc),
+        ],
+        "linking the in-process SIL",
+        c,
+        out,
+    )
+    c.binary, c.inproc = binary, inproc
+    say(f"[controller] {c.name}: firmware {binary}, in-process SIL {inproc}", flush=True)
     return c
 
 

@@ -70,6 +70,17 @@ def write_scenario(c: Controller, folder: Path, roads: list[str] | None = None, 
 METRICS = ("body_acc_wk_rms", "susp_travel_rms", "tyre_load_rms_ratio")
 
 
+def supervisor_reason(where: str, name: str, trips: int, fault_reason: int, state) -> str:
+    """The verdict's reason for a run in which the firmware supervisor tripped (``damperctl try``
+    and ``damperctl suite --controller``): where, how often, the fault bits named, the state at
+    the end (fw_state_t number or name)."""
+    st = STATES.get(state, state) if isinstance(state, int) else state
+    return (
+        f"{where}: the firmware supervisor tripped {trips} times on {name}: fault {fault_text(fault_reason)}"
+        f" (state at the end {st})"
+    )
+
+
 def _last_status(log: Path) -> dict:
     from . import lcmio
 
@@ -112,8 +123,7 @@ def run(
         }
         if sup.get("faults"):
             reasons.append(
-                f"{rd}: the firmware supervisor tripped {sup['faults']} times on {c.name}: fault {row['supervisor']['faults_text']}"
-                f" (state at the end {row['supervisor']['state']})"
+                supervisor_reason(rd, c.name, sup["faults"], int(sup.get("fault_reason", 0) or 0), sup.get("state"))
             )
         if mine and ref:
             ratios = {}

@@ -72,6 +72,10 @@ class Group:
     points: list  # [(point id, values, meta)] meta: condition, seed, box point id
     scenario: str  # scenario file (relative)
     scenario_name: str
+    # an out-of-tree controller's group (add_controller): its in-process SIL binary, and what the
+    # scores say of it ({"dir", "name", "bench"}); None: the project's build
+    binary: str | None = None
+    external: dict | None = None
 
 
 @dataclass
@@ -333,6 +337,47 @@ def load_suite(path) -> Suite:
     )
 
 
+def add_controller(suite: Suite, c) -> Suite:
+    """The suite restricted to the models whose designs run the plant of the out-of-tree
+    controller ``c`` (sil/external.py, built: ``c.inproc``), with, for each of their (model, road)
+    groups, one group more: the model's passive car and the controller on its plant (ideal
+    actuator), through ``c.inproc`` (the firmware core with the controller, the project's plant
+    loop). Its passive runs repeat the model group's (run_suite checks they agree and keeps one);
+    the controller is scored as one more case of the model (reports/suite_scores.py).
+    ControllerError when no model runs the plant or the name is a case of a model."""
+    import dataclasses
+
+    from .external import ControllerError
+
+    extra, models = [], []
+    for g in suite.groups:
+        mine = [r for r in g.sweep.designs if r.plant == c.plant]
+        if not mine:
+            continue
+        if any(r.run == c.name for r in g.sweep.runs):
+            raise ControllerError(
+                f"{c.folder / 'controller.yaml'}: name: {c.name} is a case of model {g.model} of suite "
+                f"{suite.name} ({', '.join(r.run for r in g.sweep.runs)}): choose another name"
+            )
+        base = next(r for r in g.sweep.runs if r.run == mine[0].baseline)
+        run = sw.Run(c.name, "design", c.name, c.plant, mine[0].params, baseline=base.run)
+        sweep = dataclasses.replace(g.sweep, name=f"{g.sweep.name}+{c.name}", runs=[base, run])
+        ext = {"name": c.name, "dir": str(c.folder), "plant": c.plant, "bench": dict(c.bench)}
+        extra.append(dataclasses.replace(g, sweep=sweep, binary=str(c.inproc), external=ext))
+        if g.model not in models:
+            models.append(g.model)
+    if not extra:
+        runs = sorted({f"{g.model}: {', '.join(sorted({r.plant for r in g.sweep.designs}))}" for g in suite.groups})
+        raise ControllerError(
+            f"{c.folder / 'controller.yaml'}: plant: no model of suite {suite.name} runs plant {c.plant} "
+            f"(the models' design plants: {'; '.join(runs)})"
+        )
+    groups = [g for g in suite.groups if g.model in models] + extra
+    return dataclasses.replace(
+        suite, groups=groups, roads={k: v for k, v in suite.roads.items() if any(g.road == k for g in groups)}
+    )
+
+
 def n_runs(suite: Suite) -> int:
     return sum(len(g.points) * len(g.sweep.runs) for g in suite.groups)
 
@@ -345,6 +390,8 @@ def tasks(suite: Suite):
     out = []
     for gi, g in enumerate(suite.groups):
         pl = sw.plan(g.sweep)
+        if g.binary:  # an out-of-tree controller's build (add_controller)
+            pl.update(binary=g.binary, binary_sha256=sw.binary_sha256(root(), g.binary))
         bare = [(pid, vals) for pid, vals, _ in g.points]
         for i in range(0, len(bare), suite.batch_points):
             out.append((pl, bare[i : i + suite.batch_points], gi))
@@ -370,17 +417,50 @@ def _annotate(suite: Suite, gi: int, rows: list) -> list:
         }
         row.update({k: v for k, v in r.items() if k != "point"})
         row["case"] = row.pop("run")
+        row["_group"] = gi  # run_suite's (merge_external), not a column
         out.append(row)
     return out
 
 
-def run_suite(path, workers=None, scheduler=None, out=None, progress=True):
+def merge_external(suite: Suite, rows: list) -> list:
+    """The rows of a run with an out-of-tree controller (add_controller): its groups' passive runs
+    went through the controller's build; where both are ok they must equal the model group's
+    passive runs through the project's build (the same plant loop; the passive firmware outputs
+    nothing), and are then dropped, so each passive car is one row. DamperctlError when they
+    differ (the two builds would not share the car)."""
+    key = lambda r: (r["model"], r["road"], r["condition"], r["seed"], r["box_point"], r["case"])  # noqa: E731
+    ours = {key(r): r for r in rows if not suite.groups[r["_group"]].binary}
+    out = []
+    for r in rows:
+        g = suite.groups[r.pop("_group")]
+        if g.binary and r["role"] == "baseline":
+            o = ours.get(key(r))
+            if o is not None and o["status"] == r["status"] == sw.STATUS_OK:
+                diff = [k for k in sorted(set(o) | set(r)) if k in sw.COUNTS or isinstance(o.get(k), float)]
+                diff = [k for k in diff if o.get(k) != r.get(k) and not (o.get(k) != o.get(k) and r.get(k) != r.get(k))]
+                if diff:
+                    raise DamperctlError(
+                        f"{g.binary}: the passive car of {r['model']} {r['condition']} seed {r['seed']} "
+                        f"{r['box_point']} differs from the project's build ({diff[0]}: {r.get(diff[0])!r} vs "
+                        f"{o.get(diff[0])!r}): rebuild the controller after `make build`"
+                    )
+            if o is not None:
+                continue
+        out.append(r)
+    return out
+
+
+def run_suite(path, workers=None, scheduler=None, out=None, progress=True, controller=None):
     """Run a suite file on Dask and write OUT/results.parquet -> (suite, rows, run info, out dir).
+    ``controller``: an out-of-tree controller, built (sil/external.build_controller): the suite's
+    models that run its plant, with it (``add_controller``); default OUT out/suite/<suite>+<name>.
     The scores, scores.json and the leaderboard are reports.suite_scores.finish's."""
     from .sweep_run import _n_workers, _start_cluster
 
     t0 = time.monotonic()
     suite = load_suite(path)
+    if controller is not None:
+        suite = add_controller(suite, controller)
     checked = {}
     for g in suite.groups:
         for r in g.sweep.runs:
@@ -388,7 +468,8 @@ def run_suite(path, workers=None, scheduler=None, out=None, progress=True):
     sw.check_nominal_plants(
         sw.Sweep("", suite.path, "", "grid", 0, None, {}, list(checked.values()), {}, 0, 0, 0, 0, "")
     )
-    out = Path(out) if out else root() / "out" / "suite" / suite.name
+    name = suite.name + (f"+{controller.name}" if controller is not None else "")
+    out = Path(out) if out else root() / "out" / "suite" / name
     out.mkdir(parents=True, exist_ok=True)
     todo = tasks(suite)
     total = n_runs(suite)
@@ -408,7 +489,7 @@ def run_suite(path, workers=None, scheduler=None, out=None, progress=True):
                 cluster.close()
         except Exception:  # noqa: BLE001 (shutting down: nothing left to save)
             pass
-    rows = sort_rows(rows)
+    rows = sort_rows(merge_external(suite, rows))
     write_results(out / "results.parquet", rows)
     info = {
         "runs": len(rows),
@@ -421,6 +502,8 @@ def run_suite(path, workers=None, scheduler=None, out=None, progress=True):
         # what ran: the firmware core with its generated gains and the simulator, one binary
         "binary_sha256": sw.binary_sha256(root()),
     }
+    if controller is not None:
+        info["controller_binary_sha256"] = sw.binary_sha256(root(), controller.inproc)
     return suite, rows, info, out
 
 

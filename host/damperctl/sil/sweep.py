@@ -459,11 +459,19 @@ def inproc_binary(root_dir: Path) -> Path:
     return Path(root_dir) / "build" / "cmake" / "sil" / "damperctl-sil-inproc"
 
 
-def binary_sha256(root_dir) -> str:
-    p = inproc_binary(root_dir)
+def binary_sha256(root_dir, binary=None) -> str:
+    """sha256 of the in-process SIL binary: the project's (``inproc_binary``), or ``binary`` (an
+    out-of-tree controller's build, sil/external.py)."""
+    p = Path(binary) if binary else inproc_binary(root_dir)
     if not p.exists():
-        raise DamperctlError(f"{p} missing: run `make build`")
+        raise DamperctlError(f"{p} missing: run `make build`" if not binary else f"{p} missing: rebuild the controller")
     return file_sha256(p)
+
+
+def plan_binary(pl: dict, root_dir) -> Path:
+    """The in-process SIL binary a plan's runs go through: its ``binary`` (an out-of-tree
+    controller built with the firmware core, sil/external.py), else the project's."""
+    return Path(pl["binary"]) if pl.get("binary") else inproc_binary(root_dir)
 
 
 def worker_root(hint: str) -> Path:
@@ -735,7 +743,11 @@ def ratio_columns(plant: dict) -> list:
     return cols
 
 
-COUNTS = ("steps", "commands_missing", "commands_invalid")
+# the firmware supervisor at the end of a run (the batch result's "supervisor", fw_app_status):
+# its trips (entries into FAILSAFE), its state (0 INIT, 1 RUN, 2 FAILSAFE, 3 PASSIVE) and the
+# FW_FAULT_* bits of its latest fault (sil.external.fault_text names them)
+SUPERVISOR = {"supervisor_trips": "faults", "supervisor_state": "state", "supervisor_fault_reason": "fault_reason"}
+COUNTS = ("steps", "commands_missing", "commands_invalid", *SUPERVISOR)
 
 
 def comfort_columns(plant: dict) -> list:
@@ -771,10 +783,11 @@ def run_points(pl: dict, pts: list) -> list:
     process. Returns one row (dict) per (point, run); a run that fails is a row with its status
     and message. Never raises for a run's failure (only when this worker cannot run at all)."""
     rdir = worker_root(pl["root"])
-    sha = binary_sha256(rdir)
+    exe = plan_binary(pl, rdir)
+    sha = binary_sha256(rdir, exe)
     if sha != pl["binary_sha256"]:
         raise DamperctlError(
-            f"worker {os.uname().nodename}: {inproc_binary(rdir)} differs from the client's "
+            f"worker {os.uname().nodename}: {exe} differs from the client's "
             f"build (sha256 {sha[:12]} vs {pl['binary_sha256'][:12]}): same commit, `make build`"
         )
     jobs, rows, plants = [], [], {}
@@ -804,7 +817,7 @@ def run_points(pl: dict, pts: list) -> list:
         timeout = 30 + len(jobs) * (pl["timeout_s"] + 5)
         try:
             p = subprocess.run(
-                [str(inproc_binary(rdir)), "--batch", "-"],
+                [str(exe), "--batch", "-"],
                 input=text,
                 capture_output=True,
                 text=True,
@@ -830,8 +843,9 @@ def run_points(pl: dict, pts: list) -> list:
             _failed_row(row, "error", f"no result from the batch process ({tail})")
             continue
         row.update(status=r["status"], exit_code=int(r["exit_code"]), message=r["message"])
+        sup = r.get("supervisor") or {}
         for k in COUNTS:
-            row[k] = int(r.get(k) or 0)
+            row[k] = int(sup.get(SUPERVISOR[k], -1)) if k in SUPERVISOR else int(r.get(k) or 0)  # -1: not reported
         if r["status"] == STATUS_OK:
             row.update(result_metrics(r, plant))
             flag_bump_stop(row, plant)
