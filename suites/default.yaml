@@ -4,8 +4,8 @@
 # box, 8 road seeds. Frozen: a changed file is a new version (docs/SUITE.md, "Versions").
 # `make suite` runs it (damperctl suite suites/default.yaml).
 suite: default
-version: 1
-description: every vehicle design vs passive on ISO A-D x 36/72/108 km/h, long-wave, hump, payload, bias; nominal car + payload x tyre corners; 8 seeds
+version: 2                        # v2: the MR quarter car's LQ designs (lq, lq_sa) added as baselines
+description: every vehicle design vs passive on ISO A-D x 36/72/108 km/h, long-wave, hump, payload, bias; nominal car + payload x tyre corners; 8 seeds; baselines skyhook, groundhook, LQ (MR quarter car)
 seeds: {first: 1, count: 8}       # ISO road seeds 1..8 (the deterministic roads run once)
 duration_s: 30.0                  # ISO records (the long-wave road: its own 60 s)
 timeout_s: 180.0
@@ -16,9 +16,10 @@ models:
   - {id: half, scenario: scenarios/half_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
   - {id: half_passenger, scenario: scenarios/half_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
   - {id: full, scenario: scenarios/full_car_hinf.yaml, cases: [hinf]}
-  # semi-active baselines on the MR-damper quarter car (skyhook, groundhook, clipped H-infinity):
-  # ISO roads, nominal car only (an MR run costs ~20x a quarter-car run)
-  - {id: quarter_mr, scenario: scenarios/quarter_mr.yaml, cases: [clipped, skyhook, groundhook], roads: [iso], points: [nominal]}
+  # semi-active baselines on the MR-damper quarter car (skyhook, groundhook, clipped H-infinity, and
+  # the project's LQ designs: the active LQ clipped, lq, and the LQ designed against the clipping,
+  # lq_sa): ISO roads, nominal car only (an MR run costs ~10x a quarter-car run)
+  - {id: quarter_mr, scenario: scenarios/quarter_mr.yaml, cases: [clipped, skyhook, groundhook, lq, lq_sa], roads: [iso], points: [nominal]}
 roads:
   - {id: iso, base: iso_C_72kmh, classes: [A, B, C, D], speeds_kmh: [36.0, 72.0, 108.0]}
   - {id: iso_C_72kmh_lf, base: iso_C_72kmh_lf, duration_s: 60.0}

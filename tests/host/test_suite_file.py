@@ -78,6 +78,12 @@ def test_shipped_suites_load_and_are_versioned():
     # the realistic actuator variant reaches the batch job of the *_act and *_real cases
     runs = {r.run: r for g in d.groups if g.model == "quarter" for r in g.sweep.runs}
     assert runs["hinf_act"].sim_args == ["--actuator", "realistic"] and runs["hinf"].sim_args == []
+    # the baselines of issue 24 are cases of the default suite: passive on every model, the
+    # H-infinity designs, and on the MR quarter car skyhook, groundhook and the LQ designs
+    cases = {(g.model, r.controller) for g in d.groups for r in g.sweep.runs}
+    assert {m for m, ctl in cases if ctl == "passive"} == {g.model for g in d.groups}
+    assert {("quarter", "quarter_hinf"), ("half", "half_hinf"), ("full", "full_car_hinf")} <= cases
+    assert {("quarter_mr", f"quarter_mr_{x}") for x in ("skyhook", "groundhook", "lq", "lq_sa")} <= cases
 
 
 def _synthetic(suite, travel, model="quarter", case="hinf"):

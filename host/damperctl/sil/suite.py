@@ -656,7 +656,7 @@ def estimate(path, out_json=None, points_per_group=1, progress=True) -> dict:
 
     suite = load_suite(path)
     t0 = time.monotonic()
-    groups, total_cpu, total_runs = [], 0.0, 0
+    groups, total_cpu, total_runs, total_py = [], 0.0, 0, 0.0
     g0 = suite.groups[0]  # warm-up, not timed: imports and caches (as sweep_bench's warm-up task)
     sw.run_points(sw.plan(g0.sweep), [(pid, vals) for pid, vals, _ in g0.points[:1]])
     for g in suite.groups:
@@ -665,9 +665,9 @@ def estimate(path, out_json=None, points_per_group=1, progress=True) -> dict:
         t = os.times()
         got = sw.run_points(pl, chunk)
         u = os.times()
-        cpu = (u.user + u.system + u.children_user + u.children_system) - (
-            t.user + t.system + t.children_user + t.children_system
-        )
+        py = (u.user + u.system) - (t.user + t.system)  # this process: plant files, jobs, metrics
+        batch = (u.children_user + u.children_system) - (t.children_user + t.children_system)  # the runs
+        cpu = py + batch
         n = len(got)
         bad = [f"{r['run']}: {r['status']} {r['message']}" for r in got if r["status"] != sw.STATUS_OK]
         runs = len(g.points) * len(g.sweep.runs)
@@ -681,14 +681,18 @@ def estimate(path, out_json=None, points_per_group=1, progress=True) -> dict:
                 "sample_runs": n,
                 "sample_failed": bad,
                 "cpu_s_per_run": per,
+                "cpu_s_per_run_python": py / n,
+                "cpu_s_per_run_batch": batch / n,
                 "cpu_s": per * runs,
             }
         )
         total_cpu += per * runs
+        total_py += py / n * runs
         total_runs += runs
         if progress:
             print(
-                f"[suite estimate] {g.model} {g.road}: {per * 1e3:.0f} ms CPU per run x {runs} runs"
+                f"[suite estimate] {g.model} {g.road}: {per * 1e3:.0f} ms CPU per run "
+                f"({batch / n * 1e3:.0f} ms the batch process) x {runs} runs"
                 + (f"; FAILED in the sample: {bad}" if bad else ""),
                 file=sys.stderr,
             )
@@ -697,6 +701,10 @@ def estimate(path, out_json=None, points_per_group=1, progress=True) -> dict:
         "version": suite.version,
         "runs": total_runs,
         "cpu_s": total_cpu,
+        # where it goes: this process (plant files of the points, jobs, the metric rows) and the
+        # batch processes (start-up, plant loop, firmware core, statistics)
+        "cpu_s_python": total_py,
+        "cpu_s_batch": total_cpu - total_py,
         "idle_wall_s_2_cores": total_cpu / 2.0,
         "idle_runs_per_s_2_cores": 2.0 * total_runs / total_cpu,
         "wall_s": time.monotonic() - t0,
