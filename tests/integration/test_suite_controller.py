@@ -41,7 +41,7 @@ limits: none
 def _suite(tmp_path, folder, workers=2):
     f = tmp_path / "ctl_suite.yaml"
     f.write_text(SUITE)
-    out = tmp_path / "o"
+    out = tmp_path / f"o{workers}"
     r = subprocess.run(
         [sys.executable, "-m", "damperctl", "suite", str(f), "--controller", str(folder), "--workers", str(workers)]
         + ["--out", str(out), "--no-progress"],
@@ -99,6 +99,16 @@ def test_the_example_scores_on_the_leaderboard(tmp_path):
     assert c["headline"]["travel"]["mean"] < 1.0
     html = (out / "index.html").read_text()
     assert "skyhook_c (out of tree:" in html and f"{h['mean']:.3f} [{h['lo']:.3f}, {h['hi']:.3f}]" in html
+    # one worker: the same results and scores
+    r1, out1 = _suite(tmp_path, mine, workers=1)
+    assert r1.returncode == 0, r1.stdout + r1.stderr
+    assert pq.read_table(out1 / "results.parquet").equals(pq.read_table(out / "results.parquet"))
+    s1 = json.loads((out1 / "scores.json").read_text())
+    for x in (s, s1):  # what the machine measured: the run's timing, the bench of each build
+        x.pop("run")
+        for c in x["controllers"]:
+            c.get("external", {}).pop("bench", None)
+    assert s1 == s
 
 
 def test_a_nan_controller_fails_with_the_supervisor_verdict(tmp_path):
