@@ -42,6 +42,15 @@ void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
         self->n_blocks2++;
         r += 2u;
     }
+    self->n_wide = 0;
+    for (; gains != NULL && gains->groups != NULL && k < gains->n_groups; k++) {
+        const fw_row_group_t *grp = &gains->groups[k];
+        if (grp->rows != 2u || grp->col0 != r || grp->ncol < 2u || r + grp->ncol > gains->nx) {
+            break;
+        }
+        self->n_wide++;
+        r += 2u;
+    }
     if (gains != NULL && gains->groups != NULL && k + 1u == gains->n_groups &&
         r + 1u == gains->nx && gains->groups[k].rows == 1u && gains->groups[k].col0 == r &&
         gains->groups[k].ncol == 1u) {
@@ -245,8 +254,28 @@ SS_KERNEL void block2(const float *a, const float *b, const float *c, float *x, 
     add_cx(cx, &c[1], nx, nu, s1);
 }
 
-/* The row groups after the leading 2x2 blocks (Schur, dense, or a modal form's single 1x1 row),
- * with run-time loop counts: not inlined, so that each specialized step stays small. */
+/* Two rows of a cluster's real Schur block (rows r, r + 1 reading the ncol states from r on; a,
+ * b, c, x already at row r): x[r..r+1] = A_g x[r..r+ncol) + B w, C x[k+1] accumulated on the way.
+ * The sums in the order of rows_generic's. In place: every state read before the two written. */
+SS_KERNEL void block2w(const float *a, unsigned ncol, const float *b, const float *c, float *x,
+                       const float *wr, unsigned nx, unsigned nu, unsigned nw, float *cx)
+{
+    float s0 = 0.0f, s1 = 0.0f;
+    unsigned j;
+    dot2(a, a + ncol, x, ncol, &s0, &s1);
+#pragma GCC unroll 12
+    for (j = 0; j < nw; j++) {
+        s0 += b[j] * wr[j];
+        s1 += b[nw + j] * wr[j];
+    }
+    x[0] = s0;
+    x[1] = s1;
+    add_cx(cx, &c[0], nx, nu, s0);
+    add_cx(cx, &c[1], nx, nu, s1);
+}
+
+/* The row groups after the fast ones (Schur, dense, or a modal form's single 1x1 row), with
+ * run-time loop counts: not inlined, so that each specialized step stays small. */
 static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const float *x, float *xn,
                          const float *y, const float *e, unsigned nw, unsigned nu, const float *a,
                          const float *b, float *cx)
@@ -359,9 +388,19 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
     for (k = 4u; k < n2; k++) {
         block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
     }
+    unsigned r = 2u * n2; /* the row after the fast groups; a, b past them */
+    a += 2u * r;
+    b += r * nw;
+#pragma GCC unroll 1
+    for (k = 0; k < self->n_wide; k++) {
+        const unsigned ncol = g->groups[n2 + k].ncol;
+        block2w(a, ncol, b, c + r, x + r, wr, nx, nu, nw, cx);
+        a += 2u * ncol;
+        b += 2u * nw;
+        r += 2u;
+    }
     if (self->rest != SS_REST_NONE) {
-        const unsigned r = 2u * n2;
-        const float *ar = a + 2u * r, *br = b + r * nw;
+        const float *ar = a, *br = b;
         if (self->rest == SS_REST_TAIL1) { /* the last 1x1 block of an odd-order modal form */
             float s0 = ar[0] * x[r];
 #pragma GCC unroll 12
@@ -377,7 +416,7 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
                 cxg[i] = cx[i];
                 eg[i] = (ny + i < nw) ? wr[ny + i] : 0.0f;
             }
-            rows_generic(g, n2, r, x, xn, y, eg, nw, nu, ar, br, cxg);
+            rows_generic(g, n2 + self->n_wide, r, x, xn, y, eg, nw, nu, ar, br, cxg);
 #pragma GCC unroll 4
             for (i = 0; i < nu; i++) {
                 cx[i] = cxg[i];

@@ -755,6 +755,137 @@ static void test_modal_fast_path_every_length(void **state)
     }
 }
 
+/* Cluster blocks (codegen/realize.py "block" form): nb2 modal 2x2 blocks, then the 4x4 real Schur
+ * block of a repeated complex pair stored as two row pairs (rows r, r+1 reading 4 columns from r;
+ * rows r+2, r+3 reading 2), then optionally a last 1x1 block: the row pairs take the fast path
+ * (n_wide = 2) and the step equals a double evaluation of the dense A the groups describe. A
+ * wrong pointer advance over a wide group, or a wide group read after its rows were written, is
+ * off by O(1). */
+static void check_cluster_rows(unsigned nb2, bool tail1)
+{
+    enum { NY = 2, NU = 1, NW = NY + NU, NXMAX = 2 * 3 + 4 + 1 };
+    static float Ap[4 * 3 + 8 + 4 + 1], B[NXMAX * NW], C[NU * NXMAX], D[NU * NY];
+    static fw_row_group_t groups[3 + 2 + 1];
+    const float u_min[NU] = {-8.0f}, u_max[NU] = {8.0f}, y_min[NY] = {-1e6f, -1e6f}, y_max[NY] = {1e6f, 1e6f};
+    const unsigned nx = 2u * nb2 + 4u + (tail1 ? 1u : 0u), r = 2u * nb2;
+    double Ad[NXMAX][NXMAX], x[NXMAX] = {0.0}, max_ex = 0.0, max_x = 0.0;
+    test_rng_t rng = {0xC1u + nb2 * 2u + (tail1 ? 1u : 0u)};
+    fw_gains_t g;
+    ss_controller_t c;
+    unsigned k, i, j, ng = 0, na = 0;
+    memset(&g, 0, sizeof(g));
+    memset(Ad, 0, sizeof(Ad));
+    for (k = 0; k < nb2; k++) {
+        const double rho = 0.8 + 0.15 * test_rng_uniform(&rng), th = 0.05 + test_rng_uniform(&rng);
+        const double blk[4] = {rho * cos(th), rho * sin(th), -rho * sin(th), rho * cos(th)};
+        for (i = 0; i < 4u; i++) {
+            Ap[na++] = (float)blk[i];
+            Ad[2u * k + i / 2u][2u * k + i % 2u] = (double)(float)blk[i];
+        }
+        groups[ng].rows = 2u;
+        groups[ng].col0 = (uint8_t)(2u * k);
+        groups[ng++].ncol = 2u;
+    }
+    {   /* [[T11, T12], [0, T22]], T11 and T22 the same rotation-scaling block (a repeated pair) */
+        const double blk[4] = {0.9 * cos(0.2), 0.9 * sin(0.2), -0.9 * sin(0.2), 0.9 * cos(0.2)};
+        for (i = 0; i < 2u; i++) { /* rows r, r+1: 4 columns from r */
+            for (j = 0; j < 4u; j++) {
+                const double v = (j < 2u) ? blk[2u * i + j] : test_rng_symmetric(&rng, 0.5);
+                Ap[na++] = (float)v;
+                Ad[r + i][r + j] = (double)(float)v;
+            }
+        }
+        for (i = 0; i < 2u; i++) { /* rows r+2, r+3: 2 columns from r+2 */
+            for (j = 0; j < 2u; j++) {
+                Ap[na++] = (float)blk[2u * i + j];
+                Ad[r + 2u + i][r + 2u + j] = (double)(float)blk[2u * i + j];
+            }
+        }
+        groups[ng].rows = 2u; groups[ng].col0 = (uint8_t)r; groups[ng++].ncol = 4u;
+        groups[ng].rows = 2u; groups[ng].col0 = (uint8_t)(r + 2u); groups[ng++].ncol = 2u;
+    }
+    if (tail1) {
+        Ap[na++] = 0.7f;
+        Ad[nx - 1u][nx - 1u] = (double)0.7f;
+        groups[ng].rows = 1u; groups[ng].col0 = (uint8_t)(nx - 1u); groups[ng++].ncol = 1u;
+    }
+    for (i = 0; i < NXMAX * NW; i++) {
+        B[i] = (float)test_rng_symmetric(&rng, (i % NW < NY) ? 1.0 : 1e-3);
+    }
+    for (i = 0; i < NU * NXMAX; i++) {
+        C[i] = (float)test_rng_symmetric(&rng, 10.0);
+    }
+    for (i = 0; i < NU * NY; i++) {
+        D[i] = (float)test_rng_symmetric(&rng, 1.0);
+    }
+    g.name = "cluster";
+    g.input_hash = "test";
+    g.nx = (uint8_t)nx;
+    g.ny = NY;
+    g.nu = NU;
+    g.dt = FW_DT_S;
+    g.A = Ap;
+    g.B = B;
+    g.C = C;
+    g.D = D;
+    g.u_min = u_min;
+    g.u_max = u_max;
+    g.y_min = y_min;
+    g.y_max = y_max;
+    g.output_kind = FW_OUTPUT_FORCE;
+    g.n_groups = (uint8_t)ng;
+    g.groups = groups;
+    g.anti_windup = 1u;
+    assert_null(ss_controller_check_gains(&g));
+    ss_controller_init(&c, &g);
+    assert_int_equal(c.n_blocks2, nb2);
+    assert_int_equal(c.n_wide, 2u);
+    assert_int_equal(c.rest, tail1 ? SS_REST_TAIL1 : SS_REST_NONE);
+    for (k = 0; k < 1000u; k++) {
+        float y[NY], u[NU];
+        double v = 0.0, w[NW], xn[NXMAX];
+        for (i = 0; i < NY; i++) {
+            y[i] = (float)test_rng_symmetric(&rng, 1.0);
+            w[i] = y[i];
+        }
+        assert_true(ss_controller_update(&c, y, u));
+        for (j = 0; j < nx; j++) {
+            v += (double)C[j] * x[j];
+        }
+        for (j = 0; j < NY; j++) {
+            v += (double)D[j] * (double)y[j];
+        }
+        w[NY] = ((v > 8.0) ? 8.0 : ((v < -8.0) ? -8.0 : v)) - v;
+        for (i = 0; i < nx; i++) {
+            double s = 0.0;
+            for (j = 0; j < nx; j++) {
+                s += Ad[i][j] * x[j];
+            }
+            for (j = 0; j < NW; j++) {
+                s += (double)B[i * NW + j] * w[j];
+            }
+            xn[i] = s;
+        }
+        for (i = 0; i < nx; i++) {
+            x[i] = xn[i];
+            max_ex = fmax(max_ex, fabs((double)ss_controller_state(&c)[i] - x[i]));
+            max_x = fmax(max_x, fabs(x[i]));
+        }
+    }
+    assert_true(max_x > 1.0);
+    assert_true(max_ex <= 1e-4 * max_x);
+}
+
+static void test_cluster_rows_fast_path(void **state)
+{
+    unsigned nb2;
+    (void)state;
+    for (nb2 = 0; nb2 <= 3u; nb2++) {
+        check_cluster_rows(nb2, false);
+        check_cluster_rows(nb2, true);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -770,6 +901,7 @@ int main(void)
         cmocka_unit_test(test_anti_windup_feeds_the_applied_output),
         cmocka_unit_test(test_check_groups),
         cmocka_unit_test(test_modal_fast_path_every_length),
+        cmocka_unit_test(test_cluster_rows_fast_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

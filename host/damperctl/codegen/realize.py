@@ -215,7 +215,8 @@ def _real_modal(F):
     """(V, blocks, cond): F V = V Blk with Blk block-diagonal, blocks [(size, block matrix, kind)]
     in a fixed order: complex pairs (by increasing frequency), real eigenvalues (decreasing), then
     the clusters of (numerically) repeated eigenvalues (kind "cluster": the real Schur form of
-    their invariant subspace, quasi-upper-triangular; whose eigenvectors rounding decides)."""
+    their invariant subspace, quasi-upper-triangular; whose eigenvectors rounding decides), then an
+    odd real eigenvalue's 1x1 block when there are clusters."""
     w, X = np.linalg.eig(F)
     scale = max(1.0, float(np.max(np.abs(w))))
     clusters, sep = _clusters(w, scale)
@@ -248,13 +249,16 @@ def _real_modal(F):
         lam = w[i]
         # F (vr + i vi) = (a + i b)(vr + i vi)  ->  F [vr vi] = [vr vi] [[a, b], [-b, a]]
         blocks.append((2, np.array([[lam.real, lam.imag], [-lam.imag, lam.real]]), "modal"))
-    for i in real:
+    # an odd real mode goes after the clusters: the firmware's fast path then runs the modal
+    # pairs, the clusters' row pairs and a single last 1x1 block (firmware/core/ss_controller.c)
+    odd = real[-1:] if multi and len(real) % 2 else []
+    for i in real[: len(real) - len(odd)]:
         v = X[:, i].real
         cols.append(v / np.linalg.norm(v))
         blocks.append((1, np.array([[w[i].real]]), "modal"))
     for c in multi:
         # the cluster's invariant subspace: an ordered real Schur form with the cluster first
-        # (selected by distance, which the decade of margin in _clusters makes unambiguous)
+        # (selected by distance, which the margin of _clusters' threshold makes unambiguous)
         centre = w[c]
 
         def pick(re, im, centre=centre):
@@ -264,9 +268,12 @@ def _real_modal(F):
         if sdim != len(c):
             return None, None, np.inf
         k = len(c)
-        Tc = np.triu(T[:k, :k], -1)
         cols += list(Z[:, :k].T)
-        blocks.append((k, Tc, "cluster"))
+        blocks.append((k, np.triu(T[:k, :k], -1), "cluster"))
+    for i in odd:
+        v = X[:, i].real
+        cols.append(v / np.linalg.norm(v))
+        blocks.append((1, np.array([[w[i].real]]), "modal"))
     V = np.column_stack(cols)
     return V, blocks, np.linalg.cond(V)
 
@@ -370,16 +377,24 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
         Vi = np.linalg.inv(V)
         Fz = sla.block_diag(*[b for _, b, _ in blocks])
         Hz, Cz = Vi @ H, C @ V
-        groups, r = [], 0
-        n_modal = sum(1 for _, _, kind in blocks if kind == "modal")
-        for rows, merged in _pair_rows([sz for sz, _, _ in blocks[:n_modal]]):
-            groups.append((rows, r, rows))
-            r += rows
-        for sz, Tc, _ in blocks[n_modal:]:  # a cluster: its rows read its columns from their own on
+        groups, r, i = [], 0, 0
+        while i < len(blocks):  # consecutive modal blocks: 1x1 ones in pairs; a cluster: its row pairs
+            j = i
+            while j < len(blocks) and blocks[j][2] == "modal":
+                j += 1
+            if j > i:
+                for rows, merged in _pair_rows([sz for sz, _, _ in blocks[i:j]]):
+                    groups.append((rows, r, rows))
+                    r += rows
+                i = j
+                continue
+            sz, Tc, _ = blocks[i]  # its rows read its columns from their own on
             end = r + sz
             for rows, merged in _pair_rows(_block_rows(Tc)):
                 groups.append((rows, r, end - r))
                 r += rows
+            i += 1
+        n_modal = sum(1 for _, _, kind in blocks if kind == "modal")
         form = "modal" if n_modal == len(blocks) else "block"  # block: modal with Schur blocks of clusters
     else:
         Ts, Z = sla.schur(F, output="real")
