@@ -30,10 +30,10 @@ typedef struct ss_controller {
                              * their own; a dense A is read from a copy) */
     float cx[FW_MAX_NU]; /* C x[cur], computed with x[cur] at the end of the previous step */
     unsigned
-        n_blocks2; /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
+        n_blocks2;   /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
     unsigned n_wide; /* then row pairs reading the columns from their own row on (the real Schur
                       * block of an eigenvalue cluster, codegen/realize.py): fast path too */
-    unsigned rest; /* after them: SS_REST_NONE, SS_REST_TAIL1 (one last 1x1 block of an
+    unsigned rest;   /* after them: SS_REST_NONE, SS_REST_TAIL1 (one last 1x1 block of an
                              * odd modal order: fast path too) or SS_REST_GENERIC (rows_generic) */
 } ss_controller_t;
 
