@@ -44,7 +44,7 @@ const char *fw_app_set_preview(fw_app_t *self, const fw_preview_gains_t *preview
     } else if (preview != NULL && self->gains->output_kind != FW_OUTPUT_FORCE) {
         why = "preview: the design's output is not an actuator force";
     } else if (preview != NULL) {
-        why = fw_preview_check(preview, self->gains->nu);
+        why = fw_preview_check(preview, self->gains->nu, self->gains->ny);
     }
     fw_preview_init(&self->preview, why == NULL ? preview : NULL);
     return why;
@@ -106,12 +106,14 @@ static fw_mode_t supervised_step(fw_app_t *self, const fw_sample_t *sample,
                 /* feedforward on top of the feedback, within the actuator's limits */
                 float ff[FW_MAX_NU];
                 unsigned a;
+                fw_preview_measure(&self->preview, sample->utime, sample->y);
                 fw_preview_step(&self->preview, sample->utime, ff);
                 for (a = 0; a < self->gains->nu; a++) {
                     float f = out->force[a] + ff[a];
                     f = (f > self->gains->u_max[a]) ? self->gains->u_max[a] : f;
                     out->force[a] = (f < self->gains->u_min[a]) ? self->gains->u_min[a] : f;
                 }
+                fw_preview_applied(&self->preview, out->force);
             }
             return FW_MODE_CONTROL;
         }
@@ -121,6 +123,7 @@ static fw_mode_t supervised_step(fw_app_t *self, const fw_sample_t *sample,
     }
     self->preview.alpha = 0.0f; /* fades in again after the recovery */
     controller_passive_output(self->gains->nu, out);
+    fw_preview_applied(&self->preview, out->force);
     return FW_MODE_FAILSAFE;
 }
 

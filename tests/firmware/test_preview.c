@@ -1,7 +1,10 @@
 /* Road preview feedforward (firmware/core/preview.h): perfect preview of a known sine through the
  * buffer (a tap i tap_step samples ahead gives the road that much later), the sensor's latency,
  * the frame fusion's noise reduction, and the fallback: invalid frames fade the feedforward out
- * and back in without a step. */
+ * and back in without a step. The wheelbase preview: a known estimator's output written a
+ * wheelbase ahead, read back by the taps (the rear axle's feedforward), its checks. A frame with
+ * a NaN height is refused and stops what was left of the previous one (no NaN reaches the
+ * feedforward). */
 #include <math.h>
 #include <string.h>
 
@@ -47,6 +50,7 @@ static float g_one[21];
 static fw_preview_gains_t one_tap(unsigned i)
 {
     fw_preview_gains_t g;
+    memset(&g, 0, sizeof(g)); /* the sensor's preview: no wheelbase estimator */
     memset(g_one, 0, sizeof(g_one));
     g_one[i] = 1.0f;
     g.design = "fixture";
@@ -218,6 +222,98 @@ static void test_app_adds_the_feedforward_to_the_feedback(void **state)
     }
 }
 
+
+/* Wheelbase preview with a one-state estimator r_hat_k = y_k + 0.5 u_k-1 (A = 0, B = [1, 0.5],
+ * c = 1), delay 20 samples, taps at 0, 10 and 20 samples: once faded in, the feedforward is
+ * r_hat(k - 20) + 10 r_hat(k - 10) + 100 r_hat(k); frames are ignored; a non-finite estimate
+ * forgets the road (the output stays finite and fades in again). */
+static void test_wheelbase_preview_reads_the_estimate_a_wheelbase_later(void **state)
+{
+    static const float taps[3] = {1.0f, 10.0f, 100.0f};
+    static const float eA[1] = {0.0f}, eB[2] = {1.0f, 0.5f}, ec[1] = {1.0f};
+    static float rhat[400];
+    fw_preview_gains_t g = one_tap(0);
+    fw_preview_t p;
+    fw_preview_frame_t fr;
+    float out[1], u = 0.0f;
+    int64_t k;
+    (void)state;
+    g.n_taps = 3;
+    g.tap_step = 10;
+    g.g = taps;
+    g.delay = 20;
+    g.n_est = 1;
+    g.n_est_in = 2;
+    g.est_A = eA;
+    g.est_B = eB;
+    g.est_c = ec;
+    assert_null(fw_preview_check(&g, 1, 1));
+    assert_non_null(fw_preview_check(&g, 1, 2)); /* inputs: ny + nu */
+    g.delay = 19;
+    assert_non_null(fw_preview_check(&g, 1, 1)); /* the last tap would need the future */
+    g.delay = 20;
+    fw_preview_init(&p, &g);
+    make_frame(&fr, 0, 0, 1, 0.0, NULL);
+    assert_false(fw_preview_on_frame(&p, &fr)); /* no sensor: frames ignored */
+    for (k = 0; k < 400; k++) {
+        const float y = 0.01f * sinf(0.05f * (float)k);
+        rhat[k] = y + 0.5f * u;
+        fw_preview_measure(&p, k * FW_PERIOD_US, &y);
+        fw_preview_step(&p, k * FW_PERIOD_US, out);
+        if (k < 20) {
+            assert_true(out[0] == 0.0f); /* the rear axle's road is not known yet */
+        }
+        if (k >= 20 + 60 && k < 300) { /* covered from k = 20, faded in 50 ms later */
+            const float want = rhat[k - 20] + 10.0f * rhat[k - 10] + 100.0f * rhat[k];
+            assert_true(p.alpha == 1.0f);
+            assert_true(fabsf(out[0] - want) < 1e-5f);
+        }
+        u = 0.001f * (float)(k % 7); /* [N] the command "sent" this period */
+        fw_preview_applied(&p, &u);
+        if (k == 300) {
+            const float bad = NAN;
+            fw_preview_measure(&p, (k + 1) * FW_PERIOD_US, &bad);
+            assert_true(p.alpha == 0.0f);
+            k++; /* that sample's measurement is done */
+            rhat[k] = 0.0f;
+            fw_preview_step(&p, k * FW_PERIOD_US, out);
+            assert_true(out[0] == 0.0f);
+        }
+        if (k > 301 && k < 301 + 20) {
+            assert_true(out[0] == 0.0f); /* a wheelbase of road to estimate again */
+        }
+    }
+    assert_true(p.alpha > 0.0f); /* back after the gap */
+}
+
+/* Frames every 10 samples, every third with a NaN height: refused (counted), and the buffer and
+ * the feedforward stay finite (the refused frame's copy stops the previous frame's resampling). */
+static void test_a_nan_frame_never_reaches_the_feedforward(void **state)
+{
+    fw_preview_gains_t g = one_tap(10);
+    fw_preview_t p;
+    fw_preview_frame_t fr;
+    float out[1];
+    int64_t k;
+    (void)state;
+    fw_preview_init(&p, &g);
+    for (k = 0; k < 3000; k++) {
+        if (k % 10 == 0) {
+            make_frame(&fr, k, 0, 1, 0.0, NULL);
+            if ((k / 10) % 3 == 2) {
+                fr.height[0][40] = NAN;
+                assert_false(fw_preview_on_frame(&p, &fr));
+            } else {
+                assert_true(fw_preview_on_frame(&p, &fr));
+            }
+        }
+        fw_preview_step(&p, k * FW_PERIOD_US, out);
+        assert_true(isfinite(out[0]));
+    }
+    assert_int_equal(p.frames_invalid, 100);
+    assert_true(p.alpha > 0.0f); /* the valid frames keep the horizon covered */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -225,6 +321,8 @@ int main(void)
         cmocka_unit_test(test_fusion_reduces_noise),
         cmocka_unit_test(test_dropout_fades_without_a_step),
         cmocka_unit_test(test_app_adds_the_feedforward_to_the_feedback),
+        cmocka_unit_test(test_wheelbase_preview_reads_the_estimate_a_wheelbase_later),
+        cmocka_unit_test(test_a_nan_frame_never_reaches_the_feedforward),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -241,6 +241,7 @@ int main(void)
             const fw_gains_t *g = NULL;
             fw_sample_t s;
             fw_command_t cmd;
+            uint32_t at;
             for (j = 0; j < fw_n_designs; j++) {
                 if (fw_designs[j]->name == pg->design || strcmp_eq(fw_designs[j]->name, pg->design)) {
                     g = fw_designs[j];
@@ -255,9 +256,12 @@ int main(void)
             put(" points 61\n");
             (void)fw_app_init(&app, g);
             (void)fw_app_set_preview(&app, pg);
-            for (step = 0; step < 42u; step++) {
+            /* a wheelbase preview (which ignores frames) covers its horizon once its estimator
+             * has run a wheelbase (pg->delay steps): measured at a frame step after that */
+            at = 40u + 10u * (((uint32_t)pg->delay + 9u) / 10u);
+            for (step = 0; step < at + 2u; step++) {
                 const bool frame = (step % 10u) == 0u;
-                const bool measured = step == 40u;
+                const bool measured = step == at;
                 make_input(g, step, &s);
                 if (frame) {
                     fr.utime = (int64_t)step * FW_PERIOD_US;

@@ -118,5 +118,8 @@ target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
 
 fw_image(damperctl_mps2_bench ${T}/mps2_an386/mps2_an386.ld
   SOURCES ${T}/bench/bench_main.c ${T}/mps2_an386/semihost.c ${T}/mps2_an386/vectors_mps2.c
-  OBJECTS t_core t_gen t_rt)
+  OBJECTS t_core t_gen t_rt
+  # never flashed (QEMU only): every design and the bench's own code and tables, above the
+  # flash image's 64 KiB since the half car's wheelbase preview (its estimator)
+  FLASH_BUDGET 81920)
 target_include_directories(damperctl_mps2_bench PRIVATE ${T}/mps2_an386)

@@ -230,6 +230,44 @@ def _preview_block(design, digest: str, n: str) -> str:
     s = pv.spec
     f = pv.figures
     nu, n_taps = pv.taps.shape
+    if pv.estimator is not None:  # wheelbase preview: the front road's estimator
+        est = pv.estimator
+        ne, ni = est.B.shape
+        est_arrays = (
+            _c_array(f"{n}_est_A", est.A.ravel())
+            + _c_array(f"{n}_est_B", est.B.ravel())
+            + _c_array(f"{n}_est_c", est.c)
+        )
+        est_row = f"    {pv.delay}, {ne}, {ni}, {n}_est_A, {n}_est_B, {n}_est_c\n"
+        head = (
+            f"/* wheelbase preview (synthesis/preview.py synthesize_wheelbase): H2 taps over {s['time_s']:g} s, every "
+            f"{s['tap_s']:g} s, on the front road estimated\n * {pv.delay} samples before the rear axle meets it "
+            f"(Kalman filter, {ne} states), for ISO {s['road_class']} at {s['speed_kmh']:g} km/h; predicted (sampled "
+            "loop, ratios to passive, with the\n * feedback alone in brackets): "
+            + ", ".join(
+                f"{k[: -len('_ratio_with_noise')]} {f[k]:.3f} ({f[k[: -len('_with_noise')].replace('_ratio', '_feedback_ratio')]:.3f})"
+                for k in f
+                if k.endswith("_ratio_with_noise")
+            )
+            + " */\n"
+        )
+    else:
+        est_arrays, est_row, head = "", "    0, 0, 0, 0, 0, 0\n", None
+    if head is not None:
+        return "".join(
+            [
+                '#include "preview.h"\n\n',
+                head,
+                _c_array(f"{n}_preview_g", pv.taps.ravel()),
+                est_arrays,
+                f"static const fw_preview_gains_t {n}_preview = {{\n",
+                f'    "{n}", "{digest}",\n',
+                f"    {nu}, {n_taps}, {pv.tap_step}, {n}_preview_g,\n",
+                f"    0, {_f32(1.0)}, {_f32(s['fade_s'])},\n",
+                est_row,
+                "};\n\n",
+            ]
+        )
     return "".join(
         [
             '#include "preview.h"\n\n',
@@ -242,7 +280,9 @@ def _preview_block(design, digest: str, n: str) -> str:
             f"static const fw_preview_gains_t {n}_preview = {{\n",
             f'    "{n}", "{digest}",\n',
             f"    {nu}, {n_taps}, {pv.tap_step}, {n}_preview_g,\n",
-            f"    0, {_f32(s['blend'])}, {_f32(s['fade_s'])}\n}};\n\n",
+            f"    0, {_f32(s['blend'])}, {_f32(s['fade_s'])},\n",
+            est_row,
+            "};\n\n",
         ]
     )
 

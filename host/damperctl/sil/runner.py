@@ -32,6 +32,7 @@ DEFAULT_SCENARIOS = [
     "scenarios/quarter_passenger_hinf.yaml",
     "scenarios/half_hinf.yaml",
     "scenarios/half_passenger_hinf.yaml",
+    "scenarios/half_preview.yaml",
     "scenarios/full_car_hinf.yaml",
     "scenarios/half_belgian_block.yaml",
     "scenarios/quarter_mr.yaml",

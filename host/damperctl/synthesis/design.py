@@ -210,6 +210,18 @@ def _referenced(load, target, by, key, **kw):
         raise ConfigError(e.path, f"{e.key} (in the file {by} names as {key})", e.value, e.problem) from None
 
 
+def _preview_roles(plant) -> dict:
+    """The outputs a wheelbase preview is designed for, by their declared roles: comfort (the
+    seats' accelerations, or the body's without seats), suspension travel, tyre load."""
+    sig = [plant.signal(o) for o in plant.default_outputs]
+    seats = [s.name for s in sig if s.role == "seat_acc"]
+    return {
+        "comfort": seats or [s.name for s in sig if s.role == "body_acc"],
+        "travel": [s.name for s in sig if s.role == "susp_travel"],
+        "tyre": [s.name for s in sig if s.role == "tyre_load"],
+    }
+
+
 def run_design(path, overrides: dict | None = None) -> Design:
     """Synthesize the design of file ``path``; ``overrides`` replaces top-level keys (tuning)."""
     path = Path(path)
@@ -304,7 +316,7 @@ def run_design(path, overrides: dict | None = None) -> Design:
         )
     preview = None
     if d["preview"] is not None:
-        from .preview import PREVIEW_SPEC, synthesize
+        from .preview import PREVIEW_SPEC, synthesize, synthesize_wheelbase
 
         spec = check(path, "preview", d["preview"], PREVIEW_SPEC)
         if clipped is not None or act is not None or plant.model.Bg is not None:
@@ -312,7 +324,10 @@ def run_design(path, overrides: dict | None = None) -> Design:
                 path, "preview", "...", "road preview is for a force-actuated car with the ideal actuator"
             )
         try:
-            preview = synthesize(plant, Kd, meas, dt, spec)
+            if spec["source"] == "wheelbase":
+                preview = synthesize_wheelbase(plant, Kd, meas, dt, spec, _preview_roles(plant))
+            else:
+                preview = synthesize(plant, Kd, meas, dt, spec)
         except ValueError as e:
             raise ConfigError(path, "preview", "...", str(e)) from None
     return Design(
