@@ -28,8 +28,8 @@ cases:
 limits:
   # issue 23: the rear seat's comfort with wheelbase preview alone at least 15 % better than the
   # same feedback without preview (and so with the noisy sensors)
-  - {road: iso_C_72kmh, metric: passenger_acc_wk_rms, op: "<=", value: 0.85, index: 1, ref: hinf, cases: [preview], source: wheelbase preview (issue 23), rear seat}
-  - {road: iso_C_72kmh, metric: passenger_acc_wk_rms, op: "<=", value: 0.85, index: 1, ref: hinf_noise, cases: [preview_noise], source: wheelbase preview with sensor noise, rear seat}
+  - {road: iso_C_72kmh, metric: passenger_acc_wk_rms, op: "<=", value: 0.85, index: 1, ref: hinf, cases: [preview], source: "wheelbase preview (issue 23), rear seat"}
+  - {road: iso_C_72kmh, metric: passenger_acc_wk_rms, op: "<=", value: 0.85, index: 1, ref: hinf_noise, cases: [preview_noise], source: "wheelbase preview with sensor noise, rear seat"}
   - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.1, source: travel (worst wheel)}
   - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: road holding (worst wheel)}
   - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, source: robustness}
