@@ -16,19 +16,20 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import scipy.signal  # noqa: E402
 
 from ..config.progress import Progress  # noqa: E402
 from ..config.root import root  # noqa: E402
 from ..config.tables import cell  # noqa: E402
 from ..models import roles as R  # noqa: E402
-from ..models.statespace import road_frequency_response  # noqa: E402
+from ..models.statespace import road_frequency_response, road_input_responses  # noqa: E402
 from ..sil import lcmio  # noqa: E402
 from ..sil.metrics import log_arrays  # noqa: E402
 from ..synthesis.analysis import closed_loop, linear_metrics, ratios  # noqa: E402
 from ..synthesis.design import run_design  # noqa: E402
 from ..synthesis.discrete import discrete_closed_loop  # noqa: E402
 from .acceptance import LIMITS  # noqa: E402
-from .plots import case_color, estimate_frf, hump_window, quantity  # noqa: E402
+from .plots import case_color, hump_window, quantity  # noqa: E402
 
 # scenario -> (design, comfort signals for the plots)
 FAMILY = {
@@ -130,38 +131,118 @@ FRF_NOTCH = 0.1  # bins where |H_model| < 0.1 x its band median (wheelbase-filte
 # the half car, where front and rear paths cancel) are excluded and counted
 
 
+def road_track_groups(plant, tracks=None):
+    """The independent road inputs of a plant: one group per track, [(lead, [(j, dx_m), ...])],
+    ``lead`` the road input of the track's front wheel (its log column is the track's reference
+    signal) and each member j of the track with its distance ``dx_m`` [m] behind the lead (it
+    sees the lead's road delayed by dx / V). ``tracks``: the track of each road input
+    (synthesis.analysis.road_tracks), None for one track under every wheel."""
+    roads = plant.model.roads
+    tr = [0] * len(roads) if tracks is None else list(tracks)
+    groups = []
+    for t in sorted(set(tr)):
+        js = [j for j in range(len(roads)) if tr[j] == t]
+        lead = min(js, key=lambda j: (roads[j].offset_m, j))
+        groups.append((lead, [(j, roads[j].offset_m - roads[lead].offset_m) for j in js]))
+    return groups
+
+
+def track_frequency_response(cl, freqs_hz, plant, groups, speed_mps):
+    """(n_out, n_tracks, n_f) model response of ``cl`` (inputs [r; r_dot; ...]) to each track's
+    lead road displacement, every wheel of the track seeing it delayed by its distance behind the
+    lead (``road_track_groups``)."""
+    f = np.asarray(freqs_hz, dtype=float)
+    H = road_input_responses(cl, f, len(plant.model.roads))  # (n_out, n_r, n_f)
+    out = np.zeros((H.shape[0], len(groups), len(f)), dtype=complex)
+    for t, (_, members) in enumerate(groups):
+        for j, dx in members:
+            out[:, t, :] += H[:, j, :] * np.exp(-2j * np.pi * f * dx / speed_mps)
+    return out
+
+
+def estimate_track_frf(arr, output, rate_hz, leads, nperseg=8192):
+    """Multi-input H1 estimate (n_tracks, n_f) of ``output`` against the road of each track's
+    lead wheel (log columns ``leads``): at each frequency H = S_rr^-1 S_ry, S_rr the (n_t, n_t)
+    cross-spectral matrix of the track inputs. On one track it is the single-input H1
+    S_ry / S_rr; on two partially coherent tracks it separates what each track causes (a
+    single-input estimate against one track would fold the other track's part into it)."""
+    r = [arr["road"][:, j] for j in leads]
+    y = arr["z"][output]
+    n = len(r)
+    f = None
+    G = None
+    Sy = None
+    for a in range(n):
+        fa, Pay = scipy.signal.csd(r[a], y, fs=rate_hz, nperseg=nperseg)
+        if G is None:
+            f = fa
+            G = np.zeros((len(f), n, n), dtype=complex)
+            Sy = np.zeros((len(f), n), dtype=complex)
+        Sy[:, a] = Pay
+        for b in range(n):
+            G[:, a, b] = scipy.signal.csd(r[a], r[b], fs=rate_hz, nperseg=nperseg)[1]
+    H = np.full((len(f), n), np.nan + 0j)
+    ok = np.abs(np.linalg.det(G)) > 0
+    H[ok] = np.linalg.solve(G[ok], Sy[ok][..., None])[..., 0]
+    return f, H.T
+
+
+def frf_check(arr, cl, plant, outputs, rate_hz, speed_mps, tracks=None, nperseg=FRF_NPERSEG):
+    """Worst |dB| difference over FRF_BAND between the multi-input H1 frequency response of each
+    output to each road track (``estimate_track_frf``, from the log arrays ``arr``) and the
+    model's (``track_frequency_response`` of ``cl``, the loop the firmware runs, outputs in the
+    order of ``outputs``). ``tracks``: the track of each road input (None: one track). Bins where
+    the model's |H| < FRF_NOTCH x its band median (the wheelbase filter's notches) are excluded
+    and counted; the result is the worst (output, track) pair, a dict with ``max_abs_db``,
+    ``at_hz``, ``output``, ``track_input`` (the lead road input) and ``pass``."""
+    groups = road_track_groups(plant, tracks)
+    leads = [g[0] for g in groups]
+    worst = None
+    for i, output in enumerate(outputs):
+        f, H = estimate_track_frf(arr, output, rate_hz, leads, nperseg=nperseg)
+        k = (f >= FRF_BAND[0]) & (f <= FRF_BAND[1])
+        Hm = track_frequency_response(cl, f[k], plant, groups, speed_mps)[i]
+        scale = np.max(np.abs(Hm))
+        for t in range(len(groups)):
+            if np.max(np.abs(Hm[t])) <= 1e-9 * scale:
+                continue  # the output does not respond to this track (roll on a one-track road)
+            keep = np.abs(Hm[t]) >= FRF_NOTCH * np.median(np.abs(Hm[t]))
+            err = np.abs(20 * np.log10(np.abs(H[t][k][keep]) / np.abs(Hm[t][keep])))
+            j = int(np.argmax(err))
+            res = {
+                "output": output,
+                "track_input": plant.model.roads[leads[t]].name,
+                "band_hz": list(FRF_BAND),
+                "max_abs_db": float(err[j]),
+                "at_hz": float(f[k][keep][j]),
+                "bins": int(k.sum()),
+                "notch_bins_excluded": int((~keep).sum()),
+                "tolerance_db": FRF_TOL_DB,
+            }
+            if worst is None or res["max_abs_db"] > worst["max_abs_db"]:
+                worst = res
+    worst["pass"] = bool(worst["max_abs_db"] <= FRF_TOL_DB)
+    return worst
+
+
 def sil_frf_check(scenario: str, design, plant_file: dict, outputs, out_root=None):
-    """Worst |dB| difference over 0.5-15 Hz between the H1 frequency response estimated from the
-    ISO-road SIL log of the H-infinity run and the host model's sampled closed loop."""
+    """Worst |dB| difference over 0.5-15 Hz between the frequency response estimated from the
+    ISO-road SIL log of the H-infinity run (per road track, ``frf_check``) and the host model's
+    sampled closed loop. The road's speed and tracks (``track_m``) are the scenario's."""
+    from ..sil.scenario import load_scenario
+    from ..synthesis.analysis import road_tracks
+
     log = (out_root or root() / "out") / scenario / "iso_C_72kmh__hinf.lcmlog"
     if not log.exists():
         return None
+    road = next(r for r in load_scenario(root() / "scenarios" / f"{scenario}.yaml").roads if r["id"] == "iso_C_72kmh")
     arr = log_arrays(lcmio.read_log(log), plant_file)
     plant = design.plant
-    worst = None
-    for output in outputs:
-        f, H = estimate_frf(arr, output, 1.0 / design.dt, nperseg=FRF_NPERSEG)
-        k = (f >= FRF_BAND[0]) & (f <= FRF_BAND[1])
-        cl = discrete_closed_loop(
-            plant, design.Kd, design.measurements, [output], design.dt, actuator=getattr(design, "actuator", None)
-        )
-        Hm = road_frequency_response(cl, f[k], len(plant.model.roads), road_gains(plant, f[k], 20.0))[0]
-        keep = np.abs(Hm) >= FRF_NOTCH * np.median(np.abs(Hm))
-        err = np.abs(20 * np.log10(np.abs(H[k][keep]) / np.abs(Hm[keep])))
-        i = int(np.argmax(err))
-        res = {
-            "output": output,
-            "band_hz": list(FRF_BAND),
-            "max_abs_db": float(err[i]),
-            "at_hz": float(f[k][keep][i]),
-            "bins": int(k.sum()),
-            "notch_bins_excluded": int((~keep).sum()),
-            "tolerance_db": FRF_TOL_DB,
-        }
-        if worst is None or res["max_abs_db"] > worst["max_abs_db"]:
-            worst = res
-    worst["pass"] = bool(worst["max_abs_db"] <= FRF_TOL_DB)
-    return worst
+    cl = discrete_closed_loop(
+        plant, design.Kd, design.measurements, list(outputs), design.dt, actuator=getattr(design, "actuator", None)
+    )
+    tracks = road_tracks(plant, road.get("track_m"))
+    return frf_check(arr, cl, plant, list(outputs), 1.0 / design.dt, road["speed_kmh"] / 3.6, tracks)
 
 
 def comfort_table(designs):
