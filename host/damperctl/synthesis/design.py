@@ -518,7 +518,13 @@ def _hinf(path, d, plant, meas, act=None):
         path,
         "road_filter",
         d["road_filter"],
-        {"corner_hz": Field(float, positive=True), "gain": Field(float, positive=True)},
+        {
+            "corner_hz": Field(float, positive=True),
+            "gain": Field(float, positive=True),
+            # one independent road disturbance per road input (synthesis/hinf.py), so the design
+            # sees the pitch and roll a delayed, two-track road excites; default one for all
+            "per_wheel": Field(bool, required=False, default=False),
+        },
     )
     bf = (
         None
@@ -551,6 +557,7 @@ def _hinf(path, d, plant, meas, act=None):
         accel_highpass_hz=hp,
         actuator=act,
         pade_order=d.get("actuator_pade_order") or 2,
+        road_per_wheel=bool(rf.get("per_wheel")),
     )
     try:
         Ks, _, gamma, gopt, _ = hinf.synthesize(P, len(meas), len(plant.model.actuators), d["gamma_factor"])

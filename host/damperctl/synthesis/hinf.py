@@ -11,7 +11,11 @@ Road: ISO 8608 roads are integrated white noise in velocity; the design road is
 r = a_r / (s + w_0) w_road with the corner w_0 at ISO 8608's lowest band (0.011 cycles/m, 0.1 Hz
 at 36 km/h), so the synthesis sees long-wave content that moves the body with the road
 (r_dot = -w_0 r + a_r w_road drives the tyre damper). Without it the low-frequency stroke is
-invisible to the design and a spring-cancelling controller looks optimal.
+invisible to the design and a spring-cancelling controller looks optimal. One road feeds every
+wheel by default (no wheelbase delay, no second track: the design never sees pitch or roll from
+the road); ``road_per_wheel`` (design key ``road_filter.per_wheel``) gives each road input its own
+filter and w_road_j, so the worst case covers every phase between the wheels, the delayed rear
+axle and the other track among them (the full car, docs/DESIGN_NOTES.md full_car_hinf).
 
 Body force (payload, load transfer): W_F(s) = g_F w_F / (s + w_F) at the body point of each
 actuator. Its weighted stroke makes a controller that cancels the spring's static stiffness
@@ -104,6 +108,7 @@ def generalized_plant(
     accel_highpass_hz=None,
     actuator=None,
     pade_order=2,
+    road_per_wheel=False,
 ):
     """Build the generalized plant P: [w; u] -> [z; y] (see module docstring).
 
@@ -114,7 +119,9 @@ def generalized_plant(
     ``accel_highpass_hz``: washout corner of the accelerometers [Hz] or None;
     ``actuator``: models.actuators.ActuatorDynamics between u and the car's force (None: ideal):
     its lag states and its delay as a Pade approximation of ``pade_order``, so u is the command
-    and W_u weighs the command.
+    and W_u weighs the command. ``road_per_wheel``: one road shaping filter and disturbance per
+    road input (independent wheels: every pitch and roll pattern of a delayed two-track road is
+    among them) instead of one road under every wheel.
     Returns (P, z_names, w_names).
     """
     model = plant.model
@@ -142,17 +149,32 @@ def generalized_plant(
         outputs=s_names,
         name="G",
     )
-    # road shaping state r_s: every road input sees it (wheelbase delays ignored in the design)
-    R = control.ss(
-        [[-road_w0]],
-        [[road_gain]],
-        np.vstack([np.ones((n_r, 1)), -road_w0 * np.ones((n_r, 1))]),
-        np.vstack([np.zeros((n_r, 1)), road_gain * np.ones((n_r, 1))]),
-        inputs=["w_road"],
-        outputs=[f"r{j}" for j in range(n_r)] + [f"rd{j}" for j in range(n_r)],
-        name="R",
-    )
-    blocks, w_names = [G, R], ["w_road"]
+    # road shaping state r_s: every road input sees it (wheelbase delays ignored in the design),
+    # or (road_per_wheel) one state and one disturbance per road input
+    if road_per_wheel and n_r > 1:
+        eye = np.eye(n_r)
+        R = control.ss(
+            -road_w0 * eye,
+            road_gain * eye,
+            np.vstack([eye, -road_w0 * eye]),
+            np.vstack([np.zeros((n_r, n_r)), road_gain * eye]),
+            inputs=[f"w_road{j}" for j in range(n_r)],
+            outputs=[f"r{j}" for j in range(n_r)] + [f"rd{j}" for j in range(n_r)],
+            name="R",
+        )
+        road_w = [f"w_road{j}" for j in range(n_r)]
+    else:
+        R = control.ss(
+            [[-road_w0]],
+            [[road_gain]],
+            np.vstack([np.ones((n_r, 1)), -road_w0 * np.ones((n_r, 1))]),
+            np.vstack([np.zeros((n_r, 1)), road_gain * np.ones((n_r, 1))]),
+            inputs=["w_road"],
+            outputs=[f"r{j}" for j in range(n_r)] + [f"rd{j}" for j in range(n_r)],
+            name="R",
+        )
+        road_w = ["w_road"]
+    blocks, w_names = [G, R], list(road_w)
     blocks.append(_actuator_block(actuator, n_a, pade_order, u_names, fa_names))
     for j in range(nF):
         wf = control.tf2ss(W.lowpass1(body_force["gain"], body_force["f_c"]))
