@@ -2,13 +2,16 @@
 # Weighted: the four strokes (W_zs; the rear ones apart, W_zs_rear), the four tyre deflections (W_zu),
 # the comfort accelerations heave, pitch and roll (W_zs2), the four actuator forces (W_u).
 # Robust structure as the other vehicle designs (docs/DESIGN_NOTES.md "Robust designs"): a body
-# force per corner, the long-wave road corner, a washout on every accelerometer, measurement noise.
-# Measured (make run, SIL over LCM, two-track ISO C 72 km/h, seed 8608; ratios to passive): heave
-# W_k 0.857, roll W_e 0.901, pitch W_e 0.867, overall value 0.858, stroke 1.088 / 1.072 / 1.279 /
-# 1.262 and tyre load 1.038 / 1.032 / 1.137 / 1.143 (fl fr rl rr); 8 seeds: heave 0.856 +- 0.004
-# (sd). Issue 19's heave target 0.72 is beyond the corner comfort bound at travel <= passive and
-# tyre load <= 1.1 x passive (0.785 front, 0.803 rear: `damperctl bound examples/full_car_corners/
-# front.yaml`); the weights are the half car's (docs/DESIGN_NOTES.md, full_car_hinf).
+# force per corner, the long-wave road corner, a washout on every accelerometer, measurement noise;
+# the design road is one road per wheel (road_filter.per_wheel), so the synthesis sees pitch and roll.
+# Tuned constraints first (2026-12-22): travel <= passive and tyre load <= 1.1 x passive at every
+# corner, then the best comfort left. Measured 2026-12-22 (make run's scenario, SIL over LCM through
+# the firmware, two-track ISO C 72 km/h, seed 8608, ratios to passive; machine at load ~8 on 2 cores):
+# heave W_k 0.957, roll W_e 0.798, pitch W_e 0.868, overall value 0.953, stroke 0.975 / 0.974 /
+# 0.963 / 0.961 and tyre load 1.007 / 1.007 / 1.048 / 1.050 (fl fr rl rr); long-wave road stroke
+# <= 0.987, tyre load <= 1.047. Issue 19's heave target 0.72 is beyond the corner comfort bound at
+# these constraints (0.785 front, 0.803 rear: `damperctl bound examples/full_car_corners/front.yaml`);
+# this design takes 20-22 % of that bound's gain over passive (docs/DESIGN_NOTES.md, full_car_hinf).
 design: full_car_hinf
 description: full car, measured chassis heave, pitch and roll accelerations + the four suspension deflections, four actuators
 plant: params/full_car.yaml
@@ -25,7 +28,7 @@ sensor_ranges:
 scaling: {force: 1000.0, body_acc: 1.0, pitch_acc: 1.0, roll_acc: 1.0,
           susp_travel_fl: 100.0, susp_travel_fr: 100.0, susp_travel_rl: 100.0, susp_travel_rr: 100.0,
           tyre_defl_fl: 100.0, tyre_defl_fr: 100.0, tyre_defl_rl: 100.0, tyre_defl_rr: 100.0}
-road_filter: {corner_hz: 0.1, gain: 1.0}
+road_filter: {corner_hz: 0.1, gain: 1.0, per_wheel: true}   # one design road per wheel: the synthesis sees pitch and roll
 body_force: {f_c: 0.2214, gain: 12.68}
 accel_highpass: {f_c: 0.2838}
 performance:
@@ -41,9 +44,9 @@ performance:
   - {signal: pitch_acc, weight: W_zs2}
   - {signal: roll_acc, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 0.3921, gain: 0.9771}
-  W_zs_rear: {type: lowpass2, f_c: 0.7316, gain: 5.314}
-  W_zu: {type: bandpass2, f_hi: 11870.0, f_lo: 314.4, gain: 0.51}
+  W_zs: {type: lowpass2, f_c: 2.0, gain: 11.43}
+  W_zs_rear: {type: lowpass2, f_c: 2.0, gain: 38.26}
+  W_zu: {type: bandpass2, f_hi: 14.0, f_lo: 6.0, gain: 80.0}   # the wheel hop, where the tyre load grows
   W_zs2: {type: bandpass2, f_hi: 24.28, f_lo: 2.651, gain: 62.34}
   W_u: {type: highpass1, f_c: 7.167, gain: 39.17}
   W_n: {type: constant, gain: 0.7571}

@@ -159,7 +159,7 @@ def test_vehicle_design_meets_the_robustness_limits(name):
 @pytest.mark.parametrize("name", sorted(COMFORT_NOT_MET))
 @pytest.mark.xfail(
     strict=True,
-    reason="full_car_hinf: nominal heave W_k 0.86 x passive, box limit 0.85 (the corner comfort bound at its travel and tyre limits is 0.785-0.803)",
+    reason="full_car_hinf: nominal heave W_k 0.957 x passive (tuned to travel <= passive, tyre load <= 1.1 x passive), box limit 0.85 (the corner comfort bound at those limits is 0.785-0.803)",
 )
 def test_box_comfort_limit_not_met_yet(name):
     """The box's worst W_k limit for the designs listed in COMFORT_NOT_MET: expected to fail (strict:
