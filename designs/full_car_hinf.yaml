@@ -12,6 +12,7 @@
 # <= 0.987, tyre load <= 1.047. Issue 19's heave target 0.72 is beyond the corner comfort bound at
 # these constraints (0.785 front, 0.803 rear: `damperctl bound examples/full_car_corners/front.yaml`);
 # this design takes 20-22 % of that bound's gain over passive (docs/DESIGN_NOTES.md, full_car_hinf).
+# SIL full_car_hinf iso_C_72kmh hinf: W_k 0.957, travel 0.975, tyre 1.050 x passive
 design: full_car_hinf
 description: full car, measured chassis heave, pitch and roll accelerations + the four suspension deflections, four actuators
 plant: params/full_car.yaml
