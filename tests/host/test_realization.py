@@ -128,15 +128,23 @@ def test_repeated_eigenvalues_get_schur_blocks_not_a_dense_schur_form():
 
 
 def test_separation_inside_every_cluster_band_falls_back_to_schur_with_a_note():
-    """Eigenvalue pairs 1e-6, 1e-5 and 1e-4 apart (relative) leave no cluster threshold with half a
-    decade of margin: the Schur form, and the header's note says why."""
-    lam = [0.9, 0.9 + 0.9e-6, 0.8, 0.8 + 0.9e-5, 0.7, 0.7 + 0.9e-4]
+    """Eigenvalue pairs whose separations run from 1e-6 to 1e-4 (relative) in quarter-decade steps
+    leave no cluster threshold with a factor CLUSTER_MARGIN of margin: the Schur form, and the
+    header's note says why."""
+    lam = []
+    for k in range(9):
+        base = 0.95 - 0.05 * k
+        lam += [base, base + 1e-6 * 10 ** (k / 4)]
     rng = np.random.default_rng(5)
-    T = rng.normal(size=(6, 6))
+    n = len(lam)
+    T = rng.normal(size=(n, n))
     A = T @ np.diag(lam) @ np.linalg.inv(T)
-    B, C, D = rng.normal(size=(6, 1)), rng.normal(size=(1, 6)), np.zeros((1, 1))
+    # as many inputs and outputs as pairs: no mode of a close pair is (nearly) uncontrollable, so
+    # the minimal part keeps every state
+    B, C, D = rng.normal(size=(n, 9)), rng.normal(size=(9, n)), np.zeros((9, 9))
     r = realize(A, B, C, D, anti_windup=False)
-    assert r.form == "schur" and any("CLUSTER_SEPS" in n for n in r.notes)
+    assert r.order == n
+    assert r.form == "schur" and any("CLUSTER_GRID" in note for note in r.notes)
     G0 = freq_response(A, B, C, D, 1e-3, F_HZ)
     assert _rel_err(freq_response(*r.original_form(), 1e-3, F_HZ), G0) < 1e-6
 

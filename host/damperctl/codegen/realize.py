@@ -33,9 +33,10 @@ From the synthesized discrete controller (Ak, Bk, Ck, Dk), x+ = Ak x + Bk y, u =
    threshold form one cluster, realized as the real Schur form of its invariant subspace (an
    ordered Schur decomposition with the cluster first), a block of its own among the modal ones
    (form "block"). Whether two eigenvalues are one cluster, and whether a pair is real or
-   complex, is a structural decision: the threshold is the first of CLUSTER_SEPS with no
-   separation within half a decade of it; with none, the whole controller gets the Schur form and
-   a note. A condition number within 10x of COND_MAX is noted.
+   complex, is a structural decision: a threshold qualifies (CLUSTER_GRID, 1e-6 .. 1e-4 relative)
+   when no separation lies within a factor CLUSTER_MARGIN of it; the finest qualifying clustering
+   whose basis has cond <= COND_MAX is taken; with none, the whole controller gets the Schur form
+   and a note. A condition number within 10x of COND_MAX is noted.
 
 The result is what firmware/core/fw_gains.h describes: A by row groups, B = [Bk L], C, D.
 """
@@ -50,8 +51,10 @@ import scipy.linalg as sla
 COND_MAX = 1.0e3  # modal form only when cond(V) <= this (DESIGN_NOTES.md, "Realization")
 HSV_ZERO = 1.0e-12  # Hankel singular values below this x the largest: non-minimal states
 HSV_KEEP = 1.0e-9  # above this x the largest: states kept; in between: no clean gap, keep all
-# cluster thresholds (relative eigenvalue separation), tried in order (_clusters): half decades
-CLUSTER_SEPS = (1.0e-6, 3.16e-6, 1.0e-5, 3.16e-5, 1.0e-4)
+# cluster thresholds (relative eigenvalue separation) tried in order (_clusterings), 1e-6 .. 1e-4 in
+# 1/20 decade steps; a threshold needs no separation within CLUSTER_MARGIN of it either way
+CLUSTER_GRID = tuple(1.0e-6 * 10 ** (k / 20) for k in range(41))
+CLUSTER_MARGIN = 2.0
 
 
 @dataclass
@@ -177,20 +180,29 @@ def anti_windup_gain(A, C):
     return _dare_gain(A, C, np.eye(A.shape[0]), np.eye(C.shape[0]))
 
 
-def _clusters(w, scale):
-    """(Eigenvalue clusters: index lists, closed under conjugation; the threshold used) or
-    (None, None). The threshold is the first of CLUSTER_SEPS with no separation within half a
-    decade of it either way: eigenvalues closer than it are one cluster (transitively; a conjugate
-    pair that close to the real axis too), those farther are apart by > 3x the threshold, so no
-    separation rounding can move decides. No such threshold: (None, None)."""
-    n = len(w)
+def _clusterings(w, scale):
+    """Every way to cluster the eigenvalues with margin, smallest threshold first: a list of
+    (clusters: index lists closed under conjugation, threshold). A threshold t of CLUSTER_GRID
+    qualifies when no separation lies within a factor CLUSTER_MARGIN of it either way:
+    eigenvalues closer than t are one cluster (transitively; a conjugate pair that close to the
+    real axis too), all others are apart by > CLUSTER_MARGIN t, so no rounding of the eigenvalues
+    (~1e-8, CLUSTER_GRID starts 100x above) moves a separation across it."""
     near = np.abs(w[:, None] - w[None, :]) / scale
     np.fill_diagonal(near, np.inf)
-    band = np.sqrt(10.0)
-    free = [t for t in CLUSTER_SEPS if not np.any((near >= t / band) & (near < t * band))]
-    if not free:
-        return None, None
-    sep = free[0]
+    out, seen = [], set()
+    for t in CLUSTER_GRID:
+        if np.any((near >= t / CLUSTER_MARGIN) & (near < t * CLUSTER_MARGIN)):
+            continue
+        c = _clusters_at(w, near, t)
+        key = tuple(tuple(sorted(g)) for g in sorted(c))
+        if key not in seen:
+            seen.add(key)
+            out.append((c, t))
+    return out
+
+
+def _clusters_at(w, near, sep):
+    n = len(w)
     parent = list(range(n))
 
     def find(i):
@@ -208,10 +220,10 @@ def _clusters(w, scale):
     groups: dict[int, list[int]] = {}
     for i in range(n):
         groups.setdefault(find(i), []).append(i)
-    return list(groups.values()), sep
+    return list(groups.values())
 
 
-def _real_modal(F):
+def _real_modal(F, cond_max=COND_MAX):
     """(V, blocks, cond): F V = V Blk with Blk block-diagonal, blocks [(size, block matrix, kind)]
     in a fixed order: complex pairs (by increasing frequency), real eigenvalues (decreasing), then
     the clusters of (numerically) repeated eigenvalues (kind "cluster": the real Schur form of
@@ -219,9 +231,17 @@ def _real_modal(F):
     odd real eigenvalue's 1x1 block when there are clusters."""
     w, X = np.linalg.eig(F)
     scale = max(1.0, float(np.max(np.abs(w))))
-    clusters, sep = _clusters(w, scale)
-    if clusters is None:
-        return None, None, np.inf
+    best = (None, None, np.inf)
+    for clusters, sep in _clusterings(w, scale):  # the finest clustering whose basis is conditioned
+        V, blocks, cond = _modal_basis(F, w, X, scale, clusters, sep)
+        if V is not None and cond <= cond_max:
+            return V, blocks, cond
+        if V is not None and cond < best[2]:
+            best = (V, blocks, cond)
+    return best
+
+
+def _modal_basis(F, w, X, scale, clusters, sep):
     single = {c[0] for c in clusters if len(c) == 1} | {
         i
         for c in clusters
@@ -366,10 +386,10 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
         T2 = Ti2 = np.eye(Ar.shape[0])
     F, H, C = Ti2 @ Ar @ T2, Ti2 @ H, Cr @ T2
     L_synth = (T @ T2 @ Ti2 @ L) if anti_windup else None  # in the synthesized coordinates (x = T z)
-    V, blocks, cond = _real_modal(F)
+    V, blocks, cond = _real_modal(F, cond_max)
     if V is None:
         notes.append(
-            "eigenvalue separations inside every band of CLUSTER_SEPS (or no ordered Schur split): real Schur form"
+            "no eigenvalue clustering with margin (CLUSTER_GRID, CLUSTER_MARGIN) gives a modal basis: real Schur form"
         )
     elif cond_max / 10 < cond <= cond_max:
         notes.append(f"modal eigenvector condition number {cond:.3g} within 10x of COND_MAX ({cond_max:.0e})")
