@@ -20,22 +20,30 @@ cases:
   # delay + rate limit): the ideal-actuator design on it, and the design made for it
   - {id: hinf_real, controller: quarter_hinf, actuator: realistic}
   - {id: hinf_act, controller: quarter_hinf_act, actuator: realistic}
+  # baselines of the benchmark (issue 24): the skyhook and groundhook laws on the ideal force
+  # actuator (method law, not clipped: designs/quarter_skyhook.yaml, quarter_groundhook.yaml)
+  - {id: skyhook, controller: quarter_skyhook}
+  - {id: groundhook, controller: quarter_groundhook}
 frequency_response: {road: iso_C_72kmh, output: body_acc, f_lo: 0.3, f_hi: 30.0}
 # Acceptance limits: the verdict of `make run` and of `damperctl try` (reports/acceptance.py).
 # Each is a ratio to the passive case of the same road unless `ref: null` (an absolute value, SI);
 # a per-wheel or per-seat metric counts its worst entry; `cases` empty: every case but passive.
+# The project's designs (hinf*) carry the acceptance; the skyhook / groundhook baselines only the
+# constraint their gain was tuned under (designs/quarter_skyhook.yaml, quarter_groundhook.yaml).
 limits:
   - {road: iso_C_72kmh, metric: body_acc_wk_rms, op: "<=", value: 0.70, cases: [hinf, hinf_act], source: comfort target}
-  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, source: no more travel than passive}
-  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: road holding}
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [hinf, hinf_real, hinf_act], source: no more travel than passive}
+  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: road holding}
+  # the baselines' tuning constraint (their design files): no more travel than passive
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [skyhook, groundhook], source: baseline tuning constraint}
   # the SIL frequency response within 1 dB of the host model, 0.5-15 Hz (family report)
-  - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, source: SIL vs linear model (dB)}
+  - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, cases: [hinf, hinf_real, hinf_act], source: SIL vs linear model (dB)}
   # a 60 s ISO run's log, every case [MB]
   - {road: iso_C_72kmh, metric: log_mb, op: "<", value: 10.0, ref: null, cases: ["*"], source: log size (MB)}
   # robustness roads: payload sag no worse than passive, a bias leaves little force and stroke
-  - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, source: robustness}
-  - {road: accel_bias, metric: force_final, op: "<=", value: 100.0, ref: null, source: robustness (N)}
-  - {road: accel_bias, metric: susp_travel_final, op: "<=", value: 0.005, ref: null, source: robustness (m)}
-  - {road: iso_C_72kmh_lf, metric: susp_travel_rms, op: "<=", value: 1.0, source: robustness}
-  - {road: iso_C_72kmh_lf, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: robustness}
+  - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: robustness}
+  - {road: accel_bias, metric: force_final, op: "<=", value: 100.0, ref: null, cases: [hinf, hinf_real, hinf_act], source: robustness (N)}
+  - {road: accel_bias, metric: susp_travel_final, op: "<=", value: 0.005, ref: null, cases: [hinf, hinf_real, hinf_act], source: robustness (m)}
+  - {road: iso_C_72kmh_lf, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [hinf, hinf_real, hinf_act], source: robustness}
+  - {road: iso_C_72kmh_lf, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: robustness}
   - {road: iso_C_72kmh_lf, metric: body_acc_wk_rms, op: "<=", value: 0.72, cases: [hinf, hinf_act], source: robustness}

@@ -39,7 +39,7 @@ COMMON_SPEC = {
     "parameters": Field(dict, required=False, default={}),
     # acceptance limits of `damperctl try` (reports/acceptance.py), beside the scenario's defaults
     "limits": Field(list, required=False, default=[]),
-    "method": Field(str, choices=("hinf", "lqg", "semiactive")),
+    "method": Field(str, choices=("hinf", "lqg", "semiactive", "law")),
     "measurements": Field(list),
     "sensor_ranges": Field(dict),
     "discretization": Field(dict),
@@ -82,6 +82,11 @@ METHOD_SPECS = {
         # [N] limit of f_c (u_min/u_max of the header); the modified clipped law gives v_max at it
         "force_limit": Field(float, positive=True, hi=1e6, required=False, default=None),
     },
+    # the same laws on a force-actuated car, not clipped (active skyhook / groundhook baselines)
+    "law": {
+        "law": Field(dict),
+        "estimator": Field(dict),
+    },
 }
 DESIGN_SPEC = {**COMMON_SPEC, **METHOD_SPECS["hinf"]}  # kept for tuning overrides
 WEIGHT_NAMES = ("W_zs", "W_zu", "W_zs2", "W_u", "W_n")
@@ -108,6 +113,7 @@ class Design:
     known_input: str | None = None
     actuator: object = None  # models.actuators.ActuatorDynamics the design is for (None: ideal)
     preview: object = None  # synthesis.preview.PreviewGains: the road preview feedforward (None: none)
+    law: dict | None = None  # method law: the checked law (synthesis/semiactive.py)
 
     @property
     def order(self):
@@ -121,11 +127,14 @@ class Design:
                 f"{self.name}: semi-active {law['type']} law ({pars}), order {self.order}, discrete at "
                 f"{1 / self.dt:.0f} Hz, MR voltage by the {self.clipped['voltage_law']} law"
             )
-        head = (
-            f"{self.name}: gamma {self.gamma:.4g} (opt {self.gamma_opt:.4g})"
-            if self.method == "hinf"
-            else f"{self.name}: LQG"
-        )
+        if self.method == "hinf":
+            head = f"{self.name}: gamma {self.gamma:.4g} (opt {self.gamma_opt:.4g})"
+        elif self.method == "law":
+            law = self.law
+            pars = ", ".join(f"{k} {v:g}" for k, v in law.items() if k != "type")
+            head = f"{self.name}: active {law['type']} law ({pars})"
+        else:
+            head = f"{self.name}: LQG"
         return (
             f"{head}, order {self.order}, discrete at {1 / self.dt:.0f} Hz, "
             f"closed-loop spectral radius {self.discrete_radius:.6f}"
@@ -264,9 +273,14 @@ def run_design(path, overrides: dict | None = None) -> Design:
     act = design_actuator(path, d, params)
     if act is not None and d["method"] != "hinf":
         raise ConfigError(path, "actuator", d["actuator"], "an actuator variant is for H-infinity designs")
+    law = _check_law_design(path, d, plant, meas) if d["method"] == "law" else None
     try:
         if d["method"] == "lqg":
             K, gamma, gopt = _lqg(path, d, plant, meas), float("nan"), float("nan")
+        elif law is not None:
+            from .semiactive import law_controller
+
+            K, gamma, gopt = law_controller(law[0], law[1], plant), float("nan"), float("nan")
         else:
             K, gamma, gopt = _hinf(path, d, plant, meas, act)
         dt = 1.0 / disc["rate_hz"]
@@ -335,7 +349,29 @@ def run_design(path, overrides: dict | None = None) -> Design:
         known_input=d.get("known_input"),
         actuator=act,
         preview=preview,
+        law=None if law is None else law[0],
     )
+
+
+def _check_law_design(path, d, plant, meas):
+    """(law, estimator) of a method ``law`` design, checked: a law of synthesis/semiactive.py on a
+    one-actuator car with a force actuator measuring [body_acc, susp_travel]."""
+    from . import semiactive as SA
+
+    if getattr(plant, "device", None) == "mr_damper" or plant.model.Bg is not None:
+        raise ConfigError(
+            path, "plant", d["plant"], "method law is for a force-actuated car (an MR car: method semiactive)"
+        )
+    if meas != SA.ACTIVE_MEASUREMENTS or len(plant.model.actuators) != 1:
+        raise ConfigError(
+            path,
+            "measurements",
+            meas,
+            f"method law needs a one-actuator car measuring {SA.ACTIVE_MEASUREMENTS} (e.g. params/quarter_car.yaml)",
+        )
+    if d["clipped"] is not None:
+        raise ConfigError(path, "clipped", d["clipped"], "a clipped law is method semiactive on the MR car")
+    return SA.check_law(path, d["law"]), SA.check_estimator(path, d["estimator"])
 
 
 def _semiactive_design(path, d, plant_path, plant, meas, ranges, disc):

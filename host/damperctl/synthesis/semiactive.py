@@ -1,4 +1,5 @@
-"""Semi-active laws for an MR-damper car (method ``semiactive`` of a design file).
+"""Semi-active laws for an MR-damper car (method ``semiactive`` of a design file), and the same
+laws on a force-actuated car (method ``law``: the active baselines, issue 24).
 
 Every law here gives the demanded damper force f_c as a linear function of three estimated
 signals of one corner, and the firmware's voltage law (``voltage_law`` of the design file:
@@ -30,6 +31,12 @@ so a force against the body's motion is -c v_s and one against the wheel's is +c
                  out of f_c (``lq_gains`` returns it beside the kept ones). Clipped by the
                  voltage law, this is the clipped LQ of the semi-active literature (e.g. Tseng
                  and Hedrick 1994); weights chosen for the clipped car: docs/DESIGN_NOTES.md.
+
+Method ``law`` (``law_controller``): the same law, the same estimator and the same gains on a car
+with an ideal force actuator measuring [body_acc, susp_travel] (``ACTIVE_MEASUREMENTS``): f_c goes
+to the actuator as it is, not clipped by a damper's dissipative band (active skyhook, active
+groundhook). Such a law can destabilise the car: its design gets the closed-loop checks of any
+active design (synthesis/design.py).
 """
 
 from __future__ import annotations
@@ -43,6 +50,7 @@ from ..config.files import Field, check
 LAWS = ("skyhook", "groundhook", "hybrid", "add", "linear", "lq")
 VOLTAGE_LAWS = ("clipped_optimal", "modified_clipped")
 MEASUREMENTS = ["body_acc", "susp_travel", "damper_force"]
+ACTIVE_MEASUREMENTS = MEASUREMENTS[:2]  # method law: the force-actuated car measures no damper force
 
 LAW_SPECS = {
     "skyhook": {"c_sky": Field(float, lo=0.0, hi=1e6)},
@@ -150,10 +158,10 @@ def estimator_ss(integrator_hz: float, derivative_hz: float) -> control.StateSpa
     return control.ss(A, B, C, D)
 
 
-def semiactive_controller(law: dict, estimator: dict, plant=None) -> control.StateSpace:
-    """K(s): [body_acc, susp_travel, damper_force] -> f_c [N] (the force column is zero: the
-    voltage law uses the measured force, the demand does not). States the law does not use are
-    removed (an ADD needs only the acceleration low-pass)."""
+def law_controller(law: dict, estimator: dict, plant=None) -> control.StateSpace:
+    """K(s): [body_acc, susp_travel] -> f_c [N], the law's demanded force (1 output, 2 inputs,
+    continuous, SI). States the law does not use are removed (an ADD needs only the acceleration
+    low-pass). ``plant``: the car an ``lq`` law is computed for."""
     g = np.array(law_gains(law, plant))
     est = estimator_ss(estimator["integrator_hz"], estimator["derivative_hz"])
     C = g @ est.C
@@ -168,6 +176,12 @@ def semiactive_controller(law: dict, estimator: dict, plant=None) -> control.Sta
     if not used.any() and g[3] == 0.0:
         used[3:] = True  # an all-zero law keeps the low-pass (f_c = 0)
     idx = np.flatnonzero(used)
-    A = est.A[np.ix_(idx, idx)]
-    B = np.hstack([est.B[idx], np.zeros((len(idx), 1))])
-    return control.ss(A, B, C[None, idx], np.hstack([D, [0.0]])[None, :])
+    return control.ss(est.A[np.ix_(idx, idx)], est.B[idx], C[None, idx], D[None, :])
+
+
+def semiactive_controller(law: dict, estimator: dict, plant=None) -> control.StateSpace:
+    """K(s): [body_acc, susp_travel, damper_force] -> f_c [N]: ``law_controller`` with a zero
+    damper-force column (the voltage law uses the measured force, the demand does not)."""
+    K = law_controller(law, estimator, plant)
+    z = np.zeros((K.nstates, 1))
+    return control.ss(K.A, np.hstack([K.B, z]), K.C, np.hstack([K.D, [[0.0]]]))

@@ -1,0 +1,119 @@
+"""Active skyhook and groundhook (method law, synthesis/semiactive.py law_controller): the laws of
+the semi-active designs on the car with the ideal force actuator, not clipped. The law is the one
+definition of the semi-active path (same gains, same estimator), the skyhook damps the body mode
+as a damper to the inertial frame would, the groundhook damps the wheel hop, and a design file
+yields one force-output firmware controller."""
+
+import numpy as np
+import pytest
+
+from damperctl.codegen.gains import firmware_variants, gains_header
+from damperctl.config.errors import ConfigError
+from damperctl.config.params import load_params
+from damperctl.config.root import root
+from damperctl.synthesis import semiactive as SA
+from damperctl.synthesis.analysis import closed_loop
+from damperctl.synthesis.design import run_design
+
+EST = {"integrator_hz": 0.05, "derivative_hz": 40.0}
+
+
+def _design(name):
+    return run_design(root() / "designs" / f"{name}.yaml")
+
+
+@pytest.mark.parametrize(
+    "law",
+    [
+        {"type": "skyhook", "c_sky": 12000.0},
+        {"type": "groundhook", "c_ground": 500.0},
+        {"type": "hybrid", "c_sky": 3000.0, "c_ground": 2000.0, "alpha": 0.25},
+    ],
+)
+def test_active_law_is_the_semiactive_law_without_the_force_column(law):
+    Ka, Ks = SA.law_controller(law, EST), SA.semiactive_controller(law, EST)
+    assert (Ka.ninputs, Ka.noutputs, Ks.ninputs) == (2, 1, 3)
+    for f in (0.5, 1.2, 3.0, 11.0):
+        s = 2j * np.pi * f
+        np.testing.assert_allclose(Ka(s)[0], Ks(s)[0, :2], rtol=1e-12, atol=1e-12)
+        assert Ks(s)[0, 2] == 0.0
+
+
+def _modes(d, K):
+    """(body, wheel) closed-loop mode of the car: the lightly damped pole pairs nearest the body
+    and wheel-hop frequencies, each as (frequency [Hz], damping ratio)."""
+    cl = closed_loop(d.plant, K, d.measurements, [])
+    p = np.linalg.eigvals(cl.A)
+    p = p[np.imag(p) > 0]
+    f = np.abs(p) / (2 * np.pi)
+    z = -np.real(p) / np.abs(p)
+    body, wheel = np.argmin(np.abs(f - 1.0)), np.argmin(np.abs(f - 12.0))
+    return (f[body], z[body]), (f[wheel], z[wheel])
+
+
+def test_active_skyhook_damps_the_body_as_a_damper_to_the_sky():
+    """Body mode of m s^2 + (c + c_sky) s + k_s = 0 with k_s the suspension and tyre springs in
+    series (the wheel barely moves at 1 Hz on the stiff tyre): its damping ratio is
+    (c + c_sky) / (2 sqrt(k_s m)); the passive car's is c / (2 sqrt(k_s m)). Checked at
+    c_sky = 3000 N s/m (ratio about 0.5); the design's c_sky puts the ratio above 1: no
+    oscillating body mode is left (no complex pole pair between 0.3 and 3 Hz)."""
+    path = root() / "designs" / "quarter_skyhook.yaml"
+    d = run_design(path, {"law": {"type": "skyhook", "c_sky": 3000.0}})
+    v = load_params(d.plant_path).values
+    m, k, c, kt = v["m"], v["k"], v["c"], v["k_t"]
+    ks = k * kt / (k + kt)
+    (_, zb0), _ = _modes(d, None)
+    (_, zb), _ = _modes(d, d.K)
+    assert zb0 == pytest.approx(c / (2 * np.sqrt(ks * m)), rel=0.1)
+    assert zb == pytest.approx((c + 3000.0) / (2 * np.sqrt(ks * m)), rel=0.1)
+    d = run_design(path)
+    assert (c + d.law["c_sky"]) / (2 * np.sqrt(ks * m)) > 1.0
+    p = np.linalg.eigvals(closed_loop(d.plant, d.K, d.measurements, []).A)
+    f = np.abs(p) / (2 * np.pi)
+    assert not np.any((np.imag(p) > 0) & (f > 0.3) & (f < 3.0)), p
+    assert d.continuous_cl_max_real < 0 and d.discrete_radius < 1.0
+
+
+def test_active_groundhook_damps_the_wheel_hop():
+    """The wheel mode m_t s^2 + (c + c_ground + c_t) s + (k + k_t) (body still at 12 Hz): the
+    groundhook adds c_ground to the wheel's damping, ratio up by (c + c_t + c_ground) / (c + c_t);
+    it leaves the body mode less damped than passive (its force pushes the body)."""
+    d = _design("quarter_groundhook")
+    v = load_params(d.plant_path).values
+    c, ct = v["c"], v["c_t"]
+    cg = d.law["c_ground"]
+    (_, zb0), (_, zw0) = _modes(d, None)
+    (_, zb), (_, zw) = _modes(d, d.K)
+    assert zw / zw0 == pytest.approx((c + ct + cg) / (c + ct), rel=0.1)
+    assert zb < zb0
+
+
+@pytest.mark.parametrize("name", ["quarter_skyhook", "quarter_groundhook"])
+def test_active_law_design_yields_one_force_controller(name):
+    d = _design(name)
+    assert d.method == "law" and d.clipped is None
+    assert firmware_variants(d.name, d.clipped) == [(name, "force")]
+    h = gains_header(d, "0" * 64, kind="force")
+    assert "damper_force" not in h and "VOLTAGE" not in h
+    assert d.summary().startswith(f"{name}: active {d.law['type']} law")
+
+
+def test_law_design_errors_name_the_key(tmp_path):
+    src = (root() / "designs" / "quarter_skyhook.yaml").read_text()
+    bad = tmp_path / "bad_law.yaml"
+    bad.write_text(src.replace("type: skyhook", "type: sky"))
+    with pytest.raises(ConfigError) as e:
+        run_design(bad)
+    assert e.value.key == "law.type"
+    mr = tmp_path / "mr_car.yaml"
+    mr.write_text(
+        src.replace("params/quarter_car.yaml", "params/quarter_car_mr.yaml")
+        .replace("measurements: [body_acc, susp_travel]", "measurements: [body_acc, susp_travel, damper_force]")
+        .replace(
+            "  susp_travel: [-0.15, 0.15]  # [m] bump-stop to bump-stop\n",
+            "  susp_travel: [-0.15, 0.15]\n  damper_force: [-5000.0, 5000.0]\n",
+        )
+    )
+    with pytest.raises(ConfigError) as e:
+        run_design(mr)
+    assert e.value.key == "plant"
