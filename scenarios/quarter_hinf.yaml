@@ -24,18 +24,21 @@ cases:
   # actuator (method law, not clipped: designs/quarter_skyhook.yaml, quarter_groundhook.yaml)
   - {id: skyhook, controller: quarter_skyhook}
   - {id: groundhook, controller: quarter_groundhook}
+  # and the LQG (Kalman filter + LQ on comfort: designs/quarter_lqg.yaml)
+  - {id: lqg, controller: quarter_lqg}
 frequency_response: {road: iso_C_72kmh, output: body_acc, f_lo: 0.3, f_hi: 30.0}
 # Acceptance limits: the verdict of `make run` and of `damperctl try` (reports/acceptance.py).
 # Each is a ratio to the passive case of the same road unless `ref: null` (an absolute value, SI);
 # a per-wheel or per-seat metric counts its worst entry; `cases` empty: every case but passive.
-# The project's designs (hinf*) carry the acceptance; the skyhook / groundhook baselines only the
-# constraint their gain was tuned under (designs/quarter_skyhook.yaml, quarter_groundhook.yaml).
+# The project's designs (hinf*) carry the acceptance; the skyhook / groundhook / LQG baselines only
+# the constraint their gains were tuned under (designs/quarter_skyhook.yaml, _groundhook, _lqg).
 limits:
   - {road: iso_C_72kmh, metric: body_acc_wk_rms, op: "<=", value: 0.70, cases: [hinf, hinf_act], source: comfort target}
   - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [hinf, hinf_real, hinf_act], source: no more travel than passive}
   - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: road holding}
   # the baselines' tuning constraint (their design files): no more travel than passive
   - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [skyhook, groundhook], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [lqg], source: baseline tuning constraint}
   # the SIL frequency response within 1 dB of the host model, 0.5-15 Hz (family report)
   - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, cases: [hinf, hinf_real, hinf_act], source: SIL vs linear model (dB)}
   # a 60 s ISO run's log, every case [MB]

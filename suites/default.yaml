@@ -4,14 +4,14 @@
 # box, 8 road seeds. Frozen: a changed file is a new version (docs/SUITE.md, "Versions").
 # `make suite` runs it (damperctl suite suites/default.yaml).
 suite: default
-version: 2                        # 2: the active skyhook and groundhook baselines on the quarter car
+version: 2                        # 2: the active skyhook, groundhook and LQG baselines on the quarter car
 description: every vehicle design vs passive on ISO A-D x 36/72/108 km/h, long-wave, hump, payload, bias; nominal car + payload x tyre corners; 8 seeds
 seeds: {first: 1, count: 8}       # ISO road seeds 1..8 (the deterministic roads run once)
 duration_s: 30.0                  # ISO records (the long-wave road: its own 60 s)
 timeout_s: 180.0
 batch_points: 12                  # points per Dask task
 models:
-  - {id: quarter, scenario: scenarios/quarter_hinf.yaml, cases: [hinf, hinf_real, hinf_act, skyhook, groundhook]}
+  - {id: quarter, scenario: scenarios/quarter_hinf.yaml, cases: [hinf, hinf_real, hinf_act, skyhook, groundhook, lqg]}
   - {id: quarter_passenger, scenario: scenarios/quarter_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
   - {id: half, scenario: scenarios/half_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
   - {id: half_passenger, scenario: scenarios/half_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}

@@ -117,3 +117,57 @@ def test_law_design_errors_name_the_key(tmp_path):
     with pytest.raises(ConfigError) as e:
         run_design(mr)
     assert e.value.key == "plant"
+
+
+# --- the vehicle LQG (synthesis/lqg.py with the road as the disturbance) ----------------------------
+
+
+def test_vehicle_lqg_road_model_is_the_plant_through_the_road_filter():
+    """vehicle_ss from the road's white noise w to a signal is the car's response to r and r_dot
+    with r = w / (s + w_r): G_r(s) / (s + w_r) + G_rdot(s) s / (s + w_r)."""
+    from damperctl.models.statespace import plant_ss
+    from damperctl.synthesis.lqg import vehicle_ss
+
+    d = _design("quarter_lqg")
+    sig = ["body_acc", "susp_travel", "tyre_defl"]
+    A, Bu, Bw, C, Du, Dw = vehicle_ss(d.plant, sig, 0.1)
+    wr = 2 * np.pi * 0.1
+    G = plant_ss(d.plant, sig)
+    for f in (0.3, 1.2, 5.0, 12.0):
+        s = 2j * np.pi * f
+        H = C @ np.linalg.solve(s * np.eye(A.shape[0]) - A, Bw) + Dw
+        Gs = G(s)
+        np.testing.assert_allclose(H[:, 0], (Gs[:, 0] + s * Gs[:, 1]) / (s + wr), rtol=1e-9)
+        Hu = C @ np.linalg.solve(s * np.eye(A.shape[0]) - A, Bu) + Du
+        np.testing.assert_allclose(Hu[:, 0], Gs[:, 2], rtol=1e-9)
+
+
+def test_quarter_lqg_meets_its_constraint_on_the_design_road():
+    """The LQG's linear prediction on ISO C 72 km/h: better comfort than passive and the skyhook,
+    tyre load within the scenario's 1.1 x passive, less travel than passive."""
+    from damperctl.synthesis.analysis import linear_metrics
+
+    d, sky = _design("quarter_lqg"), _design("quarter_skyhook")
+    assert d.continuous_cl_max_real < 0 and d.discrete_radius < 1.0
+    p = linear_metrics(d.plant, None, d.measurements, "C", 20.0)
+    m = linear_metrics(d.plant, d.Kd, d.measurements, "C", 20.0, dt=d.dt)
+    ms = linear_metrics(sky.plant, sky.Kd, sky.measurements, "C", 20.0, dt=sky.dt)
+    assert m["body_acc_wk_rms"] < 0.8 * p["body_acc_wk_rms"]
+    assert m["body_acc_wk_rms"] < ms["body_acc_wk_rms"]
+    assert m["tyre_load_rms_ratio"] <= 1.1 * p["tyre_load_rms_ratio"]
+    assert m["susp_travel_rms"] < p["susp_travel_rms"]
+
+
+def test_vehicle_lqg_needs_its_road_filter(tmp_path):
+    src = (root() / "designs" / "quarter_lqg.yaml").read_text()
+    bad = tmp_path / "no_road.yaml"
+    bad.write_text(src.replace("road_filter: {corner_hz: 0.1}\n", ""))
+    with pytest.raises(ConfigError) as e:
+        run_design(bad)
+    assert e.value.key == "road_filter"
+    b = (root() / "designs" / "building_lqg.yaml").read_text()
+    bad = tmp_path / "building_road.yaml"
+    bad.write_text(b + "road_filter: {corner_hz: 0.1}\n")
+    with pytest.raises(ConfigError) as e:
+        run_design(bad)
+    assert e.value.key == "road_filter"

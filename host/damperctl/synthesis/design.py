@@ -72,6 +72,8 @@ METHOD_SPECS = {
         "control_weight": Field(float, positive=True),
         "ground_noise": Field(float, positive=True),
         "sensor_noise": Field(dict),
+        # a vehicle: the road r = 1 / (s + 2 pi corner_hz) w, w of intensity ground_noise (synthesis/lqg.py)
+        "road_filter": Field(dict, required=False, default=None),
     },
     # semi-active laws for an MR-damper car (synthesis/semiactive.py)
     "semiactive": {
@@ -516,8 +518,17 @@ def _lqg(path, d, plant, meas):
         if not is_finite_number(v) or not v > 0:
             raise ConfigError(path, f"sensor_noise.{m}", v, "expected a positive sigma [SI]")
         noise[m] = float(v)
+    corner = None
+    if plant.model.Bg is None:
+        if d["road_filter"] is None:
+            raise ConfigError(path, "road_filter", None, "a vehicle LQG needs road_filter: {corner_hz} [Hz]")
+        corner = check(path, "road_filter", d["road_filter"], {"corner_hz": Field(float, positive=True, hi=10.0)})[
+            "corner_hz"
+        ]
+    elif d["road_filter"] is not None:
+        raise ConfigError(path, "road_filter", d["road_filter"], "a building's disturbance is the ground acceleration")
     try:
-        return lqg(plant, meas, known, regulated, d["control_weight"], d["ground_noise"], noise).K
+        return lqg(plant, meas, known, regulated, d["control_weight"], d["ground_noise"], noise, corner).K
     except DamperctlError as e:
         raise DamperctlError(f"{path}: {e}") from None
 

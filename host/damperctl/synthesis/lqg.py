@@ -7,6 +7,12 @@ device force is a *known input* of the estimator (thesis eqs. 6.14-6.17):
 so the controller's inputs are [y; f_measured] and its output the desired force f_c. For the
 hydraulic actuator the force is a state (measured), the input is the command u, and the
 controller is the usual observer-based one on its own output.
+
+The disturbance is the plant's own (``disturbance_ss``): the ground acceleration of the building
+(white), or on a vehicle the road, a first-order filtered white noise r = 1 / (s + w_r) w (the
+ISO roads are integrated white noise; the corner w_r keeps the road state stable, as the
+H-infinity design's ``road_filter``), its velocity r_dot = -w_r r + w: the road is a state of the
+estimator, w its process noise.
 """
 
 from __future__ import annotations
@@ -28,12 +34,44 @@ class LqgResult:
     cost_weights: dict
 
 
-def lqg(plant, measurements, known_input, regulated, r, ground_noise, sensor_noise):
+def vehicle_ss(plant, signals, road_corner_hz):
+    """(A, Bu, Bw, C, Du, Dw) of a one-road vehicle with its road as a state: x = [q; q_dot; r],
+    r_dot = -w_r r + w (w white, [m/s]), inputs the actuator forces [N] (Bu) and w (Bw); outputs
+    ``signals`` (names of the plant's signals, SI). The shapes of ``building_ss``."""
+    from ..models.statespace import first_order, signal_rows
+
+    model = plant.model
+    if len(model.roads) != 1:
+        raise DamperctlError(f"the vehicle LQG models one road input; this car has {len(model.roads)}")
+    wr = 2 * np.pi * road_corner_hz
+    A0, B0 = first_order(model)
+    n = A0.shape[0]
+    Br, Brd, Bu = B0[:, :1], B0[:, 1:2], B0[:, 2:]
+    A = np.block([[A0, Br - wr * Brd], [np.zeros((1, n)), np.array([[-wr]])]])
+    C0, D0 = signal_rows(model, [plant.signal(s) for s in signals])
+    C = np.hstack([C0, D0[:, :1] - wr * D0[:, 1:2]])
+    return A, np.vstack([Bu, np.zeros((1, Bu.shape[1]))]), np.vstack([Brd, [[1.0]]]), C, D0[:, 2:], D0[:, 1:2]
+
+
+def disturbance_ss(plant, signals, road_corner_hz=None):
+    """(A, Bu, Bd, C, Du, Dd) of the plant with its disturbance input d: the building's ground
+    acceleration (``building_ss``), or a vehicle's filtered road (``vehicle_ss``, needs
+    ``road_corner_hz``)."""
+    if plant.model.Bg is not None:
+        return building_ss(plant, signals)
+    if road_corner_hz is None:
+        raise DamperctlError("a vehicle LQG needs the road filter's corner (road_filter.corner_hz)")
+    return vehicle_ss(plant, signals, road_corner_hz)
+
+
+def lqg(plant, measurements, known_input, regulated, r, ground_noise, sensor_noise, road_corner_hz=None):
     """``regulated``: {signal: weight}; ``sensor_noise``: {signal: sigma}; ``known_input``: the
-    measurement that is the device force (None for the hydraulic actuator)."""
+    measurement that is the device force (None for the hydraulic actuator and a force-actuated
+    car); ``ground_noise``: the disturbance's white-noise intensity (ground acceleration
+    [(m/s^2)^2 s], road [(m/s)^2 s]); ``road_corner_hz``: a vehicle's road filter corner."""
     est_meas = [m for m in measurements if m != known_input]
     zs = list(regulated)
-    A, Bu, Bg, Cz, Dz, _ = building_ss(plant, zs)
+    A, Bu, Bg, Cz, Dz, _ = disturbance_ss(plant, zs, road_corner_hz)
     Qz = np.diag([regulated[z] for z in zs])
     Q = Cz.T @ Qz @ Cz
     N = Cz.T @ Qz @ Dz
@@ -42,13 +80,13 @@ def lqg(plant, measurements, known_input, regulated, r, ground_noise, sensor_noi
         K_lqr, _, _ = control.lqr(A, Bu, Q, R, N)
     except Exception as e:  # slycot / numpy errors name no file: say which step failed
         raise DamperctlError(f"LQR failed: {e}") from None
-    _, _, _, Cy, Dy, Dyg = building_ss(plant, est_meas)
+    _, _, _, Cy, Dy, Dyg = disturbance_ss(plant, est_meas, road_corner_hz)
     V = np.diag([sensor_noise[m] ** 2 for m in est_meas])
     # ground acceleration is the process noise; absolute accelerations and relative displacements
     # have no direct term in it (Dyg = 0), so process and sensor noise are uncorrelated
     if np.any(np.abs(Dyg) > 1e-9):
         raise DamperctlError(
-            f"measurements {est_meas} depend directly on the ground acceleration: "
+            f"measurements {est_meas} depend directly on the disturbance input: "
             "the Kalman filter here assumes uncorrelated process and sensor noise"
         )
     W = np.array([[ground_noise]])
