@@ -78,7 +78,7 @@ def test_bad_axes_are_named_errors(tmp_path, axes, key, value):
 
 
 def test_bad_design_and_cli_exit_2(tmp_path, root):
-    p = write(tmp_path, text=GOOD.format(name="t", axes=AXES).replace("case: hinf", "case: lqg"))
+    p = write(tmp_path, text=GOOD.format(name="t", axes=AXES).replace("case: hinf", "case: no_such_case"))
     r = subprocess.run(
         [sys.executable, "-m", "damperctl", "sweep", str(p), "--no-progress"],
         cwd=root,
@@ -87,7 +87,7 @@ def test_bad_design_and_cli_exit_2(tmp_path, root):
         timeout=60,
     )
     assert r.returncode == 2, r.stderr
-    assert f"{p}: designs[0].case: no case of scenarios/quarter_hinf.yaml" in r.stderr and "'lqg'" in r.stderr
+    assert f"{p}: designs[0].case: no case of scenarios/quarter_hinf.yaml" in r.stderr and "'no_such_case'" in r.stderr
     assert "Traceback" not in r.stderr
     p = write(tmp_path, axes="  payload_kg: {uniform: [0.0, -1.0]}\n")
     r = subprocess.run(
