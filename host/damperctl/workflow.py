@@ -248,6 +248,8 @@ def write_try_scenario(d: Design, folder: Path, roads: list[str] | None = None) 
     pf = plants / f"{d.name}_car.json"
     pf.write_text(plant_file(d.plant, input_hash(d.inputs)))
     ids = [r["id"] for r in chosen]
+    # a design made for an actuator variant runs on it (the simulator's model of that variant)
+    actuator = {"actuator": d.actuator.name} if d.actuator is not None and not d.actuator.is_ideal else {}
     scn = {
         "scenario": d.name,
         "description": f"damperctl try {_rel(d.path)}: passive vs {d.name} on the design's car",
@@ -259,7 +261,7 @@ def write_try_scenario(d: Design, folder: Path, roads: list[str] | None = None) 
         "cases": [
             # beside the scenario file (config paths are relative: the scenario's folder or the project)
             {"id": "passive", "controller": "passive", "plant_file": pf.relative_to(folder).as_posix()},
-            {"id": d.name, "controller": d.name, "plant_file": pf.relative_to(folder).as_posix()},
+            {"id": d.name, "controller": d.name, "plant_file": pf.relative_to(folder).as_posix(), **actuator},
         ],
         "limits": merged_limits(d, template, ids, template_case),
     }
