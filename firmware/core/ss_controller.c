@@ -388,9 +388,12 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
     for (k = 4u; k < n2; k++) {
         block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
     }
-    unsigned r = 2u * n2; /* the row after the fast groups; a, b past them */
-    a += 2u * r;
-    b += r * nw;
+    unsigned r = 2u * n2; /* the row after the 2x2 blocks; a, b past them (A, B are NULL without
+                           * states: no offset on them then, not even a zero one) */
+    if (r > 0u) {
+        a += 2u * r;
+        b += r * nw;
+    }
 #pragma GCC unroll 1
     for (k = 0; k < self->n_wide; k++) {
         const unsigned ncol = g->groups[n2 + k].ncol;
