@@ -103,7 +103,11 @@ fw_image(damperctl_stm32f407 ${T}/stm32f407/stm32f407vg.ld
   SOURCES ${T}/common/target_main.c ${T}/stm32f407/board_stm32f407.c ${T}/stm32f407/bxcan.c
           ${T}/stm32f407/vectors_stm32f407.c
   OBJECTS t_core t_gen t_rt
-  DEFINES FW_TARGET_CONTROLLER="${FW_TARGET_CONTROLLER}" FW_TARGET_MODE=FW_CAN_MODE_REALTIME)
+  DEFINES FW_TARGET_CONTROLLER="${FW_TARGET_CONTROLLER}" FW_TARGET_MODE=FW_CAN_MODE_REALTIME
+  # 80 KiB (of the part's 1 MiB) since 2026-12-22: the table of every shipped design (29) reached
+  # 63.4 of the former 64 KiB and a user's first design (damperctl try) no longer fit; a design
+  # table per image (the car's ECU need not carry the building's controllers) is the real fix
+  FLASH_BUDGET 81920)
 target_include_directories(damperctl_stm32f407 PRIVATE ${T}/stm32f407)
 
 fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
