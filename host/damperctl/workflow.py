@@ -31,6 +31,7 @@ from .config.errors import ConfigError, DamperctlError
 from .config.root import root
 
 if TYPE_CHECKING:  # pragma: no cover
+    from .models.actuators import ActuatorDynamics
     from .synthesis.design import Design
 
 # the shipped scenario of each kind of car: its roads and limits are the defaults of `try`
@@ -249,7 +250,8 @@ def write_try_scenario(d: Design, folder: Path, roads: list[str] | None = None) 
     pf.write_text(plant_file(d.plant, input_hash(d.inputs)))
     ids = [r["id"] for r in chosen]
     # a design made for an actuator variant runs on it (the simulator's model of that variant)
-    actuator = {"actuator": d.actuator.name} if d.actuator is not None and not d.actuator.is_ideal else {}
+    act: ActuatorDynamics | None = d.actuator  # type: ignore[assignment]  # Design.actuator: object
+    actuator = {"actuator": act.name} if act is not None and not act.is_ideal else {}
     scn = {
         "scenario": d.name,
         "description": f"damperctl try {_rel(d.path)}: passive vs {d.name} on the design's car",
