@@ -29,8 +29,9 @@ float ss_saturate(float v, float lo, float hi)
 
 void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
 {
-    unsigned k, r = 0;
+    unsigned k, n_tail1, r = 0;
     self->gains = gains;
+    self->n_tail1 = 0;
     self->step = step_for(gains);
     self->n_blocks2 = 0;
     /* read only what ss_controller_check_gains will also check: the groups inside nx */
@@ -51,12 +52,22 @@ void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
         self->n_wide++;
         r += 2u;
     }
-    if (gains != NULL && gains->groups != NULL && k + 1u == gains->n_groups &&
-        r + 1u == gains->nx && gains->groups[k].rows == 1u && gains->groups[k].col0 == r &&
-        gains->groups[k].ncol == 1u) {
+    /* then the last 1x1 diagonal blocks (real modes), if they end the groups and the states */
+    n_tail1 = 0;
+    for (; gains != NULL && gains->groups != NULL && k + n_tail1 < gains->n_groups; n_tail1++) {
+        const fw_row_group_t *grp = &gains->groups[k + n_tail1];
+        if (grp->rows != 1u || grp->col0 != r + n_tail1 || grp->ncol != 1u ||
+            r + n_tail1 + 1u > gains->nx) {
+            break;
+        }
+    }
+    if (gains == NULL || r >= gains->nx) {
+        self->rest = (self->n_wide > 0u) ? SS_REST_WIDE : SS_REST_NONE;
+    } else if (n_tail1 > 0u && k + n_tail1 == gains->n_groups && r + n_tail1 == gains->nx) {
         self->rest = SS_REST_TAIL1;
+        self->n_tail1 = n_tail1;
     } else {
-        self->rest = (gains != NULL && r < gains->nx) ? SS_REST_GENERIC : SS_REST_NONE;
+        self->rest = SS_REST_GENERIC;
     }
     ss_controller_reset(self);
 }
@@ -233,6 +244,35 @@ SS_KERNEL void add_cx(float *cx, const float *c, unsigned nx, unsigned nu, float
     }
 }
 
+/* The tail every state row shares: s += B[r] . w (in index order), x[r] = s, and C x[k+1]
+ * accumulated; two rows (b at row r, nw entries a row; c, xr at row r) or one. */
+SS_KERNEL void finish2(float s0, float s1, const float *b, const float *wr, unsigned nw, float *xr,
+                       const float *c, unsigned nx, unsigned nu, float *cx)
+{
+    unsigned j;
+#pragma GCC unroll 12
+    for (j = 0; j < nw; j++) {
+        s0 += b[j] * wr[j];
+        s1 += b[nw + j] * wr[j];
+    }
+    xr[0] = s0;
+    xr[1] = s1;
+    add_cx(cx, &c[0], nx, nu, s0);
+    add_cx(cx, &c[1], nx, nu, s1);
+}
+
+SS_KERNEL void finish1(float s0, const float *b, const float *wr, unsigned nw, float *xr,
+                       const float *c, unsigned nx, unsigned nu, float *cx)
+{
+    unsigned j;
+#pragma GCC unroll 12
+    for (j = 0; j < nw; j++) {
+        s0 += b[j] * wr[j];
+    }
+    xr[0] = s0;
+    add_cx(cx, c, nx, nu, s0);
+}
+
 /* One 2x2 diagonal block (rows r, r + 1 of a modal form; a, b, c, x already at row r):
  * x[r..r+1] = blk x[r..r+1] + B w, and C x[k+1] accumulated on the way. */
 SS_KERNEL void block2(const float *a, const float *b, const float *c, float *x, const float *wr,
@@ -240,18 +280,9 @@ SS_KERNEL void block2(const float *a, const float *b, const float *c, float *x, 
 {
     const float x0 = x[0], x1 = x[1];
     float s0 = a[0] * x0, s1 = a[2] * x0;
-    unsigned j;
     s0 += a[1] * x1;
     s1 += a[3] * x1;
-#pragma GCC unroll 12
-    for (j = 0; j < nw; j++) {
-        s0 += b[j] * wr[j];
-        s1 += b[nw + j] * wr[j];
-    }
-    x[0] = s0;
-    x[1] = s1;
-    add_cx(cx, &c[0], nx, nu, s0);
-    add_cx(cx, &c[1], nx, nu, s1);
+    finish2(s0, s1, b, wr, nw, x, c, nx, nu, cx);
 }
 
 /* Two rows of a cluster's real Schur block (rows r, r + 1 reading the ncol states from r on; a,
@@ -261,17 +292,8 @@ SS_KERNEL void block2w(const float *a, unsigned ncol, const float *b, const floa
                        const float *wr, unsigned nx, unsigned nu, unsigned nw, float *cx)
 {
     float s0 = 0.0f, s1 = 0.0f;
-    unsigned j;
     dot2(a, a + ncol, x, ncol, &s0, &s1);
-#pragma GCC unroll 12
-    for (j = 0; j < nw; j++) {
-        s0 += b[j] * wr[j];
-        s1 += b[nw + j] * wr[j];
-    }
-    x[0] = s0;
-    x[1] = s1;
-    add_cx(cx, &c[0], nx, nu, s0);
-    add_cx(cx, &c[1], nx, nu, s1);
+    finish2(s0, s1, b, wr, nw, x, c, nx, nu, cx);
 }
 
 /* The row groups after the fast ones (Schur, dense, or a modal form's single 1x1 row), with
@@ -310,24 +332,12 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
         if (rows == 2u) {
             float s0 = 0.0f, s1 = 0.0f;
             dot2(a, a + ncol, &x[col0], ncol, &s0, &s1);
-            for (j = 0; j < nw; j++) {
-                s0 += b[j] * wr[j];
-                s1 += b[nw + j] * wr[j];
-            }
-            xn[r] = s0;
-            xn[r + 1u] = s1;
-            add_cx(cx, &c[r], nx, nu, s0);
-            add_cx(cx, &c[r + 1u], nx, nu, s1);
+            finish2(s0, s1, b, wr, nw, &xn[r], &c[r], nx, nu, cx);
             a += 2u * ncol;
             b += 2u * nw;
             r += 2u;
         } else {
-            float s0 = dot1(a, &x[col0], ncol, 0.0f);
-            for (j = 0; j < nw; j++) {
-                s0 += b[j] * wr[j];
-            }
-            xn[r] = s0;
-            add_cx(cx, &c[r], nx, nu, s0);
+            finish1(dot1(a, &x[col0], ncol, 0.0f), b, wr, nw, &xn[r], &c[r], nx, nu, cx);
             a += ncol;
             b += nw;
             r += 1u;
@@ -388,38 +398,35 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
     for (k = 4u; k < n2; k++) {
         block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
     }
-    unsigned r = 2u * n2; /* the row after the 2x2 blocks; a, b past them (A, B are NULL without
-                           * states: no offset on them then, not even a zero one) */
-    if (r > 0u) {
-        a += 2u * r;
-        b += r * nw;
-    }
+    if (self->rest != SS_REST_NONE) { /* rows after the 2x2 blocks: one check when there are none */
+        unsigned r = 2u * n2;         /* the row after the 2x2 blocks; a, b past them (A, B are NULL
+                               * without states: no offset on them then, not even a zero one) */
+        if (r > 0u) {
+            a += 2u * r;
+            b += r * nw;
+        }
 #pragma GCC unroll 1
-    for (k = 0; k < self->n_wide; k++) {
-        const unsigned ncol = g->groups[n2 + k].ncol;
-        block2w(a, ncol, b, c + r, x + r, wr, nx, nu, nw, cx);
-        a += 2u * ncol;
-        b += 2u * nw;
-        r += 2u;
-    }
-    if (self->rest != SS_REST_NONE) {
-        const float *ar = a, *br = b;
-        if (self->rest == SS_REST_TAIL1) { /* the last 1x1 block of an odd-order modal form */
-            float s0 = ar[0] * x[r];
-#pragma GCC unroll 12
-            for (j = 0; j < nw; j++) {
-                s0 += br[j] * wr[j];
+        for (k = 0; k < self->n_wide; k++) {
+            const unsigned ncol = g->groups[n2 + k].ncol;
+            block2w(a, ncol, b, c + r, x + r, wr, nx, nu, nw, cx);
+            a += 2u * ncol;
+            b += 2u * nw;
+            r += 2u;
+        }
+        if (self->rest == SS_REST_TAIL1) { /* the last 1x1 blocks (real modes) of a modal form */
+            finish1(a[0] * x[r], b, wr, nw, &xn[r], &c[r], nx, nu, cx); /* the first straight */
+#pragma GCC unroll 1
+            for (k = 1u; k < self->n_tail1; k++) {
+                finish1(a[k] * x[r + k], b + k * nw, wr, nw, &xn[r + k], &c[r + k], nx, nu, cx);
             }
-            xn[r] = s0;
-            add_cx(cx, &c[r], nx, nu, s0);
-        } else {
+        } else if (self->rest == SS_REST_GENERIC) {
             float cxg[FW_MAX_NU], eg[FW_MAX_NU] = {0.0f}; /* copies: cx and wr stay in registers */
 #pragma GCC unroll 4
             for (i = 0; i < nu; i++) {
                 cxg[i] = cx[i];
                 eg[i] = (ny + i < nw) ? wr[ny + i] : 0.0f;
             }
-            rows_generic(g, n2 + self->n_wide, r, x, xn, y, eg, nw, nu, ar, br, cxg);
+            rows_generic(g, n2 + self->n_wide, r, x, xn, y, eg, nw, nu, a, b, cxg);
 #pragma GCC unroll 4
             for (i = 0; i < nu; i++) {
                 cx[i] = cxg[i];
@@ -434,8 +441,8 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
     return (fin - fin) == 0.0f; /* isfinite(fin): Inf - Inf and NaN - NaN are NaN */
 }
 
-/* anti-windup designs with 1 or 2 outputs and 1..6 measurements get a step of their own, chosen
- * once in ss_controller_init (no dispatch per step) */
+/* anti-windup designs with 1 or 2 outputs and 1..6 measurements, and the full car's shape (7, 4),
+ * get a step of their own, chosen once in ss_controller_init (no dispatch per step) */
 #define SS_STEP(NY, NU)                                                                            \
     static bool step_##NY##_##NU(ss_controller_t *self, const float *y, float *u)                  \
     {                                                                                              \
@@ -453,6 +460,7 @@ SS_STEP(3, 2)
 SS_STEP(4, 2)
 SS_STEP(5, 2)
 SS_STEP(6, 2)
+SS_STEP(7, 4) /* the full car: 7 measurements, 4 actuators */
 
 /* any other design: the same step with run-time loop counts */
 static bool step_any(ss_controller_t *self, const float *y, float *u)
@@ -467,7 +475,13 @@ static ss_step_fn step_for(const fw_gains_t *g)
         {step_1_1, step_2_1, step_3_1, step_4_1, step_5_1, step_6_1},
         {step_1_2, step_2_2, step_3_2, step_4_2, step_5_2, step_6_2},
     };
-    if (g == NULL || g->anti_windup != 1u || g->ny < 1u || g->ny > 6u || g->nu < 1u || g->nu > 2u) {
+    if (g == NULL || g->anti_windup != 1u) {
+        return step_any;
+    }
+    if (g->ny == 7u && g->nu == 4u) {
+        return step_7_4;
+    }
+    if (g->ny < 1u || g->ny > 6u || g->nu < 1u || g->nu > 2u) {
         return step_any;
     }
     return by_ny_nu[g->nu - 1u][g->ny - 1u];

@@ -18,7 +18,10 @@
 extern "C" {
 #endif
 
-enum { SS_REST_NONE = 0, SS_REST_TAIL1 = 1, SS_REST_GENERIC = 2 };
+/* what follows the leading 2x2 blocks: nothing (one check per step), only the wide row pairs,
+ * the wide row pairs (if any) then n_tail1 1x1 blocks, or the wide row pairs (if any) then rows
+ * for rows_generic */
+enum { SS_REST_NONE = 0, SS_REST_TAIL1 = 1, SS_REST_GENERIC = 2, SS_REST_WIDE = 3 };
 
 struct ss_controller;
 typedef bool (*ss_step_fn)(struct ss_controller *self, const float *y, float *u);
@@ -30,11 +33,13 @@ typedef struct ss_controller {
                              * their own; a dense A is read from a copy) */
     float cx[FW_MAX_NU]; /* C x[cur], computed with x[cur] at the end of the previous step */
     unsigned
-        n_blocks2;   /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
-    unsigned n_wide; /* then row pairs reading the columns from their own row on (the real Schur
+        n_blocks2;    /* leading row groups that are 2x2 diagonal blocks (modal form): fast path */
+    unsigned n_wide;  /* then row pairs reading the columns from their own row on (the real Schur
                       * block of an eigenvalue cluster, codegen/realize.py): fast path too */
-    unsigned rest;   /* after them: SS_REST_NONE, SS_REST_TAIL1 (one last 1x1 block of an
-                             * odd modal order: fast path too) or SS_REST_GENERIC (rows_generic) */
+    unsigned rest;    /* after them: SS_REST_NONE, SS_REST_WIDE, SS_REST_TAIL1 (the last n_tail1
+                       * 1x1 blocks of a modal form's real modes: fast path too) or
+                       * SS_REST_GENERIC (rows_generic) */
+    unsigned n_tail1; /* SS_REST_TAIL1: the 1x1 blocks */
 } ss_controller_t;
 
 /* Stores the gains and zeroes the state; reads no matrix, so it is safe on bad gains. */

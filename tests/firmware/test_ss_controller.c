@@ -617,26 +617,53 @@ static void test_check_groups(void **state)
     g = d.grouped; d.Ap[58] = NAN; expect_rejected(&g, "NaN in the last stored entry of A");
 }
 
+/* The fw_gains_t of a structured test controller: force output, anti-windup on (B = [Bk L]), the
+ * row groups given, dt of the firmware's rate. */
+static void structured_gains(fw_gains_t *g, const char *name, unsigned nx, unsigned ny, unsigned nu,
+                             const float *A, const float *B, const float *C, const float *D,
+                             const float *lim[4], const fw_row_group_t *groups, unsigned n_groups)
+{
+    memset(g, 0, sizeof(*g));
+    g->name = name;
+    g->input_hash = "test";
+    g->nx = (uint8_t)nx;
+    g->ny = (uint8_t)ny;
+    g->nu = (uint8_t)nu;
+    g->dt = FW_DT_S;
+    g->A = A;
+    g->B = B;
+    g->C = C;
+    g->D = D;
+    g->u_min = lim[0];
+    g->u_max = lim[1];
+    g->y_min = lim[2];
+    g->y_max = lim[3];
+    g->output_kind = FW_OUTPUT_FORCE;
+    g->n_groups = (uint8_t)n_groups;
+    g->groups = groups;
+    g->anti_windup = 1u;
+}
+
 /* The modal fast path at every length: 0..7 leading 2x2 blocks (the first four straight-line,
- * the rest in the loop), with and without a last 1x1 block, anti-windup on (the (3, 2) step of
- * its own), clamped often: state and output against a double evaluation of the same float
+ * the rest in the loop), with and without a last 1x1 block, anti-windup on (the (3, 2) and (7, 4) steps
+ * of their own), clamped often: state and output against a double evaluation of the same float
  * coefficients, x+ = A x + B y + L (sat(v) - v). A wrong offset, a skipped block or a windup
  * error fed wrongly is off by O(1). */
 #define MODAL_NB2 7u
 #define MODAL_NX (2u * MODAL_NB2 + 1u)
-static void check_modal_fast_path(unsigned nb2, bool tail1)
+static void check_modal_fast_path(unsigned nb2, bool tail1, unsigned NY, unsigned NU)
 {
-    enum { NY = 3, NU = 2, NW = NY + NU };
-    static float Ap[4u * MODAL_NB2 + 1u], B[MODAL_NX * NW], C[NU * MODAL_NX], D[NU * NY];
-    static float u_min[NU], u_max[NU], y_min[NY], y_max[NY];
+    enum { NYMAX = 7, NUMAX = 4, NWMAX = NYMAX + NUMAX };
+    const unsigned NW = NY + NU;
+    static float Ap[4u * MODAL_NB2 + 1u], B[MODAL_NX * NWMAX], C[NUMAX * MODAL_NX], D[NUMAX * NYMAX];
+    static float u_min[NUMAX], u_max[NUMAX], y_min[NYMAX], y_max[NYMAX];
     static fw_row_group_t groups[MODAL_NB2 + 1u];
     const unsigned nx = 2u * nb2 + (tail1 ? 1u : 0u);
     double x[MODAL_NX] = {0.0}, max_ex = 0.0, max_x = 0.0, max_eu = 0.0, max_u = 0.0;
-    test_rng_t rng = {0x600D5EEDULL + nb2 * 2u + (tail1 ? 1u : 0u)};
+    test_rng_t rng = {0x600D5EEDULL + nb2 * 2u + (tail1 ? 1u : 0u) + 16u * NY};
     fw_gains_t g;
     ss_controller_t c;
     unsigned k, i, j, saturated = 0;
-    memset(&g, 0, sizeof(g));
     for (k = 0; k < nb2; k++) { /* rotation-scaling blocks, spectral radius 0.8 .. 0.95 */
         const double rho = 0.8 + 0.15 * test_rng_uniform(&rng), th = 0.05 + test_rng_uniform(&rng);
         Ap[4u * k] = (float)(rho * cos(th));
@@ -670,24 +697,11 @@ static void check_modal_fast_path(unsigned nb2, bool tail1)
         y_min[i] = -1e6f;
         y_max[i] = 1e6f;
     }
-    g.name = "modal";
-    g.input_hash = "test";
-    g.nx = (uint8_t)nx;
-    g.ny = NY;
-    g.nu = NU;
-    g.dt = FW_DT_S;
-    g.A = Ap;
-    g.B = B;
-    g.C = C;
-    g.D = D;
-    g.u_min = u_min;
-    g.u_max = u_max;
-    g.y_min = y_min;
-    g.y_max = y_max;
-    g.output_kind = FW_OUTPUT_FORCE;
-    g.n_groups = (uint8_t)(nb2 + (tail1 ? 1u : 0u));
-    g.groups = groups;
-    g.anti_windup = 1u;
+    {
+        const float *lim[4] = {u_min, u_max, y_min, y_max};
+        structured_gains(&g, "modal", nx, NY, NU, Ap, B, C, D, lim, groups,
+                         nb2 + (tail1 ? 1u : 0u));
+    }
     if (nx == 0u) {
         return;
     }
@@ -695,9 +709,10 @@ static void check_modal_fast_path(unsigned nb2, bool tail1)
     ss_controller_init(&c, &g);
     assert_int_equal(c.n_blocks2, nb2);
     assert_int_equal(c.rest, tail1 ? SS_REST_TAIL1 : SS_REST_NONE);
+    assert_int_equal(c.n_tail1, tail1 ? 1u : 0u);
     for (k = 0; k < 1500u; k++) {
-        float y[NY], u[NU];
-        double v[NU], w[NW], xn[MODAL_NX];
+        float y[NYMAX], u[NUMAX];
+        double v[NUMAX], w[NWMAX], xn[MODAL_NX];
         for (i = 0; i < NY; i++) {
             y[i] = (float)test_rng_symmetric(&rng, 1.0);
             w[i] = y[i];
@@ -750,30 +765,32 @@ static void test_modal_fast_path_every_length(void **state)
     unsigned nb2;
     (void)state;
     for (nb2 = 0; nb2 <= MODAL_NB2; nb2++) {
-        check_modal_fast_path(nb2, false);
-        check_modal_fast_path(nb2, true);
+        check_modal_fast_path(nb2, false, 3u, 2u); /* the (3, 2) step */
+        check_modal_fast_path(nb2, true, 3u, 2u);
+        check_modal_fast_path(nb2, false, 7u, 4u); /* the full car's (7, 4) step */
+        check_modal_fast_path(nb2, true, 7u, 4u);
     }
 }
 
 /* Cluster blocks (codegen/realize.py "block" form): nb2 modal 2x2 blocks, then the 4x4 real Schur
  * block of a repeated complex pair stored as two row pairs (rows r, r+1 reading 4 columns from r;
  * rows r+2, r+3 reading 2), then optionally a last 1x1 block: the row pairs take the fast path
- * (n_wide = 2) and the step equals a double evaluation of the dense A the groups describe. A
- * wrong pointer advance over a wide group, or a wide group read after its rows were written, is
- * off by O(1). */
-static void check_cluster_rows(unsigned nb2, bool tail1)
+ * (n_wide = 2) and the step equals a double evaluation of the dense A the groups describe; then
+ * 0, 1 or 2 last 1x1 blocks (the full car's shape: a wide group, two real modes), the 1x1 tail
+ * on its fast path too. A wrong pointer advance over a wide group or a 1x1 row, or a wide group
+ * read after its rows were written, is off by O(1). */
+static void check_cluster_rows(unsigned nb2, unsigned ntail)
 {
-    enum { NY = 2, NU = 1, NW = NY + NU, NXMAX = 2 * 3 + 4 + 1 };
-    static float Ap[4 * 3 + 8 + 4 + 1], B[NXMAX * NW], C[NU * NXMAX], D[NU * NY];
-    static fw_row_group_t groups[3 + 2 + 1];
+    enum { NY = 2, NU = 1, NW = NY + NU, NXMAX = 2 * 3 + 4 + 2 };
+    static float Ap[4 * 3 + 8 + 4 + 2], B[NXMAX * NW], C[NU * NXMAX], D[NU * NY];
+    static fw_row_group_t groups[3 + 2 + 2];
     const float u_min[NU] = {-8.0f}, u_max[NU] = {8.0f}, y_min[NY] = {-1e6f, -1e6f}, y_max[NY] = {1e6f, 1e6f};
-    const unsigned nx = 2u * nb2 + 4u + (tail1 ? 1u : 0u), r = 2u * nb2;
+    const unsigned nx = 2u * nb2 + 4u + ntail, r = 2u * nb2;
     double Ad[NXMAX][NXMAX], x[NXMAX] = {0.0}, max_ex = 0.0, max_x = 0.0;
-    test_rng_t rng = {0xC1u + nb2 * 2u + (tail1 ? 1u : 0u)};
+    test_rng_t rng = {0xC1u + nb2 * 3u + ntail};
     fw_gains_t g;
     ss_controller_t c;
     unsigned k, i, j, ng = 0, na = 0;
-    memset(&g, 0, sizeof(g));
     memset(Ad, 0, sizeof(Ad));
     for (k = 0; k < nb2; k++) {
         const double rho = 0.8 + 0.15 * test_rng_uniform(&rng), th = 0.05 + test_rng_uniform(&rng);
@@ -804,10 +821,11 @@ static void check_cluster_rows(unsigned nb2, bool tail1)
         groups[ng].rows = 2u; groups[ng].col0 = (uint8_t)r; groups[ng++].ncol = 4u;
         groups[ng].rows = 2u; groups[ng].col0 = (uint8_t)(r + 2u); groups[ng++].ncol = 2u;
     }
-    if (tail1) {
-        Ap[na++] = 0.7f;
-        Ad[nx - 1u][nx - 1u] = (double)0.7f;
-        groups[ng].rows = 1u; groups[ng].col0 = (uint8_t)(nx - 1u); groups[ng++].ncol = 1u;
+    for (k = 0; k < ntail; k++) { /* real modes 0.7, 0.6 */
+        const unsigned row = r + 4u + k;
+        Ap[na++] = 0.7f - 0.1f * (float)k;
+        Ad[row][row] = (double)(0.7f - 0.1f * (float)k);
+        groups[ng].rows = 1u; groups[ng].col0 = (uint8_t)row; groups[ng++].ncol = 1u;
     }
     for (i = 0; i < NXMAX * NW; i++) {
         B[i] = (float)test_rng_symmetric(&rng, (i % NW < NY) ? 1.0 : 1e-3);
@@ -818,29 +836,16 @@ static void check_cluster_rows(unsigned nb2, bool tail1)
     for (i = 0; i < NU * NY; i++) {
         D[i] = (float)test_rng_symmetric(&rng, 1.0);
     }
-    g.name = "cluster";
-    g.input_hash = "test";
-    g.nx = (uint8_t)nx;
-    g.ny = NY;
-    g.nu = NU;
-    g.dt = FW_DT_S;
-    g.A = Ap;
-    g.B = B;
-    g.C = C;
-    g.D = D;
-    g.u_min = u_min;
-    g.u_max = u_max;
-    g.y_min = y_min;
-    g.y_max = y_max;
-    g.output_kind = FW_OUTPUT_FORCE;
-    g.n_groups = (uint8_t)ng;
-    g.groups = groups;
-    g.anti_windup = 1u;
+    {
+        const float *lim[4] = {u_min, u_max, y_min, y_max};
+        structured_gains(&g, "cluster", nx, NY, NU, Ap, B, C, D, lim, groups, ng);
+    }
     assert_null(ss_controller_check_gains(&g));
     ss_controller_init(&c, &g);
     assert_int_equal(c.n_blocks2, nb2);
     assert_int_equal(c.n_wide, 2u);
-    assert_int_equal(c.rest, tail1 ? SS_REST_TAIL1 : SS_REST_NONE);
+    assert_int_equal(c.rest, ntail > 0u ? SS_REST_TAIL1 : SS_REST_WIDE);
+    assert_int_equal(c.n_tail1, ntail);
     for (k = 0; k < 1000u; k++) {
         float y[NY], u[NU];
         double v = 0.0, w[NW], xn[NXMAX];
@@ -881,8 +886,9 @@ static void test_cluster_rows_fast_path(void **state)
     unsigned nb2;
     (void)state;
     for (nb2 = 0; nb2 <= 3u; nb2++) {
-        check_cluster_rows(nb2, false);
-        check_cluster_rows(nb2, true);
+        check_cluster_rows(nb2, 0u);
+        check_cluster_rows(nb2, 1u);
+        check_cluster_rows(nb2, 2u);
     }
 }
 
