@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 static ss_step_fn step_for(const fw_gains_t *g);
+static ss_step_fn step_fixed_for(const struct ss_controller *self);
 
 static bool all_finite(const float *v, unsigned n)
 {
@@ -68,6 +69,9 @@ void ss_controller_init(ss_controller_t *self, const fw_gains_t *gains)
         self->n_tail1 = n_tail1;
     } else {
         self->rest = SS_REST_GENERIC;
+    }
+    if (step_fixed_for(self) != NULL) {
+        self->step = step_fixed_for(self);
     }
     ss_controller_reset(self);
 }
@@ -350,21 +354,15 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
  *   u = sat(cx + D y); w = [y; u] (anti-windup) or y;
  *   x[k+1] = A x + B w by row groups (fast path: the leading 2x2 diagonal blocks), and on the way
  *   cx = C x[k+1] for the next step. */
-SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restrict u,
-                    const unsigned ny, const unsigned nu, const unsigned nw)
+/* The output part of a step: u = sat(cx + D y), wr = [y; u - v] (anti-windup) or y, cx zeroed
+ * for C x[k+1]; returns the sum of the outputs (for the finiteness check of step_done). */
+SS_KERNEL float step_outputs(const ss_controller_t *self, const float *restrict y,
+                             float *restrict u, const unsigned ny, const unsigned nu,
+                             const unsigned nw, float *wr, float *cx)
 {
     const fw_gains_t *g = self->gains;
-    const unsigned nx = g->nx;
-    float *x = self->x, *xn = self->x; /* in place */
-    const unsigned n2 = self->n_blocks2;
-    const float *a = g->A, *b = g->B, *c = g->C;
-    float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
-    /* Sum of the outputs and of C x[k+1]: not finite iff one of them or a new state is not
-     * (0 * Inf and 0 * NaN are NaN, so a state under a zero column of C is seen as well), or if
-     * the sum overflows, where the next output would be out of float range anyway. */
     float fin = 0.0f;
-    unsigned i, j, k;
-
+    unsigned i, j;
 #pragma GCC unroll 12
     for (j = 0; j < FW_MAX_NY + FW_MAX_NU; j++) {
         wr[j] = (j < ny) ? y[j] : 0.0f;
@@ -380,6 +378,36 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
         fin += s0;
         cx[i] = 0.0f;
     }
+    return fin;
+}
+
+/* The end of a step: C x[k+1] kept for the next output; true when fin (the outputs' sum) plus
+ * C x[k+1] is finite: not finite iff one of them or a new state is not (0 * Inf and 0 * NaN are
+ * NaN, so a state under a zero column of C is seen as well), or if the sum overflows, where the
+ * next output would be out of float range anyway. */
+SS_KERNEL bool step_done(ss_controller_t *self, const float *cx, const unsigned nu, float fin)
+{
+    unsigned i;
+#pragma GCC unroll 4
+    for (i = 0; i < nu; i++) {
+        self->cx[i] = cx[i];
+        fin += cx[i];
+    }
+    return (fin - fin) == 0.0f; /* isfinite(fin): Inf - Inf and NaN - NaN are NaN */
+}
+
+SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restrict u,
+                    const unsigned ny, const unsigned nu, const unsigned nw)
+{
+    const fw_gains_t *g = self->gains;
+    const unsigned nx = g->nx;
+    float *x = self->x, *xn = self->x; /* in place */
+    const unsigned n2 = self->n_blocks2;
+    const float *a = g->A, *b = g->B, *c = g->C;
+    float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
+    const float fin = step_outputs(self, y, u, ny, nu, nw, wr, cx);
+    unsigned i, k;
+
     /* the first four blocks straight-line (constant offsets from a, b, c, x: no loop
      * counter, no pointer updates), then the loop */
     if (n2 > 0u) {
@@ -433,12 +461,33 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
             }
         }
     }
+    return step_done(self, cx, nu, fin);
+}
+
+/* A small modal form of a fixed shape, every count a constant: NB2 2x2 blocks, then NT1 1x1
+ * blocks, nothing else (ss_controller_init checks the groups): no group counts read, no loop, no
+ * check per step of what follows the blocks. The operations of step()'s, in its order. */
+SS_KERNEL bool step_fixed(ss_controller_t *self, const float *restrict y, float *restrict u,
+                          const unsigned ny, const unsigned nu, const unsigned nw,
+                          const unsigned nb2, const unsigned nt1)
+{
+    const fw_gains_t *g = self->gains;
+    const unsigned nx = 2u * nb2 + nt1;
+    float *x = self->x;
+    const float *a = g->A, *b = g->B, *c = g->C;
+    float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
+    const float fin = step_outputs(self, y, u, ny, nu, nw, wr, cx);
+    unsigned k;
 #pragma GCC unroll 4
-    for (i = 0; i < nu; i++) {
-        self->cx[i] = cx[i];
-        fin += cx[i];
+    for (k = 0; k < nb2; k++) {
+        block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
     }
-    return (fin - fin) == 0.0f; /* isfinite(fin): Inf - Inf and NaN - NaN are NaN */
+#pragma GCC unroll 4
+    for (k = 0; k < nt1; k++) {
+        const unsigned r = 2u * nb2 + k;
+        finish1(a[4u * nb2 + k] * x[r], b + r * nw, wr, nw, &x[r], &c[r], nx, nu, cx);
+    }
+    return step_done(self, cx, nu, fin);
 }
 
 /* anti-windup designs with 1 or 2 outputs and 1..6 measurements, and the full car's shape (7, 4),
@@ -462,11 +511,65 @@ SS_STEP(5, 2)
 SS_STEP(6, 2)
 SS_STEP(7, 4) /* the full car: 7 measurements, 4 actuators */
 
-/* any other design: the same step with run-time loop counts */
+/* the small modal forms of the shipped quarter-car laws (skyhook, groundhook, the MR laws, the
+ * LQG): (ny, nu, 2x2 blocks, 1x1 blocks), anti-windup */
+#define SS_STEP_FIXED(NY, NU, NB2, NT1)                                                            \
+    static bool step_##NY##_##NU##_m##NB2##_##NT1(ss_controller_t *self, const float *y, float *u) \
+    {                                                                                              \
+        return step_fixed(self, y, u, NY, NU, (NY) + (NU), NB2, NT1);                              \
+    }
+SS_STEP_FIXED(2, 1, 1, 0)
+SS_STEP_FIXED(3, 1, 1, 0)
+SS_STEP_FIXED(2, 1, 1, 1)
+SS_STEP_FIXED(3, 1, 1, 1)
+SS_STEP_FIXED(2, 1, 2, 1)
+
+typedef struct {
+    uint8_t ny, nu, nb2, nt1;
+    ss_step_fn fn;
+} ss_fixed_shape_t;
+
+static const ss_fixed_shape_t fixed_shapes[] = {
+    {2, 1, 1, 0, step_2_1_m1_0}, {3, 1, 1, 0, step_3_1_m1_0}, {2, 1, 1, 1, step_2_1_m1_1},
+    {3, 1, 1, 1, step_3_1_m1_1}, {2, 1, 2, 1, step_2_1_m2_1},
+};
+
+/* the fixed-shape step of self's gains (after ss_controller_init's group analysis), or NULL */
+static ss_step_fn step_fixed_for(const ss_controller_t *self)
+{
+    const fw_gains_t *g = self->gains;
+    const unsigned nt1 = (self->rest == SS_REST_TAIL1) ? self->n_tail1 : 0u;
+    unsigned k;
+    if (g == NULL || g->anti_windup != 1u || self->n_wide != 0u ||
+        (self->rest != SS_REST_NONE && self->rest != SS_REST_TAIL1) ||
+        g->nx != 2u * self->n_blocks2 + nt1) {
+        return NULL;
+    }
+    for (k = 0; k < sizeof(fixed_shapes) / sizeof(fixed_shapes[0]); k++) {
+        const ss_fixed_shape_t *f = &fixed_shapes[k];
+        if (f->ny == g->ny && f->nu == g->nu && f->nb2 == self->n_blocks2 && f->nt1 == nt1) {
+            return f->fn;
+        }
+    }
+    return NULL;
+}
+
+/* any other design (no specialized step: no anti-windup, or another (ny, nu)): every row group by
+ * rows_generic, run-time loop counts, small code */
 static bool step_any(ss_controller_t *self, const float *y, float *u)
 {
     const fw_gains_t *g = self->gains;
-    return step(self, y, u, g->ny, g->nu, ss_controller_nw(g));
+    const unsigned ny = g->ny, nu = g->nu, nw = ss_controller_nw(g);
+    float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f}, eg[FW_MAX_NU] = {0.0f};
+    const float fin = step_outputs(self, y, u, ny, nu, nw, wr, cx);
+    unsigned i;
+    for (i = 0; ny + i < nw; i++) {
+        eg[i] = wr[ny + i];
+    }
+    if (g->nx > 0u) {
+        rows_generic(g, 0u, 0u, self->x, self->x, y, eg, nw, nu, g->A, g->B, cx);
+    }
+    return step_done(self, cx, nu, fin);
 }
 
 static ss_step_fn step_for(const fw_gains_t *g)

@@ -655,6 +655,7 @@ static void check_modal_fast_path(unsigned nb2, bool tail1, unsigned NY, unsigne
 {
     enum { NYMAX = 7, NUMAX = 4, NWMAX = NYMAX + NUMAX };
     const unsigned NW = NY + NU;
+    const float ulim = (NU == 1u) ? 2.0f : 8.0f; /* clamped often with one output too */
     static float Ap[4u * MODAL_NB2 + 1u], B[MODAL_NX * NWMAX], C[NUMAX * MODAL_NX], D[NUMAX * NYMAX];
     static float u_min[NUMAX], u_max[NUMAX], y_min[NYMAX], y_max[NYMAX];
     static fw_row_group_t groups[MODAL_NB2 + 1u];
@@ -690,8 +691,8 @@ static void check_modal_fast_path(unsigned nb2, bool tail1, unsigned NY, unsigne
         D[i] = (float)test_rng_symmetric(&rng, 1.0);
     }
     for (i = 0; i < NU; i++) {
-        u_min[i] = -8.0f;
-        u_max[i] = 8.0f;
+        u_min[i] = -ulim;
+        u_max[i] = ulim;
     }
     for (i = 0; i < NY; i++) {
         y_min[i] = -1e6f;
@@ -727,7 +728,7 @@ static void check_modal_fast_path(unsigned nb2, bool tail1, unsigned NY, unsigne
                 v[i] += (double)D[i * NY + j] * (double)y[j];
             }
             {
-                const double ua = (v[i] > 8.0) ? 8.0 : ((v[i] < -8.0) ? -8.0 : v[i]);
+                const double ua = (v[i] > ulim) ? ulim : ((v[i] < -ulim) ? -ulim : v[i]);
                 saturated += (ua != v[i]);
                 w[NY + i] = ua - v[i];
                 max_eu = fmax(max_eu, fabs((double)u[i] - ua));
@@ -769,6 +770,12 @@ static void test_modal_fast_path_every_length(void **state)
         check_modal_fast_path(nb2, true, 3u, 2u);
         check_modal_fast_path(nb2, false, 7u, 4u); /* the full car's (7, 4) step */
         check_modal_fast_path(nb2, true, 7u, 4u);
+        /* (2, 1) and (3, 1): the fixed-shape steps of the small quarter-car laws at 1 and 2
+         * blocks (with and without a 1x1 block), the (ny, nu) steps at the other lengths */
+        check_modal_fast_path(nb2, false, 2u, 1u);
+        check_modal_fast_path(nb2, true, 2u, 1u);
+        check_modal_fast_path(nb2, false, 3u, 1u);
+        check_modal_fast_path(nb2, true, 3u, 1u);
     }
 }
 
