@@ -56,7 +56,8 @@ static inline bool ss_update_into(controller_t *self, const float *y, controller
         out->voltage[i] = 0.0f;
     }
     out->n_u = self->ss.gains->nu;
-    return ss_controller_update(&self->ss, y, out->force);
+    /* ss_controller_update's body: the step chosen by ss_controller_init, one call fewer */
+    return self->ss.step(&self->ss, y, out->force);
 }
 
 static bool ss_update(controller_t *self, const float *y, controller_output_t *out)
