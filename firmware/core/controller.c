@@ -118,6 +118,16 @@ static bool clipped_update(controller_t *self, const float *y, controller_output
     return ok;
 }
 
+/* one MR damper (every shipped clipped design): no output count read, no loop, chosen by
+ * controller_init */
+static bool clipped_update_1(controller_t *self, const float *y, controller_output_t *out)
+{
+    const fw_gains_t *g = self->ss.gains;
+    const bool ok = ss_update_into(self, y, out); /* out->force = f_c */
+    out->voltage[0] = clipped_optimal_voltage(out->force[0], y[g->force_y_index[0]], g->v_max);
+    return ok;
+}
+
 /* ---- modified clipped optimal (MR damper voltage scaled by the demand) -------- */
 
 float modified_clipped_voltage(float f_c, float f_measured, float v_max, float f_full)
@@ -155,6 +165,16 @@ static bool modified_clipped_update(controller_t *self, const float *y, controll
         out->voltage[i] =
             modified_clipped_voltage(out->force[i], y[g->force_y_index[i]], g->v_max, g->u_max[i]);
     }
+    return ok;
+}
+
+/* one MR damper: as clipped_update_1 */
+static bool modified_clipped_update_1(controller_t *self, const float *y, controller_output_t *out)
+{
+    const fw_gains_t *g = self->ss.gains;
+    const bool ok = ss_update_into(self, y, out); /* out->force = f_c */
+    out->voltage[0] =
+        modified_clipped_voltage(out->force[0], y[g->force_y_index[0]], g->v_max, g->u_max[0]);
     return ok;
 }
 
@@ -308,6 +328,13 @@ void controller_init(controller_t *self, controller_type_t type, const fw_gains_
 {
     self->type = type;
     self->update = controller_functions[type].update;
+    if (gains != NULL && gains->nu == 1u) { /* the table's laws for one output, without the loop */
+        if (type == CONTROLLER_CLIPPED_OPTIMAL) {
+            self->update = clipped_update_1;
+        } else if (type == CONTROLLER_MODIFIED_CLIPPED) {
+            self->update = modified_clipped_update_1;
+        }
+    }
     controller_functions[type].init(self, gains);
 }
 

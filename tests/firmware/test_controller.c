@@ -173,6 +173,47 @@ static void test_clipped_through_table(void **state)
     assert_true(out.voltage[0] == 0.0f);
 }
 
+/* Two MR dampers through the table (the law's loop; one damper has a step of its own): a static
+ * gain f_c = [100 y0, -100 y1] (no state), each output's law on its own force_y_index (y3, y2). */
+static void test_clipped_two_outputs(void **state)
+{
+    static const float D[8] = {100.0f, 0.0f, 0.0f, 0.0f, 0.0f, -100.0f, 0.0f, 0.0f};
+    static const float u_min[2] = {-1000.0f, -1000.0f}, u_max[2] = {1000.0f, 1000.0f};
+    static const float y_min[4] = {-1e4f, -1e4f, -1e4f, -1e4f}, y_max[4] = {1e4f, 1e4f, 1e4f, 1e4f};
+    static const int8_t idx[2] = {3, 2};
+    fw_gains_t g;
+    controller_t c;
+    controller_output_t out;
+    float y[4] = {2.0f, 1.0f, 0.0f, 0.0f};
+    (void)state;
+    memset(&g, 0, sizeof(g));
+    g.name = "clipped2";
+    g.input_hash = "test";
+    g.ny = 4;
+    g.nu = 2;
+    g.dt = FW_DT_S;
+    g.D = D;
+    g.u_min = u_min;
+    g.u_max = u_max;
+    g.y_min = y_min;
+    g.y_max = y_max;
+    g.output_kind = FW_OUTPUT_CLIPPED_VOLTAGE;
+    g.v_max = V_MAX;
+    g.force_y_index = idx;
+    assert_null(controller_check(CONTROLLER_CLIPPED_OPTIMAL, &g));
+    controller_init(&c, CONTROLLER_CLIPPED_OPTIMAL, &g);
+    y[3] = 50.0f;  /* damper 0: f_c 200, f 50: (150)(50) > 0 -> V_MAX */
+    y[2] = -50.0f; /* damper 1: f_c -100, f -50: (-50)(-50) > 0 -> V_MAX */
+    assert_true(controller_update(&c, y, &out));
+    assert_int_equal(out.n_u, 2);
+    assert_true(out.force[0] == 200.0f && out.force[1] == -100.0f);
+    assert_true(out.voltage[0] == V_MAX && out.voltage[1] == V_MAX);
+    y[2] = -150.0f; /* damper 1: f beyond f_c: (50)(-150) < 0 -> 0 V; damper 0 unchanged */
+    assert_true(controller_update(&c, y, &out));
+    assert_true(out.voltage[0] == V_MAX && out.voltage[1] == 0.0f);
+    assert_true(out.force[2] == 0.0f && out.voltage[2] == 0.0f && out.voltage[3] == 0.0f);
+}
+
 /* Modified clipped-optimal law (Yoshida and Dyke 2004): the clipped law's switching, the voltage
  * in proportion to |f_c| / f_full up to v_max. */
 static void test_modified_clipped_law(void **state)
@@ -247,6 +288,7 @@ int main(void)
         cmocka_unit_test(test_passive_outputs_zero),
         cmocka_unit_test(test_state_space_has_zero_voltage),
         cmocka_unit_test(test_clipped_through_table),
+        cmocka_unit_test(test_clipped_two_outputs),
         cmocka_unit_test(test_constant_voltage),
         cmocka_unit_test(test_modified_clipped_law),
         cmocka_unit_test(test_modified_clipped_through_table),
