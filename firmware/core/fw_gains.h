@@ -10,7 +10,11 @@
  * from groups[k].col0 (row-major inside the group, groups one after the other). That stores a
  * block-diagonal A (col0 = first row, ncol = block size), a quasi-upper-triangular real Schur A
  * (col0 = first row of the block, ncol = nx - col0) or, with groups == NULL, a dense A (nx x nx
- * row-major) with the same step. The unsaturated input-output map does not depend on anti_windup:
+ * row-major) with the same step. A group with delta = 1 stores A - I instead of A (the 1 off each
+ * of its rows' diagonal entries) and its rows are updated as x[k+1] = x + ((A - I) x + B w): the
+ * increment first, in the order of the plain rows, then the state added (a slow mode, eigenvalues
+ * within codegen/realize.py DELTA_MAX of 1, keeps its distance from 1 to float32 precision).
+ * The unsaturated input-output map does not depend on anti_windup:
  * with u[k] unclamped, u - v is exactly 0 and x[k+1] is the controller's own A x + Bk y.
  */
 #ifndef DAMPERCTL_FW_GAINS_H
@@ -34,9 +38,10 @@ typedef enum {
 } fw_output_kind_t;
 
 typedef struct {
-    uint8_t rows; /* 1 or 2 consecutive state rows */
-    uint8_t col0; /* first state column stored for these rows */
-    uint8_t ncol; /* state columns stored (>= 1) */
+    uint8_t rows;  /* 1 or 2 consecutive state rows */
+    uint8_t col0;  /* first state column stored for these rows */
+    uint8_t ncol;  /* state columns stored (>= 1) */
+    uint8_t delta; /* 1: A - I stored, x[k+1] = x + ((A - I) x + B w) for these rows; 0: A */
 } fw_row_group_t;
 
 typedef struct {

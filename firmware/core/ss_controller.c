@@ -127,6 +127,9 @@ static const char *check_groups(const fw_gains_t *g)
         if (r->col0 < rows) {
             return "row group reads a state row above its own (the update is in place)";
         }
+        if (r->delta > 1u) {
+            return "row group delta not 0 or 1";
+        }
         rows += r->rows;
     }
     return (rows == g->nx) ? NULL : "row groups do not cover the nx states";
@@ -248,10 +251,13 @@ SS_KERNEL void add_cx(float *cx, const float *c, unsigned nx, unsigned nu, float
     }
 }
 
-/* The tail every state row shares: s += B[r] . w (in index order), x[r] = s, and C x[k+1]
- * accumulated; two rows (b at row r, nw entries a row; c, xr at row r) or one. */
-SS_KERNEL void finish2(float s0, float s1, const float *b, const float *wr, unsigned nw, float *xr,
-                       const float *c, unsigned nx, unsigned nu, float *cx)
+/* The tail every state row shares: s += B[r] . w (in index order), then for a delta group
+ * (fw_gains.h: A - I stored) s = x[r] + s (x0, x1: the old states of the rows), x[r] = s, and
+ * C x[k+1] accumulated; two rows (b at row r, nw entries a row; c, xr at row r) or one. Every
+ * path ends its rows here: the same operations in the same order on every path. */
+SS_KERNEL void finish2(float s0, float s1, float x0, float x1, bool d, const float *b,
+                       const float *wr, unsigned nw, float *xr, const float *c, unsigned nx,
+                       unsigned nu, float *cx)
 {
     unsigned j;
 #pragma GCC unroll 12
@@ -259,19 +265,26 @@ SS_KERNEL void finish2(float s0, float s1, const float *b, const float *wr, unsi
         s0 += b[j] * wr[j];
         s1 += b[nw + j] * wr[j];
     }
+    if (d) {
+        s0 = x0 + s0;
+        s1 = x1 + s1;
+    }
     xr[0] = s0;
     xr[1] = s1;
     add_cx(cx, &c[0], nx, nu, s0);
     add_cx(cx, &c[1], nx, nu, s1);
 }
 
-SS_KERNEL void finish1(float s0, const float *b, const float *wr, unsigned nw, float *xr,
-                       const float *c, unsigned nx, unsigned nu, float *cx)
+SS_KERNEL void finish1(float s0, float x0, bool d, const float *b, const float *wr, unsigned nw,
+                       float *xr, const float *c, unsigned nx, unsigned nu, float *cx)
 {
     unsigned j;
 #pragma GCC unroll 12
     for (j = 0; j < nw; j++) {
         s0 += b[j] * wr[j];
+    }
+    if (d) {
+        s0 = x0 + s0;
     }
     xr[0] = s0;
     add_cx(cx, c, nx, nu, s0);
@@ -280,24 +293,25 @@ SS_KERNEL void finish1(float s0, const float *b, const float *wr, unsigned nw, f
 /* One 2x2 diagonal block (rows r, r + 1 of a modal form; a, b, c, x already at row r):
  * x[r..r+1] = blk x[r..r+1] + B w, and C x[k+1] accumulated on the way. */
 SS_KERNEL void block2(const float *a, const float *b, const float *c, float *x, const float *wr,
-                      unsigned nx, unsigned nu, unsigned nw, float *cx)
+                      unsigned nx, unsigned nu, unsigned nw, float *cx, bool d)
 {
     const float x0 = x[0], x1 = x[1];
     float s0 = a[0] * x0, s1 = a[2] * x0;
     s0 += a[1] * x1;
     s1 += a[3] * x1;
-    finish2(s0, s1, b, wr, nw, x, c, nx, nu, cx);
+    finish2(s0, s1, x0, x1, d, b, wr, nw, x, c, nx, nu, cx);
 }
 
 /* Two rows of a cluster's real Schur block (rows r, r + 1 reading the ncol states from r on; a,
  * b, c, x already at row r): x[r..r+1] = A_g x[r..r+ncol) + B w, C x[k+1] accumulated on the way.
  * The sums in the order of rows_generic's. In place: every state read before the two written. */
 SS_KERNEL void block2w(const float *a, unsigned ncol, const float *b, const float *c, float *x,
-                       const float *wr, unsigned nx, unsigned nu, unsigned nw, float *cx)
+                       const float *wr, unsigned nx, unsigned nu, unsigned nw, float *cx, bool d)
 {
+    const float x0 = x[0], x1 = x[1];
     float s0 = 0.0f, s1 = 0.0f;
     dot2(a, a + ncol, x, ncol, &s0, &s1);
-    finish2(s0, s1, b, wr, nw, x, c, nx, nu, cx);
+    finish2(s0, s1, x0, x1, d, b, wr, nw, x, c, nx, nu, cx);
 }
 
 /* The row groups after the fast ones (Schur, dense, or a modal form's single 1x1 row), with
@@ -325,10 +339,12 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
     }
     while (r < nx) {
         unsigned rows = 2u, col0 = 0u, ncol = nx;
+        bool d = false; /* a dense A stores A itself */
         if (grp != NULL) {
             rows = grp->rows;
             col0 = grp->col0;
             ncol = grp->ncol;
+            d = grp->delta != 0u;
             grp++;
         } else if (r + 1u == nx) {
             rows = 1u;
@@ -336,12 +352,12 @@ static void rows_generic(const fw_gains_t *g, unsigned n2, unsigned r, const flo
         if (rows == 2u) {
             float s0 = 0.0f, s1 = 0.0f;
             dot2(a, a + ncol, &x[col0], ncol, &s0, &s1);
-            finish2(s0, s1, b, wr, nw, &xn[r], &c[r], nx, nu, cx);
+            finish2(s0, s1, x[r], x[r + 1u], d, b, wr, nw, &xn[r], &c[r], nx, nu, cx);
             a += 2u * ncol;
             b += 2u * nw;
             r += 2u;
         } else {
-            finish1(dot1(a, &x[col0], ncol, 0.0f), b, wr, nw, &xn[r], &c[r], nx, nu, cx);
+            finish1(dot1(a, &x[col0], ncol, 0.0f), x[r], d, b, wr, nw, &xn[r], &c[r], nx, nu, cx);
             a += ncol;
             b += nw;
             r += 1u;
@@ -396,14 +412,16 @@ SS_KERNEL bool step_done(ss_controller_t *self, const float *cx, const unsigned 
     return (fin - fin) == 0.0f; /* isfinite(fin): Inf - Inf and NaN - NaN are NaN */
 }
 
+/* dl (a constant): the gains have delta groups (fw_gains.h), read per group; 0: none, nothing read */
 SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restrict u,
-                    const unsigned ny, const unsigned nu, const unsigned nw)
+                    const unsigned ny, const unsigned nu, const unsigned nw, const bool dl)
 {
     const fw_gains_t *g = self->gains;
     const unsigned nx = g->nx;
     float *x = self->x, *xn = self->x; /* in place */
     const unsigned n2 = self->n_blocks2;
     const float *a = g->A, *b = g->B, *c = g->C;
+    const fw_row_group_t *grp = g->groups;
     float wr[FW_MAX_NY + FW_MAX_NU], cx[FW_MAX_NU] = {0.0f};
     const float fin = step_outputs(self, y, u, ny, nu, nw, wr, cx);
     unsigned i, k;
@@ -411,20 +429,21 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
     /* the first four blocks straight-line (constant offsets from a, b, c, x: no loop
      * counter, no pointer updates), then the loop */
     if (n2 > 0u) {
-        block2(a, b, c, x, wr, nx, nu, nw, cx);
+        block2(a, b, c, x, wr, nx, nu, nw, cx, dl && grp[0u].delta != 0u);
     }
     if (n2 > 1u) {
-        block2(a + 4u, b + 2u * nw, c + 2u, x + 2u, wr, nx, nu, nw, cx);
+        block2(a + 4u, b + 2u * nw, c + 2u, x + 2u, wr, nx, nu, nw, cx, dl && grp[1u].delta != 0u);
     }
     if (n2 > 2u) {
-        block2(a + 8u, b + 4u * nw, c + 4u, x + 4u, wr, nx, nu, nw, cx);
+        block2(a + 8u, b + 4u * nw, c + 4u, x + 4u, wr, nx, nu, nw, cx, dl && grp[2u].delta != 0u);
     }
     if (n2 > 3u) {
-        block2(a + 12u, b + 6u * nw, c + 6u, x + 6u, wr, nx, nu, nw, cx);
+        block2(a + 12u, b + 6u * nw, c + 6u, x + 6u, wr, nx, nu, nw, cx, dl && grp[3u].delta != 0u);
     }
 #pragma GCC unroll 1
     for (k = 4u; k < n2; k++) {
-        block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
+        block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx,
+               dl && grp[k].delta != 0u);
     }
     if (self->rest != SS_REST_NONE) { /* rows after the 2x2 blocks: one check when there are none */
         unsigned r = 2u * n2;         /* the row after the 2x2 blocks; a, b past them (A, B are NULL
@@ -436,16 +455,19 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
 #pragma GCC unroll 1
         for (k = 0; k < self->n_wide; k++) {
             const unsigned ncol = g->groups[n2 + k].ncol;
-            block2w(a, ncol, b, c + r, x + r, wr, nx, nu, nw, cx);
+            block2w(a, ncol, b, c + r, x + r, wr, nx, nu, nw, cx, dl && grp[n2 + k].delta != 0u);
             a += 2u * ncol;
             b += 2u * nw;
             r += 2u;
         }
         if (self->rest == SS_REST_TAIL1) { /* the last 1x1 blocks (real modes) of a modal form */
-            finish1(a[0] * x[r], b, wr, nw, &xn[r], &c[r], nx, nu, cx); /* the first straight */
+            const fw_row_group_t *gt = grp + n2 + self->n_wide;
+            finish1(a[0] * x[r], x[r], dl && gt[0].delta != 0u, b, wr, nw, &xn[r], &c[r], nx, nu,
+                    cx); /* the first straight */
 #pragma GCC unroll 1
             for (k = 1u; k < self->n_tail1; k++) {
-                finish1(a[k] * x[r + k], b + k * nw, wr, nw, &xn[r + k], &c[r + k], nx, nu, cx);
+                finish1(a[k] * x[r + k], x[r + k], dl && gt[k].delta != 0u, b + k * nw, wr, nw,
+                        &xn[r + k], &c[r + k], nx, nu, cx);
             }
         } else if (self->rest == SS_REST_GENERIC) {
             float cxg[FW_MAX_NU], eg[FW_MAX_NU] = {0.0f}; /* copies: cx and wr stay in registers */
@@ -469,7 +491,7 @@ SS_KERNEL bool step(ss_controller_t *self, const float *restrict y, float *restr
  * check per step of what follows the blocks. The operations of step()'s, in its order. */
 SS_KERNEL bool step_fixed(ss_controller_t *self, const float *restrict y, float *restrict u,
                           const unsigned ny, const unsigned nu, const unsigned nw,
-                          const unsigned nb2, const unsigned nt1)
+                          const unsigned nb2, const unsigned nt1, const bool dl)
 {
     const fw_gains_t *g = self->gains;
     const unsigned nx = 2u * nb2 + nt1;
@@ -480,43 +502,57 @@ SS_KERNEL bool step_fixed(ss_controller_t *self, const float *restrict y, float 
     unsigned k;
 #pragma GCC unroll 4
     for (k = 0; k < nb2; k++) {
-        block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx);
+        block2(a + 4u * k, b + 2u * k * nw, c + 2u * k, x + 2u * k, wr, nx, nu, nw, cx,
+               dl && g->groups[k].delta != 0u);
     }
 #pragma GCC unroll 4
     for (k = 0; k < nt1; k++) {
         const unsigned r = 2u * nb2 + k;
-        finish1(a[4u * nb2 + k] * x[r], b + r * nw, wr, nw, &x[r], &c[r], nx, nu, cx);
+        finish1(a[4u * nb2 + k] * x[r], x[r], dl && g->groups[nb2 + k].delta != 0u, b + r * nw, wr,
+                nw, &x[r], &c[r], nx, nu, cx);
     }
     return step_done(self, cx, nu, fin);
 }
 
 /* anti-windup designs with 1 or 2 outputs and 1..6 measurements, and the full car's shape (7, 4),
- * get a step of their own, chosen once in ss_controller_init (no dispatch per step) */
+ * get a step of their own, chosen once in ss_controller_init (no dispatch per step); it reads no
+ * delta flag. Gains with delta groups (fw_gains.h) get the _d step of their shape where there is
+ * one (the shapes of the shipped designs with slow modes: flash), else step_any. */
 #define SS_STEP(NY, NU)                                                                            \
     static bool step_##NY##_##NU(ss_controller_t *self, const float *y, float *u)                  \
     {                                                                                              \
-        return step(self, y, u, NY, NU, (NY) + (NU));                                              \
+        return step(self, y, u, NY, NU, (NY) + (NU), false);                                       \
     }
-SS_STEP(1, 1)
+#define SS_STEP_D(NY, NU)                                                                          \
+    static bool step_##NY##_##NU##_d(ss_controller_t *self, const float *y, float *u)              \
+    {                                                                                              \
+        return step(self, y, u, NY, NU, (NY) + (NU), true);                                        \
+    }
+/* the shapes of the shipped designs only (flash: the 64 KiB image had 272 bytes left; every
+ * other shape runs step_any): the quarter cars (2, 1) and (3, 1), the buildings (5, 1), the half
+ * cars (4, 2), the full car (7, 4) */
 SS_STEP(2, 1)
 SS_STEP(3, 1)
-SS_STEP(4, 1)
 SS_STEP(5, 1)
-SS_STEP(6, 1)
-SS_STEP(1, 2)
-SS_STEP(2, 2)
-SS_STEP(3, 2)
 SS_STEP(4, 2)
-SS_STEP(5, 2)
-SS_STEP(6, 2)
 SS_STEP(7, 4) /* the full car: 7 measurements, 4 actuators */
+SS_STEP_D(2, 1)
+SS_STEP_D(3, 1)
+SS_STEP_D(5, 1)
+SS_STEP_D(4, 2)
+SS_STEP_D(7, 4)
 
 /* the small modal forms of the shipped quarter-car laws (skyhook, groundhook, the MR laws, the
  * LQG): (ny, nu, 2x2 blocks, 1x1 blocks), anti-windup */
 #define SS_STEP_FIXED(NY, NU, NB2, NT1)                                                            \
     static bool step_##NY##_##NU##_m##NB2##_##NT1(ss_controller_t *self, const float *y, float *u) \
     {                                                                                              \
-        return step_fixed(self, y, u, NY, NU, (NY) + (NU), NB2, NT1);                              \
+        return step_fixed(self, y, u, NY, NU, (NY) + (NU), NB2, NT1, false);                       \
+    }                                                                                              \
+    static bool step_##NY##_##NU##_m##NB2##_##NT1##_d(ss_controller_t *self, const float *y,       \
+                                                      float *u)                                    \
+    {                                                                                              \
+        return step_fixed(self, y, u, NY, NU, (NY) + (NU), NB2, NT1, true);                        \
     }
 SS_STEP_FIXED(2, 1, 1, 0)
 SS_STEP_FIXED(3, 1, 1, 0)
@@ -526,13 +562,26 @@ SS_STEP_FIXED(2, 1, 2, 1)
 
 typedef struct {
     uint8_t ny, nu, nb2, nt1;
-    ss_step_fn fn;
+    ss_step_fn fn, fn_d; /* without, with delta groups */
 } ss_fixed_shape_t;
 
 static const ss_fixed_shape_t fixed_shapes[] = {
-    {2, 1, 1, 0, step_2_1_m1_0}, {3, 1, 1, 0, step_3_1_m1_0}, {2, 1, 1, 1, step_2_1_m1_1},
-    {3, 1, 1, 1, step_3_1_m1_1}, {2, 1, 2, 1, step_2_1_m2_1},
+    {2, 1, 1, 0, step_2_1_m1_0, step_2_1_m1_0_d}, {3, 1, 1, 0, step_3_1_m1_0, step_3_1_m1_0_d},
+    {2, 1, 1, 1, step_2_1_m1_1, step_2_1_m1_1_d}, {3, 1, 1, 1, step_3_1_m1_1, step_3_1_m1_1_d},
+    {2, 1, 2, 1, step_2_1_m2_1, step_2_1_m2_1_d},
 };
+
+/* true when a row group of g stores A - I (fw_gains.h); reads the groups inside n_groups only */
+static bool has_delta(const fw_gains_t *g)
+{
+    unsigned k;
+    for (k = 0; g != NULL && g->groups != NULL && k < g->n_groups; k++) {
+        if (g->groups[k].delta != 0u) {
+            return true;
+        }
+    }
+    return false;
+}
 
 /* the fixed-shape step of self's gains (after ss_controller_init's group analysis), or NULL */
 static ss_step_fn step_fixed_for(const ss_controller_t *self)
@@ -548,7 +597,7 @@ static ss_step_fn step_fixed_for(const ss_controller_t *self)
     for (k = 0; k < sizeof(fixed_shapes) / sizeof(fixed_shapes[0]); k++) {
         const ss_fixed_shape_t *f = &fixed_shapes[k];
         if (f->ny == g->ny && f->nu == g->nu && f->nb2 == self->n_blocks2 && f->nt1 == nt1) {
-            return f->fn;
+            return has_delta(g) ? f->fn_d : f->fn;
         }
     }
     return NULL;
@@ -572,22 +621,31 @@ static bool step_any(ss_controller_t *self, const float *y, float *u)
     return step_done(self, cx, nu, fin);
 }
 
+static bool step_any(ss_controller_t *self, const float *y, float *u);
+
 static ss_step_fn step_for(const fw_gains_t *g)
 {
-    static const ss_step_fn by_ny_nu[2][6] = {
-        {step_1_1, step_2_1, step_3_1, step_4_1, step_5_1, step_6_1},
-        {step_1_2, step_2_2, step_3_2, step_4_2, step_5_2, step_6_2},
+    static const ss_step_fn by_ny_nu[2][2][6] = {
+        {
+            {step_any, step_2_1, step_3_1, step_any, step_5_1, step_any},
+            {step_any, step_any, step_any, step_4_2, step_any, step_any},
+        },
+        {
+            {step_any, step_2_1_d, step_3_1_d, step_any, step_5_1_d, step_any},
+            {step_any, step_any, step_any, step_4_2_d, step_any, step_any},
+        },
     };
+    const unsigned d = has_delta(g) ? 1u : 0u;
     if (g == NULL || g->anti_windup != 1u) {
         return step_any;
     }
     if (g->ny == 7u && g->nu == 4u) {
-        return step_7_4;
+        return d ? step_7_4_d : step_7_4;
     }
     if (g->ny < 1u || g->ny > 6u || g->nu < 1u || g->nu > 2u) {
         return step_any;
     }
-    return by_ny_nu[g->nu - 1u][g->ny - 1u];
+    return by_ny_nu[d][g->nu - 1u][g->ny - 1u];
 }
 
 bool ss_controller_update(ss_controller_t *self, const float *y, float *u)

@@ -766,7 +766,7 @@ static void test_modal_fast_path_every_length(void **state)
     unsigned nb2;
     (void)state;
     for (nb2 = 0; nb2 <= MODAL_NB2; nb2++) {
-        check_modal_fast_path(nb2, false, 3u, 2u); /* the (3, 2) step */
+        check_modal_fast_path(nb2, false, 3u, 2u); /* (3, 2): step_any (no step of its own) */
         check_modal_fast_path(nb2, true, 3u, 2u);
         check_modal_fast_path(nb2, false, 7u, 4u); /* the full car's (7, 4) step */
         check_modal_fast_path(nb2, true, 7u, 4u);
@@ -888,6 +888,159 @@ static void check_cluster_rows(unsigned nb2, unsigned ntail)
     assert_true(max_ex <= 1e-4 * max_x);
 }
 
+/* Delta rows (fw_gains.h, codegen/realize.py item 4): nb2 2x2 rotation-scaling blocks, the even
+ * ones slow (eigenvalues 0.9995 exp(+-i 0.01), within DELTA_MAX of 1) and stored as A - I, the
+ * odd ones fast and stored as A, then optionally a slow 1x1 block (0.9996) stored as A - I;
+ * anti-windup on, clamped often. (1) The step chosen at init (a fixed-shape step, an (ny, nu)
+ * step or step_any) equals step_any (rows_generic, the same gains) bit for bit, outputs and
+ * states: the add of x is in the same place on every path. (2) The delta controller equals a
+ * double evaluation of the double A to 1e-5 of its largest state, and the plain one (every group
+ * storing A rounded to float32) to 1e-3; the plain one is further off (a slow pole rounded by up
+ * to 6e-8 / 5e-4 of its distance from 1; clamped, the windup feedback bounds what that costs). */
+static void check_delta_rows(unsigned nb2, bool tail1, unsigned NY, unsigned NU)
+{
+    enum { NYMAX = 7, NUMAX = 4, NWMAX = NYMAX + NUMAX, NB2MAX = 6, NXMAX = 2 * NB2MAX + 1 };
+    const unsigned NW = NY + NU, nx = 2u * nb2 + (tail1 ? 1u : 0u), ng = nb2 + (tail1 ? 1u : 0u);
+    const float ulim = 15.0f;
+    static float Ad[4u * NB2MAX + 1u], Ap[4u * NB2MAX + 1u], B[NXMAX * NWMAX], C[NUMAX * NXMAX],
+        D[NUMAX * NYMAX], u_min[NUMAX], u_max[NUMAX], y_min[NYMAX], y_max[NYMAX];
+    static fw_row_group_t gd[NB2MAX + 1u], gp[NB2MAX + 1u];
+    double A[4u * NB2MAX + 1u] = {0.0}, x[NXMAX] = {0.0}, max_x = 0.0, max_ed = 0.0, max_ep = 0.0;
+    test_rng_t rng = {0xDE17A00ULL + nb2 * 2u + (tail1 ? 1u : 0u) + 16u * NY};
+    fw_gains_t g_delta, g_plain, g_none;
+    ss_controller_t cd, cp, ca, cn;
+    unsigned k, i, j, saturated = 0;
+    for (k = 0; k < nb2; k++) {
+        const bool slow = (k % 2u) == 0u;
+        const double rho = slow ? 0.9995 : 0.8 + 0.15 * test_rng_uniform(&rng);
+        const double th = slow ? 0.01 : 0.05 + test_rng_uniform(&rng);
+        A[4u * k] = rho * cos(th);
+        A[4u * k + 1u] = rho * sin(th);
+        A[4u * k + 2u] = -rho * sin(th);
+        A[4u * k + 3u] = rho * cos(th);
+        for (i = 0; i < 4u; i++) {
+            const bool diag = (i == 0u || i == 3u);
+            Ap[4u * k + i] = (float)A[4u * k + i];
+            Ad[4u * k + i] = (float)((slow && diag) ? A[4u * k + i] - 1.0 : A[4u * k + i]);
+        }
+        gd[k].rows = gp[k].rows = 2u;
+        gd[k].col0 = gp[k].col0 = (uint8_t)(2u * k);
+        gd[k].ncol = gp[k].ncol = 2u;
+        gd[k].delta = slow ? 1u : 0u;
+        gp[k].delta = 0u;
+    }
+    if (tail1) {
+        A[4u * nb2] = 0.9996;
+        Ap[4u * nb2] = (float)A[4u * nb2];
+        Ad[4u * nb2] = (float)(A[4u * nb2] - 1.0);
+        gd[nb2].rows = gp[nb2].rows = 1u;
+        gd[nb2].col0 = gp[nb2].col0 = (uint8_t)(2u * nb2);
+        gd[nb2].ncol = gp[nb2].ncol = 1u;
+        gd[nb2].delta = 1u;
+        gp[nb2].delta = 0u;
+    }
+    for (i = 0; i < NXMAX * NW; i++) { /* [Bk L], L small */
+        B[i] = (float)test_rng_symmetric(&rng, (i % NW < NY) ? 1.0 : 1e-4);
+    }
+    for (i = 0; i < NU * NXMAX; i++) {
+        C[i] = (float)test_rng_symmetric(&rng, 1.0);
+    }
+    for (i = 0; i < NU * NY; i++) {
+        D[i] = (float)test_rng_symmetric(&rng, 1.0);
+    }
+    for (i = 0; i < NU; i++) {
+        u_min[i] = -ulim;
+        u_max[i] = ulim;
+    }
+    for (i = 0; i < NY; i++) {
+        y_min[i] = -1e6f;
+        y_max[i] = 1e6f;
+    }
+    {
+        const float *lim[4] = {u_min, u_max, y_min, y_max};
+        structured_gains(&g_delta, "delta", nx, NY, NU, Ad, B, C, D, lim, gd, ng);
+        structured_gains(&g_plain, "plain", nx, NY, NU, Ap, B, C, D, lim, gp, ng);
+    }
+    assert_null(ss_controller_check_gains(&g_delta));
+    assert_null(ss_controller_check_gains(&g_plain));
+    g_none = g_delta;
+    g_none.anti_windup = 0u; /* gets step_any: its step is taken for the generic reference */
+    ss_controller_init(&cn, &g_none);
+    ss_controller_init(&cd, &g_delta);
+    ss_controller_init(&cp, &g_plain);
+    ss_controller_init(&ca, &g_delta);
+    ca.step = cn.step;
+    for (k = 0; k < 3000u; k++) {
+        float y[NYMAX], ud[NUMAX], up[NUMAX], ua[NUMAX];
+        double v[NUMAX], w[NWMAX], xn[NXMAX];
+        for (i = 0; i < NY; i++) {
+            y[i] = (float)test_rng_symmetric(&rng, 1.0);
+            w[i] = y[i];
+        }
+        assert_true(ss_controller_update(&cd, y, ud));
+        assert_true(ss_controller_update(&cp, y, up));
+        assert_true(ss_controller_update(&ca, y, ua));
+        assert_memory_equal(ud, ua, NU * sizeof(float));
+        assert_memory_equal(ss_controller_state(&cd), ss_controller_state(&ca), nx * sizeof(float));
+        for (i = 0; i < NU; i++) {
+            v[i] = 0.0;
+            for (j = 0; j < nx; j++) {
+                v[i] += (double)C[i * nx + j] * x[j];
+            }
+            for (j = 0; j < NY; j++) {
+                v[i] += (double)D[i * NY + j] * (double)y[j];
+            }
+            {
+                const double sat = (v[i] > ulim) ? ulim : ((v[i] < -ulim) ? -ulim : v[i]);
+                saturated += (sat != v[i]);
+                w[NY + i] = sat - v[i];
+            }
+        }
+        for (i = 0; i < nx; i++) {
+            const unsigned blk = i / 2u;
+            double s;
+            if (blk < nb2) {
+                const unsigned r0 = 2u * blk, o = i - r0;
+                s = A[4u * blk + 2u * o] * x[r0] + A[4u * blk + 2u * o + 1u] * x[r0 + 1u];
+            } else {
+                s = A[4u * nb2] * x[i];
+            }
+            for (j = 0; j < NW; j++) {
+                s += (double)B[i * NW + j] * w[j];
+            }
+            xn[i] = s;
+        }
+        for (i = 0; i < nx; i++) {
+            x[i] = xn[i];
+            max_ed = fmax(max_ed, fabs((double)ss_controller_state(&cd)[i] - x[i]));
+            max_ep = fmax(max_ep, fabs((double)ss_controller_state(&cp)[i] - x[i]));
+            max_x = fmax(max_x, fabs(x[i]));
+        }
+    }
+    print_message("delta rows nb2 %u tail1 %d (%u, %u): saturated %u, state error %.3g delta, %.3g "
+                  "plain (of max |x| %.3g)\n",
+                  nb2, (int)tail1, NY, NU, saturated, max_ed, max_ep, max_x);
+    assert_true(saturated > 10u); /* the windup error path runs */
+    assert_true(max_x > 1.0);
+    assert_true(max_ed <= 1e-5 * max_x);
+    assert_true(max_ep <= 1e-3 * max_x);
+    assert_true(max_ed < max_ep); /* 1.9 .. 9x on these seeds */
+}
+
+static void test_delta_rows(void **state)
+{
+    (void)state;
+    check_delta_rows(1u, false, 2u, 1u); /* fixed-shape steps of the small quarter-car laws */
+    check_delta_rows(1u, true, 3u, 1u);
+    check_delta_rows(2u, true, 2u, 1u);
+    check_delta_rows(5u, false, 2u, 1u); /* the (ny, nu) steps: straight-line blocks and loop */
+    check_delta_rows(6u, true, 3u, 1u);
+    check_delta_rows(5u, true, 5u, 1u);
+    check_delta_rows(6u, false, 4u, 2u);
+    check_delta_rows(6u, true, 7u, 4u);
+    check_delta_rows(3u, true, 1u, 1u); /* no step of its own: step_any itself */
+}
+
 static void test_cluster_rows_fast_path(void **state)
 {
     unsigned nb2;
@@ -915,6 +1068,7 @@ int main(void)
         cmocka_unit_test(test_check_groups),
         cmocka_unit_test(test_modal_fast_path_every_length),
         cmocka_unit_test(test_cluster_rows_fast_path),
+        cmocka_unit_test(test_delta_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

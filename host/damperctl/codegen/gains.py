@@ -111,6 +111,8 @@ def firmware_controller(design, kind: str = "force"):
 
 
 def _realization_comment(real, nx_syn):
+    from .realize import DELTA_MAX
+
     if real is None:
         return " * realization: dense, as synthesized (A, B, C, D unused by the constant-voltage law)\n"
     g = real.groups
@@ -119,7 +121,8 @@ def _realization_comment(real, nx_syn):
         notes + f" * realization: {real.form} (eigenvector condition number {real.cond:.3g}), order {real.order} "
         f"of {nx_syn} synthesized,\n"
         f" *   {len(g)} row groups of A ({sum(1 for r in g if r[0] == 2)} of two rows), "
-        f"{real.packed_A().size} stored entries of A\n"
+        f"{real.packed_A().size} stored entries of A, {sum(real.delta)} groups ({sum(r[0] for r, d in zip(g, real.delta) if d)} rows) "
+        f"stored as A - I (an eigenvalue within DELTA_MAX {DELTA_MAX:g} of 1: x+ = x + ((A - I) x + B w))\n"
         f" * anti-windup: observer form, x+ = Ak x + Bk y + L (u_applied - v), v = Ck x + Dk y "
         f"(L: DARE, codegen/realize.py)\n"
     )
@@ -202,7 +205,7 @@ def gains_header(design, digest: str, name: str | None = None, kind: str = "forc
         (_c_array(f"{n}_force_y_index", force_idx, ctype="int8_t") if force_idx else ""),
         (
             f"static const fw_row_group_t {n}_groups[{len(real.groups)}] = {{\n    "
-            + ", ".join(f"{{{r}, {c0}, {nc}}}" for r, c0, nc in real.groups)
+            + ", ".join(f"{{{r}, {c0}, {nc}, {int(d)}}}" for (r, c0, nc), d in zip(real.groups, real.delta))
             + "\n};\n"
             if real and real.groups
             else ""

@@ -132,10 +132,16 @@ def read_header(text: str, name: str) -> HeaderController:
     A = np.zeros((nx, nx))
     packed = arrays[f"{name}_A"]
     if g is not None:
-        groups = [tuple(int(x) for x in t) for t in re.findall(r"\{(\d+), (\d+), (\d+)\}", g.group(1))]
+        # {rows, col0, ncol, delta}; a header from before delta groups has no fourth field (delta 0)
+        groups = [
+            tuple(int(x or 0) for x in t) for t in re.findall(r"\{(\d+), (\d+), (\d+)(?:, ([01]))?\}", g.group(1))
+        ]
         r = k = 0
-        for rows, col0, ncol in groups:
+        for rows, col0, ncol, delta in groups:
             A[r : r + rows, col0 : col0 + ncol] = packed[k : k + rows * ncol].reshape(rows, ncol)
+            if delta:  # A - I stored (fw_gains.h): the controller's A has the 1 back
+                for i in range(rows):
+                    A[r + i, r + i] += 1.0
             r, k = r + rows, k + rows * ncol
     elif nx:
         A = packed[: nx * nx].reshape(nx, nx)

@@ -38,6 +38,16 @@ From the synthesized discrete controller (Ak, Bk, Ck, Dk), x+ = Ak x + Bk y, u =
    whose basis has cond <= COND_MAX is taken; with none, the whole controller gets the Schur form
    and a note. A condition number within 10x of COND_MAX is noted.
 
+4. Delta rows (``delta_groups``, the one rule): a row group whose own diagonal block (its rows'
+   square of the block-diagonal or quasi-triangular A: the eigenvalues of its modes) has an
+   eigenvalue within DELTA_MAX of 1 stores A - I and its rows run x+ = x + ((A - I) x + B w).
+   Why: a diagonal entry a ~ 1 rounded to float32 is off by up to 6e-8, which moves the mode's
+   distance from 1 (its time constant, its gain at low frequency) by 6e-8 / |1 - lambda|, and each
+   step rounds a x to the precision of x rather than of the change; A - I keeps 1 - lambda to
+   float32 precision and rounds only the increment. The full car (slow blocks at 6e-4 .. 3e-3)
+   went from 1.65e-4 to 2.0e-5 relative error in a float32 emulation (DESIGN_NOTES.md, "Delta
+   rows"), the same as with every row in delta form; fast rows keep A (x + s cancels for them).
+
 The result is what firmware/core/fw_gains.h describes: A by row groups, B = [Bk L], C, D.
 """
 
@@ -55,6 +65,9 @@ HSV_KEEP = 1.0e-9  # above this x the largest: states kept; in between: no clean
 # 1/20 decade steps; a threshold needs no separation within CLUSTER_MARGIN of it either way
 CLUSTER_GRID = tuple(1.0e-6 * 10 ** (k / 20) for k in range(41))
 CLUSTER_MARGIN = 2.0
+# a row group stores A - I when an eigenvalue of its diagonal block is within this of 1 (item 4):
+# below it a float32 diagonal entry holds 1 - lambda to worse than 6e-8 / 3e-3 = 2e-5 relative
+DELTA_MAX = 3.0e-3
 
 
 @dataclass
@@ -72,16 +85,23 @@ class Realization:
     L: np.ndarray | None = None  # in the realized coordinates (= the last nu columns of B)
     L_synth: np.ndarray | None = None  # the same gain in the synthesized controller's coordinates
     notes: list = field(default_factory=list)  # structural decisions taken without their margin
+    delta: list = field(default_factory=list)  # per row group: True stores A - I (item 4, delta_groups)
 
     @property
     def order(self) -> int:
         return self.A.shape[0]
 
     def packed_A(self) -> np.ndarray:
-        """A's stored entries, group after group, row-major inside a group (fw_gains.h)."""
+        """A's stored entries, group after group, row-major inside a group (fw_gains.h): A - I in
+        the rows of a delta group (``delta``; the 1 taken off in float64, before any rounding)."""
         out, r = [], 0
-        for rows, col0, ncol in self.groups:
-            out.append(self.A[r : r + rows, col0 : col0 + ncol].ravel())
+        delta = self.delta or [False] * len(self.groups)
+        for (rows, col0, ncol), d in zip(self.groups, delta):
+            blk = self.A[r : r + rows, col0 : col0 + ncol].copy()
+            if d:
+                for i in range(rows):
+                    blk[i, r + i - col0] -= 1.0
+            out.append(blk.ravel())
             r += rows
         return np.concatenate(out) if out else np.zeros(0)
 
@@ -448,7 +468,20 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
         Hz[:, ny:] if anti_windup else None,
         L_synth,
         notes,
+        delta_groups(Fz, groups),
     )
+
+
+def delta_groups(A, groups, delta_max=DELTA_MAX) -> list:
+    """Per row group (rows, col0, ncol) of A: True when the group stores A - I (module docstring,
+    item 4): an eigenvalue of its rows' diagonal block A[r:r+rows, r:r+rows] (1x1 or 2x2; the
+    modes of those rows, A being block-diagonal or quasi-upper-triangular) within delta_max of 1."""
+    out, r = [], 0
+    for rows, _, _ in groups:
+        lam = np.linalg.eigvals(A[r : r + rows, r : r + rows])
+        out.append(bool(np.min(np.abs(1.0 - lam)) < delta_max))
+        r += rows
+    return out
 
 
 def freq_response(A, B, C, D, dt, f_hz):
