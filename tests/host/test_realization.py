@@ -37,6 +37,21 @@ def _rel_err(G1, G0):
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def _stored_float32(real):
+    """(A, B, C, D) of the unsaturated map with the coefficients the firmware stores, rounded to
+    float32: A from the packed entries (A - I in the delta groups, codegen/realize.py item 4, the 1
+    added back exactly as the firmware's x + s does)."""
+    f32 = [np.asarray(m, np.float32).astype(float) for m in real.original_form()]
+    packed = real.packed_A().astype(np.float32).astype(float)
+    A = np.zeros_like(real.A)
+    r = k = 0
+    for (rows, col0, ncol), dl in zip(real.groups, real.delta):
+        A[r : r + rows, col0 : col0 + ncol] = packed[k : k + rows * ncol].reshape(rows, ncol)
+        A[r : r + rows, r : r + rows] += np.eye(rows) if dl else 0.0
+        r, k = r + rows, k + rows * ncol
+    return A, f32[1], f32[2], f32[3]
+
+
 @pytest.fixture(scope="module")
 def designs():
     return {n: run_design(ROOT / "designs" / f"{n}.yaml") for n in DESIGNS}
@@ -62,7 +77,7 @@ def test_realized_frequency_response_equals_synthesized(designs, name):
         assert _rel_err(G1, G0) < 1e-5, variant
         F = real.observer_form()[0]
         assert np.max(np.abs(np.linalg.eigvals(F))) < 1.0, f"{variant}: F = A - L C not stable"
-        G32 = freq_response(*(np.asarray(m, np.float32).astype(float) for m in real.original_form()), d.dt, F_HZ)
+        G32 = freq_response(*_stored_float32(real), d.dt, F_HZ)
         assert _rel_err(G32, G0) < 1e-4, variant
         # non-minimal states (Hankel singular values below HSV_ZERO across a clean gap: e.g. a washout
         # copy the synthesis carries twice) are dropped; nothing else is
