@@ -31,11 +31,18 @@ set_target_properties(damperctl_fw_gen PROPERTIES
 # warnings shown but not fatal: this is generated data, its style belongs to the generator
 target_compile_options(damperctl_fw_gen PRIVATE -Wall -Wextra -pedantic)
 
+# ROAD_PREVIEW message -> preview frame: the LCM HAL's and the in-process SIL's one conversion.
+add_library(damperctl_fw_preview_msg STATIC hal/lcm/preview_msg.c)
+target_include_directories(damperctl_fw_preview_msg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/hal/lcm)
+target_link_libraries(damperctl_fw_preview_msg PUBLIC damperctl_fw_core damperctl_msgs_c)
+set_target_properties(damperctl_fw_preview_msg PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(damperctl_fw_preview_msg PRIVATE ${DAMPERCTL_FW_WARNINGS})
+
 # LCM HAL (Linux SIL only: POSIX + liblcm).
 add_library(damperctl_fw_hal_lcm STATIC hal/lcm/hal_lcm.c)
 target_include_directories(damperctl_fw_hal_lcm PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/hal ${CMAKE_CURRENT_SOURCE_DIR}/hal/lcm)
-target_link_libraries(damperctl_fw_hal_lcm PUBLIC damperctl_fw_core damperctl_auth damperctl_msgs_c lcm_shared)
+target_link_libraries(damperctl_fw_hal_lcm PUBLIC damperctl_fw_core damperctl_fw_preview_msg damperctl_auth damperctl_msgs_c lcm_shared)
 target_compile_options(damperctl_fw_hal_lcm PRIVATE ${DAMPERCTL_FW_WARNINGS})
 
 # POSIX glue shared by the Linux firmware programs (design lookup, stop signals).

@@ -17,6 +17,7 @@
 extern "C" {
 #include "fw_app.h"
 #include "fw_gains.h"
+#include "preview_msg.h"
 }
 
 using namespace damperctl::sim;
@@ -52,6 +53,13 @@ void usage() {
 const fw_gains_t* find_design(const std::string& name) {
   for (unsigned i = 0; i < fw_n_designs; ++i)
     if (name == fw_designs[i]->name) return fw_designs[i];
+  return nullptr;
+}
+
+// The design's road preview feedforward (fw_previews[], generated), or null.
+const fw_preview_gains_t* find_preview(const std::string& design) {
+  for (unsigned i = 0; i < fw_n_previews; ++i)
+    if (design == fw_previews[i]->design) return fw_previews[i];
   return nullptr;
 }
 
@@ -153,7 +161,20 @@ RunOutcome run_one(const RunSpec& spec) {
   }
 
   fw_app_init(&g_app, gains);
+  if (gains) {
+    // the design's road preview feedforward, when it has one (as damperctl-fw does)
+    if (const char* why = fw_app_set_preview(&g_app, find_preview(controller))) {
+      if (truth_file) std::fclose(truth_file);
+      if (io_file) std::fclose(io_file);
+      return fail(kExitUsage, "usage_error", "design '" + controller + "' rejected: " + why);
+    }
+  }
   Ring to_fw, from_fw;
+  // ROAD_PREVIEW frames (the simulator's sensor model, sim/preview.hpp) take the message path
+  // too: encoded, queued, decoded, converted as the LCM HAL does (preview_msg.h).
+  MessageRing<2, 1024> to_fw_preview;  // road_preview_t is 590 bytes
+  damperctl_msgs_road_preview_t preview_msg{}, preview_rx{};
+  fw_preview_frame_t fw_frame{};
   PlantSample sample;
   float y[kMaxSensors] = {};
   damperctl_msgs_sensor_sample_t sensor_msg{}, sensor_rx{};
@@ -177,6 +198,25 @@ RunOutcome run_one(const RunSpec& spec) {
                     std::to_string(spec.diverge_limit) + " or not finite)";
       s.steps = k;
       break;
+    }
+    // the road preview frame of sample k first (the simulator publishes it before SENSORS)
+    if (session->has_preview() && session->preview_frame(k, session->utime_of(k), preview_msg)) {
+      unsigned char* pslot = to_fw_preview.reserve();
+      to_fw_preview.commit(
+          damperctl_msgs_road_preview_t_encode(pslot, 0, to_fw_preview.slot_bytes(), &preview_msg));
+      int plen = 0;
+      const unsigned char* prx = to_fw_preview.front(plen);
+      const bool ok = damperctl_msgs_road_preview_t_decode(prx, 0, plen, &preview_rx) >= 0 &&
+                      fw_preview_frame_from_msg(&preview_rx, &fw_frame) == 0;
+      to_fw_preview.release();
+      if (!ok) {
+        out.rc = kExitRuntime;
+        out.status = "error";
+        out.message = "the ROAD_PREVIEW frame of sample " + std::to_string(k) + " did not decode";
+        s.steps = k;
+        break;
+      }
+      fw_app_on_preview(&g_app, &fw_frame);
     }
     session->fill_sensors(k, session->utime_of(k), y, sensor_msg);
 
@@ -284,9 +324,6 @@ void parse_run(int argc, char** argv, RunSpec& spec, bool* list, std::string* ba
     else return false;
     return true;
   });
-  if (spec.opt.preview.enabled())
-    throw UsageError("options --preview-*: the in-process SIL has no road preview path (ROAD_PREVIEW runs over "
-                     "LCM: damperctl-sim with damperctl-fw)");
 }
 
 // Every job of the file, one result line each (flushed: results stream). Returns an exit code.

@@ -11,6 +11,7 @@
 #include "damperctl_msgs_controller_status_t.h"
 #include "damperctl_msgs_road_preview_t.h"
 #include "damperctl_msgs_sensor_sample_t.h"
+#include "preview_msg.h"
 
 static int64_t monotonic_ns(void)
 {
@@ -95,7 +96,6 @@ hal_lcm_rx_result_t hal_lcm_handle_preview_bytes(hal_lcm_t *self, const void *bu
 {
     damperctl_msgs_road_preview_t msg;
     fw_preview_frame_t frame;
-    int i, j;
     if (len != (size_t)self->preview_max_bytes || len > sizeof(self->preview_buf)) {
         note_rx_error(self, len > (size_t)self->preview_max_bytes ? FW_RX_OVERSIZED : FW_RX_MALFORMED);
         return len > (size_t)self->preview_max_bytes ? HAL_LCM_RX_OVERSIZED : HAL_LCM_RX_MALFORMED;
@@ -110,19 +110,7 @@ hal_lcm_rx_result_t hal_lcm_handle_preview_bytes(hal_lcm_t *self, const void *bu
         note_rx_error(self, FW_RX_FORGED);
         return HAL_LCM_RX_FORGED;
     }
-    frame.utime = msg.utime;
-    frame.measured_utime = msg.measured_utime;
-    frame.valid = msg.valid;
-    frame.speed_mps = msg.speed_mps;
-    frame.start_m = msg.start_m;
-    frame.spacing_m = msg.spacing_m;
-    frame.n_tracks = msg.n_tracks;
-    frame.n_points = msg.n_points;
-    for (i = 0; i < FW_PREVIEW_MAX_TRACKS; i++) {
-        for (j = 0; j < FW_PREVIEW_MAX_POINTS; j++) {
-            frame.height[i][j] = (i < msg.n_tracks && j < msg.n_points) ? msg.height[i][j] : 0.0f;
-        }
-    }
+    (void)fw_preview_frame_from_msg(&msg, &frame); /* n_tracks, n_points checked above */
     if (self->app != NULL) {
         fw_app_on_preview(self->app, &frame);
     }
