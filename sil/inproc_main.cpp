@@ -39,7 +39,9 @@ void usage() {
       "  --truth-csv FILE          write t,x...,z...,force_applied... per step\n"
       "  --io-csv FILE             write k,mode,y...,u... per step: the firmware's sensor input and\n"
       "                            its float32 command, as decoded (for accuracy checks)\n"
-      "  --diverge-limit X         stop when some |state| exceeds X [m, rad, m/s] (default 1000)\n\n"
+      "  --diverge-limit X         stop when some |state| exceeds X [m, rad, m/s] (default 1000)\n"
+      "  --feedback-only           without the design's road preview feedforward (fw_previews[]), as\n"
+      "                            for a float32 check of the feedback alone\n\n"
       "   or: %s --batch JOBS.jsonl [--batch-out RESULTS.jsonl]\n"
       "  --batch FILE|-            one run per JSON line {\"id\", \"args\": [options above], \"plant\"?,\n"
       "                            \"filters\"?, \"final_s\"?, \"timeout_s\"?}; one JSON result line\n"
@@ -78,6 +80,7 @@ struct RunSpec {
   SimOptions opt;
   std::string controller, truth_csv, io_csv;
   double diverge_limit = 1e3;
+  bool feedback_only = false;  // --feedback-only: no preview feedforward
   const PlantModel* plant = nullptr;      // inline plant (batch), else opt.plant_path
   const std::vector<FilterSpec>* filters = nullptr;  // batch: statistics of the truth
   double final_s = 1.0;
@@ -161,7 +164,7 @@ RunOutcome run_one(const RunSpec& spec) {
   }
 
   fw_app_init(&g_app, gains);
-  if (gains) {
+  if (gains && !spec.feedback_only) {
     // the design's road preview feedforward, when it has one (as damperctl-fw does)
     if (const char* why = fw_app_set_preview(&g_app, find_preview(controller))) {
       if (truth_file) std::fclose(truth_file);
@@ -315,6 +318,7 @@ void parse_run(int argc, char** argv, RunSpec& spec, bool* list, std::string* ba
     if (o == "--controller") spec.controller = args.value(o);
     else if (o == "--truth-csv") spec.truth_csv = args.value(o);
     else if (o == "--io-csv") spec.io_csv = args.value(o);
+    else if (o == "--feedback-only") spec.feedback_only = true;
     else if (o == "--diverge-limit") {
       spec.diverge_limit = parse_number(o, args.value(o));
       if (!(spec.diverge_limit > 0.0)) throw UsageError("option --diverge-limit: must be > 0");

@@ -109,6 +109,7 @@ def float32_error(name, variants=None, workdir: Path | None = None):
                 name,
                 "--io-csv",
                 str(io),
+                "--feedback-only",  # Kd alone: without a design's preview feedforward (half_preview's)
             ],
             check=True,
             capture_output=True,
