@@ -351,6 +351,7 @@ def cmd_sweep(args):
         print(f"-> {p}\nrerun over LCM with logs: damperctl run {p} --out DIR")
         return
     from .sil.sweep_run import run_sweep
+    from .reports.sweep_bound import bound_figures
     from .reports.sweep_plots import sweep_plots
 
     for k in ("workers", "max_points", "batch_points"):
@@ -367,6 +368,7 @@ def cmd_sweep(args):
         progress=not args.no_progress,
         plots=None if args.no_plots else sweep_plots,
         batch_points=args.batch_points,
+        figures=bound_figures,
     )
     print(
         f"sweep {s['sweep']}: {s['points']} of {s['points_planned']} points, {s['ok']} ok, {s['failed']} failed "
@@ -379,6 +381,17 @@ def cmd_sweep(args):
                 f"  {d}: W_k ratio median {st['median']:.3f}, p90 {st['p90']:.3f}, max {st['max']:.3f}, "
                 f"improved on {100 * st['fraction_improved']:.1f} % of the points"
             )
+    for d in (s.get("bound") or {}).get("designs", []):
+        for e in d["rows"]:
+            if e["pct_of_bound"]:
+                p, w = e["pct_of_bound"], e["wk_ratio"]
+                cond = ", ".join(
+                    f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in e["condition"].items()
+                )
+                print(
+                    f"  {d['design']} ({cond}): W_k ratio {w['mean']:.3f} +- {w['half_width']:.3f} over {w['n']} "
+                    f"seeds, {p['mean']:.0f} % of the way to the bound {e['bound']:.3f} (preview {d['preview_s']:g} s)"
+                )
     if s["worst"]:
         w = s["worst"][0]
         print(f"  worst: point {w['point']} ({w['design']}) W_k ratio {w['wk_ratio']:.3f}; rerun: {w['rerun']}")

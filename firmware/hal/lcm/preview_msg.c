@@ -17,7 +17,8 @@ int fw_preview_frame_from_msg(const damperctl_msgs_road_preview_t *msg, fw_previ
     frame->n_points = msg->n_points;
     for (i = 0; i < FW_PREVIEW_MAX_TRACKS; i++) {
         for (j = 0; j < FW_PREVIEW_MAX_POINTS; j++) {
-            frame->height[i][j] = (i < msg->n_tracks && j < msg->n_points) ? msg->height[i][j] : 0.0f;
+            frame->height[i][j] =
+                (i < msg->n_tracks && j < msg->n_points) ? msg->height[i][j] : 0.0f;
         }
     }
     return 0;

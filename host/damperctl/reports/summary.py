@@ -175,15 +175,15 @@ def _load_copy(path: Path, name: str):
 BOUND_FIGURE = Figure("wk_bound_pct", "of W_k bound", "%", ref=None)
 
 
-def bound_pct(out: Path, plant: str, road: dict, case: dict | None, wk: float, wk_passive: float) -> float | None:
-    """[%] of the way from passive to the comfort bound (out/bounds/<plant>.json, ``damperctl
-    bound``): 100 (1 - wk / wk_passive) / (1 - bound ratio), against the no-preview bound, or the
-    bound of the case's preview time (``preview_s`` of the case) when it previews the road. None
-    when there is no bound of that road (ISO class and speed) or not of that preview time."""
+def bound_ratio(out: Path, plant: str, road: dict, preview_s: float | None = None) -> float | None:
+    """The comfort bound's W_k ratio (out/bounds/<plant>.json, ``damperctl bound``) of a road:
+    without preview, or of preview time ``preview_s`` [s] when it is > 0. None when there is no
+    bound of that road (ISO class and speed; not the long-wave road) or not of that preview time,
+    or when the bound is no improvement (ratio >= 1)."""
     p = Path(out) / "bounds" / f"{plant}.json"
     from ..synthesis.bound import ISO_F_LO
 
-    if not p.is_file() or road.get("type") != "iso" or not wk_passive:
+    if not p.is_file() or road.get("type") != "iso":
         return None
     if (road.get("n_min") or 0.0) * road.get("speed_kmh", 0.0) / 3.6 < ISO_F_LO:
         return None  # a long-wave road: the bound's ISO figure does not describe it
@@ -193,17 +193,27 @@ def bound_pct(out: Path, plant: str, road: dict, case: dict | None, wk: float, w
         return None
     if b.get("road") != f"ISO {road.get('class')}" or abs(b.get("speed_kmh", -1) - road.get("speed_kmh", -2)) > 1e-6:
         return None
-    t = float((case or {}).get("preview_s") or 0.0)
+    t = float(preview_s or 0.0)
     if t > 0:
         rows = [r for r in b.get("preview", []) if abs(r.get("t_s", -1) - t) < 1e-9]
         if not rows:
             return None
-        ratio = rows[0]["wk_ratio"]
+        ratio = float(rows[0]["wk_ratio"])
     else:
-        ratio = b["no_preview"]["wk_ratio"]
-    if ratio >= 1.0:
+        ratio = float(b["no_preview"]["wk_ratio"])
+    return ratio if ratio < 1.0 else None
+
+
+def bound_pct(out: Path, plant: str, road: dict, case: dict | None, wk: float, wk_passive: float) -> float | None:
+    """[%] of the way from passive to the comfort bound (``bound_ratio``): 100 (1 - wk / wk_passive)
+    / (1 - bound ratio), against the no-preview bound, or the bound of the case's preview time
+    (``preview_s`` of the case) when it previews the road. None when there is no such bound."""
+    from .suite_scores import pct_of_bound
+
+    if not wk_passive:
         return None
-    return 100.0 * (1.0 - wk / wk_passive) / (1.0 - ratio)
+    ratio = bound_ratio(out, plant, road, (case or {}).get("preview_s"))
+    return None if ratio is None else pct_of_bound(wk / wk_passive, ratio)
 
 
 def scenario_rows(out: Path, scn_dir: Path, res: dict) -> tuple[list, list]:

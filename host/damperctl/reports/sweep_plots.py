@@ -108,12 +108,25 @@ def sweep_plots(rows, sweep, summary, out: Path) -> list:
     md, table = worst_table(summary, axes)
     (out / "worst.md").write_text(md + past_markdown(summary))
     written.append("worst.md")
+    bound_html = ""
+    if summary.get("bound"):
+        from .sweep_bound import bound_table
+
+        bmd, bht = bound_table(summary["bound"])
+        (out / "bound.md").write_text(bmd)
+        written.append("bound.md")
+        bound_html = (
+            "<h2>Comfort against the bound</h2><p>W_k ratio (controlled / passive, same car and road) over the "
+            "road seeds with its 95 % Student-t interval, the full-information comfort bound of the design's "
+            "preview time (<code>damperctl bound</code>) and the % of the way from passive to it.</p>" + bht
+        )
     page = [
         "<!doctype html><meta charset='utf-8'><title>sweep " + html.escape(sweep.name) + "</title>"
         "<style>tr.past td{background:#fdecea;color:#b00}</style>",
         f"<h1>sweep {html.escape(sweep.name)}</h1><p>{html.escape(sweep.description)}</p>",
         f"<p>{summary['points']} points ({summary['ok']} ok, {summary['failed']} failed), {summary['runs']} runs, "
         f"{summary['workers']} workers ({html.escape(str(summary['cluster']))})</p>",
+        bound_html,
         "<h2>Worst points by W_k ratio</h2>",
         table,
         past_html(summary),

@@ -432,12 +432,21 @@ def case_sim_args(case) -> list:
         a += ["--log-block-periods", str(int(case["log_block_periods"]))]
     if case.get("truth_decimation") is not None:  # after the scenario's (the simulator takes the last)
         a += ["--truth-decimation", str(int(case["truth_decimation"]))]
-    p = case.get("preview")
-    if p is not None:
-        for k, opt in PREVIEW_OPTIONS.items():
-            a += [opt, repr(float(p[k]))]
-        for dr in p["dropouts"]:
-            a += ["--preview-dropout", f"{float(dr['t0_s'])!r}:{float(dr['duration_s'])!r}"]
+    return a + preview_args(case.get("preview"))
+
+
+def preview_args(p: dict | None, noise_m: float | None = None) -> list:
+    """damperctl-sim options of a checked ``preview:`` (PREVIEW_SPEC; None: none). ``noise_m``
+    replaces its height noise (a sweep's preview_noise_m axis)."""
+    if p is None:
+        return []
+    if noise_m is not None:
+        p = dict(p, noise_m=float(noise_m))
+    a = []
+    for k, opt in PREVIEW_OPTIONS.items():
+        a += [opt, repr(float(p[k]))]
+    for dr in p["dropouts"]:
+        a += ["--preview-dropout", f"{float(dr['t0_s'])!r}:{float(dr['duration_s'])!r}"]
     return a
 
 

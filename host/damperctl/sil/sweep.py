@@ -32,7 +32,7 @@ from ..config.params import load_params
 from ..config.root import find_root, root
 from ..models import metric_table as T
 from .metrics import FINAL_S
-from .scenario import load_scenario, sim_road_args
+from .scenario import load_scenario, preview_args, sim_road_args
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,13 @@ AXES = {
     "accel_bias_mps2": Axis(float, -10.0, 10.0, doc="constant bias on every m/s^2 sensor [m/s^2]"),
     "travel_noise_m": Axis(float, 0.0, 0.05, doc="Gaussian noise sigma on every sensor in m [m]"),
     "travel_bias_m": Axis(float, -0.05, 0.05, doc="constant bias on every sensor in m [m]"),
+    "preview_noise_m": Axis(
+        float,
+        0.0,
+        0.1,
+        doc="height noise sigma of the road preview sensor [m] (the runs whose scenario case has a "
+        "`preview:` sensor; the others have none)",
+    ),
 }
 PLANT_AXES = ("payload_kg", "tyre_stiffness_scale", "spring_scale", "damping_scale", "mr_force_scale", "f_max_n")
 # plant axis -> the parameter role (models.roles.PARAMETER_ROLES) it acts on: scaled, or added to
@@ -119,6 +126,10 @@ class Run:
     baseline: str | None = None  # design runs: the run id of their passive car
     # simulator options of the case (actuator_args: its actuator variant, e.g. --actuator realistic)
     sim_args: list = dataclasses.field(default_factory=list)
+    # the case's road preview sensor (scenario PREVIEW_SPEC, checked; None: none) and the preview
+    # time of its controller [s] (the bound it is measured against; None: no preview)
+    preview: dict | None = None
+    preview_s: float | None = None
 
 
 @dataclass
@@ -345,8 +356,27 @@ def load_sweep(path) -> Sweep:
         did = e["id"] or ctl
         if any(r.run == did for r in designs):
             raise _err(path, f"designs[{i}].id", did, "duplicate design id")
-        designs.append(Run(did, "design", ctl, d_stem, index[d_stem], baseline=bid, sim_args=actuator_args(case)))
+        designs.append(
+            Run(
+                did,
+                "design",
+                ctl,
+                d_stem,
+                index[d_stem],
+                baseline=bid,
+                sim_args=actuator_args(case),
+                preview=case["preview"],
+                preview_s=case["preview_s"],
+            )
+        )
     cars = list(baselines.values()) + designs
+    if "preview_noise_m" in axes and not any(r.preview for r in designs):
+        raise _err(
+            path,
+            "axes.preview_noise_m",
+            d["axes"]["preview_noise_m"],
+            "no design case of this sweep has a road preview sensor (`preview:`): the axis would change nothing",
+        )
     for r in cars:
         for name in axes:  # a role axis must change every car of the sweep
             try:
@@ -620,6 +650,7 @@ def job_of(pl: dict, run: dict, values: dict, plant_text: str, job_id) -> dict:
         run["controller"],
         *run.get("sim_args", []),
         *sim_args_of(plant, values),
+        *preview_args(run.get("preview"), values.get("preview_noise_m")),
     ]
     sos = pl.get("sos") or {"wk": pl["wk_sos"]}
     return {

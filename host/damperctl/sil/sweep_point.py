@@ -65,6 +65,11 @@ def write_point_scenario(sweep, point_id: int, path) -> Path:
         args = sw.sim_args_of(json.loads(text), values)  # [--sensor-noise, "a,b", --sensor-bias, "c,d"]
         for opt, val in zip(args[::2], args[1::2]):
             case[opt.removeprefix("--").replace("-", "_")] = [float(x) for x in val.split(",")]
+        if r.preview is not None:  # the case's preview sensor, its noise the point's
+            noise = values.get("preview_noise_m")
+            case["preview"] = dict(r.preview, **({"noise_m": float(noise)} if noise is not None else {}))
+            if r.preview_s is not None:
+                case["preview_s"] = r.preview_s
         cases.append(case)
     doc = {
         "scenario": path.stem,

@@ -224,9 +224,11 @@ def run_sweep(
     progress=True,
     plots=None,
     batch_points=None,
+    figures=None,
 ):
     """The sweep of file ``path`` -> (summary dict, interrupted). ``plots(rows, sweep, summary, out)``
-    (reports.sweep_plots.sweep_plots: reports sit above sil) writes the plots, returns their names."""
+    (reports.sweep_plots.sweep_plots: reports sit above sil) writes the plots, returns their names;
+    ``figures(rows, sweep)`` (reports.sweep_bound.bound_figures) adds summary["bound"] before."""
     t0 = time.monotonic()
     sweep = sw.load_sweep(path)
     sw.check_nominal_plants(sweep)
@@ -313,6 +315,8 @@ def run_sweep(
     runs_this = len(rows) - len(done_rows)
     wall = time.monotonic() - t0
     summary = summarize(rows, sweep, planned, wall, runs_this, workers_n, where, interrupted, out)
+    if figures and rows:
+        summary["bound"] = figures(rows, sweep)
     if plots and rows:
         summary["plots"] = plots(rows, sweep, summary, out)
     timing["results_and_plots_s"] = time.monotonic() - t_w
