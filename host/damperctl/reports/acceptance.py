@@ -90,13 +90,63 @@ def _limit_entry(path, i: int, e, scenario: str) -> Limit:
     )
 
 
+def _comma_cuts(path, text: str) -> None:
+    """ConfigError for a limit written as a flow mapping whose plain value holds a comma:
+    ``{..., source: no more travel, than passive}`` is YAML for source "no more travel" and a key
+    "than passive" without a value; where that word is a limit key (``ref``, ``index``) the limit
+    silently changes meaning (``ref`` null: an absolute limit). A key without a colon in a flow
+    mapping of ``limits:`` names the limit, the key whose value was cut and the value as written."""
+    import yaml
+
+    try:
+        doc = yaml.compose(text, Loader=yaml.SafeLoader)  # load_yaml has checked the file already
+    except yaml.YAMLError:
+        return
+    if not isinstance(doc, yaml.MappingNode):
+        return
+    seq = next((v for k, v in doc.value if isinstance(k, yaml.ScalarNode) and k.value == "limits"), None)
+    if not isinstance(seq, yaml.SequenceNode):
+        return
+    from ..config.errors import ConfigError
+
+    for i, item in enumerate(seq.value):
+        if not (isinstance(item, yaml.MappingNode) and item.flow_style):
+            continue
+        for j, (k, v) in enumerate(item.value):
+            empty = isinstance(v, yaml.ScalarNode) and v.tag.endswith(":null") and v.value == ""
+            if not (empty and isinstance(k, yaml.ScalarNode)):
+                continue
+            rest = text[k.end_mark.index :].lstrip(" \t")
+            if rest.startswith(":"):
+                continue  # `key: ` with an empty value: the limit's own check names it
+            prev = item.value[j - 1] if j else None
+            if prev is not None and isinstance(prev[1], yaml.ScalarNode) and prev[1].style is None:
+                pk, pv = prev[0].value, prev[1].value
+                raise ConfigError(
+                    path,
+                    f"limits[{i}].{pk}",
+                    f"{pv}, {k.value}",
+                    f"line {k.start_mark.line + 1}: an unquoted comma inside {{...}} ends the value: YAML read "
+                    f"{pk} {pv!r} and a key {k.value!r} without a value; quote the value: "
+                    f'{pk}: "{pv}, {k.value}"',
+                )
+            raise ConfigError(
+                path,
+                f"limits[{i}].{k.value}",
+                None,
+                f"line {k.start_mark.line + 1}: a key without a value inside {{...}} (an unquoted comma?)",
+            )
+
+
 def load_limits(path, scenario: str | None = None) -> list[Limit]:
-    """The ``limits:`` list of a scenario or design file (empty when it has none)."""
-    from ..config.files import load_yaml
+    """The ``limits:`` list of a scenario or design file (empty when it has none). A limit's
+    value cut at an unquoted comma is an error naming it (``_comma_cuts``), not another limit."""
+    from ..config.files import load_yaml, read_config_bytes
     from pathlib import Path
 
     path = Path(path)
     raw = load_yaml(path)
+    _comma_cuts(path, read_config_bytes(path).decode("utf-8"))
     entries = raw.get("limits") or [] if isinstance(raw, dict) else []
     if not isinstance(entries, list):
         from ..config.errors import ConfigError

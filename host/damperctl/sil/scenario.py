@@ -320,6 +320,9 @@ def load_scenario(path) -> Scenario:
         d["truth_decimation"] or TRUTH_DECIMATION,
         _check_bound(path, d["semiactive_bound"], roads, cases),
     )
+    from ..reports.acceptance import load_limits
+
+    load_limits(path, scn.name)  # at load, not after the runs: a bad limit names file, limit, value
     _check_names(path, scn)
     _check_events_against_plants(path, scn)
     from .roads import prepare_roads
