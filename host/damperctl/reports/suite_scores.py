@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 from ..config.root import root
 from ..models import metric_table as T
 from ..sil import sweep as sw
+from .summary import pct_of_bound
 
 if TYPE_CHECKING:
     from ..sil.suite import Suite
@@ -84,11 +85,6 @@ def _bound_of(params_rel: str):
         return None
 
 
-def pct_of_bound(ratio: float, bound: float) -> float:
-    """% of the way from passive (ratio 1) to the bound: 100 (1 - ratio) / (1 - bound)."""
-    return 100.0 * (1.0 - ratio) / (1.0 - bound) if bound < 1.0 else float("nan")
-
-
 def score(suite: Suite, rows: list) -> dict:
     """scores.json: per controller (model, case) the headline scores (per seed: the mean over the
     score roads' conditions and the box points; then mean and t-interval over seeds), per condition
@@ -137,7 +133,10 @@ def score(suite: Suite, rows: list) -> dict:
             vals = [
                 pct_of_bound(r["wk_ratio"], bw)
                 for r in rs
-                if ok(r) and r["condition"] == cond and r["box_point"] == _nominal(suite)
+                if ok(r)
+                and r["condition"] == cond
+                and r["box_point"] == _nominal(suite)
+                and r.get("wk_ratio") is not None
             ]
             entry["bound"] = {
                 "wk_ratio": bw,

@@ -204,12 +204,15 @@ def bound_ratio(out: Path, plant: str, road: dict, preview_s: float | None = Non
     return ratio if ratio < 1.0 else None
 
 
+def pct_of_bound(ratio: float, bound: float) -> float:
+    """% of the way from passive (ratio 1) to the bound: 100 (1 - ratio) / (1 - bound)."""
+    return 100.0 * (1.0 - ratio) / (1.0 - bound) if bound < 1.0 else float("nan")
+
+
 def bound_pct(out: Path, plant: str, road: dict, case: dict | None, wk: float, wk_passive: float) -> float | None:
     """[%] of the way from passive to the comfort bound (``bound_ratio``): 100 (1 - wk / wk_passive)
     / (1 - bound ratio), against the no-preview bound, or the bound of the case's preview time
     (``preview_s`` of the case) when it previews the road. None when there is no such bound."""
-    from .suite_scores import pct_of_bound
-
     if not wk_passive:
         return None
     ratio = bound_ratio(out, plant, road, (case or {}).get("preview_s"))

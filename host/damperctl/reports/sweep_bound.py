@@ -3,7 +3,7 @@ axes other than the road seed), the W_k ratio over the road seeds (mean and 95 %
 interval, ``suite_scores.t_interval``: a random road's statistic is judged over seeds), the
 full-information comfort bound of the design's preview time (``damperctl bound``,
 out/bounds/<model>.json, read by ``summary.bound_ratio``) and the % of the way from passive to that
-bound (``suite_scores.pct_of_bound``) per seed, then over seeds. Designs whose scenario case has no
+bound (``summary.pct_of_bound``) per seed, then over seeds. Designs whose scenario case has no
 ``preview_s`` are measured against the bound without preview. A road the bound does not describe
 (another class or speed, the long-wave road) or a missing bound file gives ``bound`` None and no
 percentage, never a guessed one."""
@@ -16,8 +16,8 @@ from pathlib import Path
 
 from ..config.root import root
 from ..sil import sweep as sw
-from .suite_scores import pct_of_bound, t_interval
-from .summary import bound_ratio
+from .suite_scores import t_interval
+from .summary import bound_ratio, pct_of_bound
 
 SEED_AXIS = "road_seed"
 

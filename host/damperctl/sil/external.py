@@ -232,12 +232,14 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
     main_o = bdir / "firmware" / "CMakeFiles" / "damperctl-fw.dir" / "main_sil.c.o"
     libs = [
         bdir / "firmware" / "libdamperctl_fw_hal_lcm.a",
+        bdir / "firmware" / "libdamperctl_fw_preview_msg.a",  # ROAD_PREVIEW -> frame (hal_lcm and inproc)
         bdir / "firmware" / "libdamperctl_fw_posix.a",
         bdir / "posix" / "libdamperctl_rt_posix.a",
         bdir / "auth" / "libdamperctl_auth.a",
         bdir / "libdamperctl_msgs_c.a",
     ]
     msgs_lib = libs[-1]  # the messages' encoders and decoders (the in-process SIL's too, as over LCM)
+    preview_msg_lib = libs[1]
     inproc_o = bdir / "sil" / "CMakeFiles" / "damperctl-sil-inproc.dir" / "inproc_main.cpp.o"
     sim_lib = bdir / "sim" / "libdamperctl_sim.a"
     missing = [p for p in [main_o, inproc_o, sim_lib, *libs] if not p.is_file()]
@@ -345,6 +347,7 @@ def build(c: Controller, out: Path, progress: bool = True) -> Controller:
             str(out / "user.o"),
             str(out / "oot_designs.o"),
             str(sim_lib),
+            str(preview_msg_lib),
             str(msgs_lib),
             "-lm",
             "-o",

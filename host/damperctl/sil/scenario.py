@@ -320,7 +320,7 @@ def load_scenario(path) -> Scenario:
         d["truth_decimation"] or TRUTH_DECIMATION,
         _check_bound(path, d["semiactive_bound"], roads, cases),
     )
-    from ..reports.acceptance import load_limits
+    from .limits import load_limits
 
     load_limits(path, scn.name)  # at load, not after the runs: a bad limit names file, limit, value
     _check_names(path, scn)
