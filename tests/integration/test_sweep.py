@@ -139,7 +139,8 @@ def test_local_cluster_2_workers(work, local2):
     ratios = sorted((r["wk_ratio"] for r in rows if r["role"] == "design"), reverse=True)
     assert [w["wk_ratio"] for w in worst] == ratios[:10]
     w = worst[0]
-    assert set(w["params"]) == set(sw.AXES) - {"mr_force_scale", "travel_bias_m"}
+    # (preview_noise_m needs a design with a preview sensor: tests/integration/test_sweep_preview.py)
+    assert set(w["params"]) == set(sw.AXES) - {"mr_force_scale", "travel_bias_m", "preview_noise_m"}
     assert w["rerun"].startswith("damperctl run ") and Path(w["scenario_file"]).name.endswith(
         f"_p{w['point']:06d}.yaml"
     )
