@@ -31,7 +31,7 @@ scaling: {force: 1000.0, body_acc: 1.0, pitch_acc: 1.0, roll_acc: 1.0,
           tyre_defl_fl: 100.0, tyre_defl_fr: 100.0, tyre_defl_rl: 100.0, tyre_defl_rr: 100.0}
 road_filter: {corner_hz: 0.1, gain: 1.0, per_wheel: true}   # one design road per wheel: the synthesis sees pitch and roll
 body_force: {f_c: 0.2214, gain: 12.68}
-accel_highpass: {f_c: 0.2838}
+accel_highpass: {f_c: 0.1}
 performance:
   - {signal: susp_travel_fl, weight: W_zs}
   - {signal: susp_travel_fr, weight: W_zs}
@@ -45,10 +45,10 @@ performance:
   - {signal: pitch_acc, weight: W_zs2}
   - {signal: roll_acc, weight: W_zs2}
 weights:
-  W_zs: {type: lowpass2, f_c: 2.0, gain: 11.43}
-  W_zs_rear: {type: lowpass2, f_c: 2.0, gain: 38.26}
+  W_zs: {type: lowpass2, f_c: 2.0, gain: 13.14}
+  W_zs_rear: {type: lowpass2, f_c: 2.0, gain: 44.0}
   W_zu: {type: bandpass2, f_hi: 14.0, f_lo: 6.0, gain: 80.0}   # the wheel hop, where the tyre load grows
-  W_zs2: {type: bandpass2, f_hi: 24.28, f_lo: 2.651, gain: 62.34}
+  W_zs2: {type: bandpass2, f_hi: 24.28, f_lo: 0.7, gain: 62.34}
   W_u: {type: highpass1, f_c: 7.167, gain: 39.17}
   W_n: {type: constant, gain: 0.7571}
 gamma_factor: 1.5

@@ -25,8 +25,9 @@ cases:
   - {id: passive, controller: passive}
   - {id: hinf, controller: full_car_hinf}
   # the car with its realistic actuator (params: actuator.variants.realistic, 15 Hz lag + 2 ms
-  # delay + rate limit on every corner): the ideal-actuator design on it
+  # delay + rate limit on every corner): the ideal-actuator design on it, and the design made for it
   - {id: hinf_real, controller: full_car_hinf, actuator: realistic}
+  - {id: hinf_act, controller: full_car_hinf_act, actuator: realistic}
 frequency_response: {road: iso_C_72kmh, output: body_acc, f_lo: 0.3, f_hi: 30.0}
 # Acceptance limits (reports/acceptance.py): ratios to the passive case of the same road unless
 # `ref: null`; a per-corner metric counts its worst corner.

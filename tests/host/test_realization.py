@@ -24,6 +24,7 @@ DESIGNS = [
     "half_hinf_act",
     "half_passenger_hinf_act",
     "full_car_hinf",
+    "full_car_hinf_act",
     "building_lqg",
     "building_bracing_lqg",
 ]

@@ -127,7 +127,7 @@ def _design_robustness(name):
 
 # designs whose comfort on the parameter box is known to miss its limit (DESIGN_NOTES.md): every other
 # robustness limit is still asserted for them
-COMFORT_NOT_MET = {"full_car_hinf"}
+COMFORT_NOT_MET = {"full_car_hinf", "full_car_hinf_act"}
 
 
 @pytest.mark.parametrize("name", R.VEHICLE_DESIGNS)
@@ -159,7 +159,7 @@ def test_vehicle_design_meets_the_robustness_limits(name):
 @pytest.mark.parametrize("name", sorted(COMFORT_NOT_MET))
 @pytest.mark.xfail(
     strict=True,
-    reason="full_car_hinf: nominal heave W_k 0.957 x passive (tuned to travel <= passive, tyre load <= 1.1 x passive), box limit 0.85 (the corner comfort bound at those limits is 0.785-0.803)",
+    reason="full car: nominal heave W_k 0.94 x passive (tuned to travel <= passive, tyre load <= 1.1 x passive), box worst 0.98 against the limit 0.85 (the corner comfort bound at those limits is 0.785-0.803; DESIGN_NOTES.md, full_car_hinf)",
 )
 def test_box_comfort_limit_not_met_yet(name):
     """The box's worst W_k limit for the designs listed in COMFORT_NOT_MET: expected to fail (strict:

@@ -58,6 +58,7 @@ VEHICLE_DESIGNS = (
     "half_hinf_act",
     "half_passenger_hinf_act",
     "full_car_hinf",
+    "full_car_hinf_act",
 )
 # The limits a car controller is held to (issue "controllers that survive a real car"); the
 # verdict line and the tests use them, the report shows them beside the figures.
