@@ -90,3 +90,34 @@ def test_frf_check_sees_a_wrong_model(root):
     res = frf_check(arr, cl, plant, outputs, 1.0 / DT, speed, tracks, nperseg=NPERSEG)
     assert res["output"] == "roll_acc" and res["max_abs_db"] >= 20 * np.log10(1.25) - 0.5 * FRF_TOL_DB
     assert not res["pass"]
+
+
+@pytest.mark.parametrize("track_m, leads", [(1.8, ["fl", "fr"]), (None, ["fl"])], ids=["two_tracks", "one_track"])
+def test_log_plots_group_the_plant_files_roads_as_the_model_does(root, track_m, leads):
+    """The log report's FRF figure (reports/report.py frf_figure) takes its tracks from the plant
+    file and the road entry (reports.frf.plant_file_groups): the same groups as the model side
+    (road_track_groups of the built plant), a rear wheel its wheelbase behind its track's lead."""
+    import json
+
+    from damperctl.reports.frf import plant_file_groups
+
+    plant = build_model(load_params(root / "params" / "full_car.yaml"))
+    pf = json.loads((root / "sim" / "plants" / "full_car.json").read_text())
+    road = {"id": "iso", "type": "iso", "track_m": track_m} if track_m else {"id": "iso", "type": "iso"}
+    groups, names = plant_file_groups(pf, road)
+    assert groups == road_track_groups(plant, road_tracks(plant, track_m))
+    assert [names[g[0]] for g in groups] == leads
+    wheelbase = max(r.offset_m for r in plant.model.roads)
+    assert all(dx in (0.0, pytest.approx(wheelbase)) for _, members in groups for _, dx in members)
+    assert sum(len(m) for _, m in groups) == 4
+
+
+def test_log_plots_refuse_a_centre_line_wheel_on_a_two_track_road():
+    """A plant file whose road input sits on the centre line has no track on a two-track road: a
+    ValueError naming the input, not a silent one-track estimate."""
+    from damperctl.reports.frf import plant_file_groups
+
+    pf = {"name": "odd", "road_inputs": [{"name": "front", "offset_m": 0.0, "lateral_m": 0.0}]}
+    with pytest.raises(ValueError, match="'front'"):
+        plant_file_groups(pf, {"track_m": 1.5})
+    assert plant_file_groups(pf, {})[0] == [(0, [(0, 0.0)])]

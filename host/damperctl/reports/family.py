@@ -16,19 +16,19 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import scipy.signal  # noqa: E402
 
 from ..config.progress import Progress  # noqa: E402
 from ..config.root import root  # noqa: E402
 from ..config.tables import cell  # noqa: E402
 from ..models import roles as R  # noqa: E402
-from ..models.statespace import road_frequency_response, road_input_responses  # noqa: E402
+from ..models.statespace import road_frequency_response  # noqa: E402
 from ..sil import lcmio  # noqa: E402
 from ..sil.metrics import log_arrays  # noqa: E402
 from ..synthesis.analysis import closed_loop, linear_metrics, ratios  # noqa: E402
 from ..synthesis.design import run_design  # noqa: E402
 from ..synthesis.discrete import discrete_closed_loop  # noqa: E402
 from .acceptance import LIMITS  # noqa: E402
+from .frf import estimate_track_frf, road_track_groups, track_frequency_response  # noqa: E402
 from .plots import case_color, hump_window, quantity  # noqa: E402
 
 # scenario -> (design, comfort signals for the plots)
@@ -129,62 +129,6 @@ FRF_NPERSEG = 16384  # [samples] 16.4 s Welch segments: the rear-wheel delay (0.
 # shorter segments (bias ~ delay / segment length)
 FRF_NOTCH = 0.1  # bins where |H_model| < 0.1 x its band median (wheelbase-filter notches of
 # the half car, where front and rear paths cancel) are excluded and counted
-
-
-def road_track_groups(plant, tracks=None):
-    """The independent road inputs of a plant: one group per track, [(lead, [(j, dx_m), ...])],
-    ``lead`` the road input of the track's front wheel (its log column is the track's reference
-    signal) and each member j of the track with its distance ``dx_m`` [m] behind the lead (it
-    sees the lead's road delayed by dx / V). ``tracks``: the track of each road input
-    (synthesis.analysis.road_tracks), None for one track under every wheel."""
-    roads = plant.model.roads
-    tr = [0] * len(roads) if tracks is None else list(tracks)
-    groups = []
-    for t in sorted(set(tr)):
-        js = [j for j in range(len(roads)) if tr[j] == t]
-        lead = min(js, key=lambda j: (roads[j].offset_m, j))
-        groups.append((lead, [(j, roads[j].offset_m - roads[lead].offset_m) for j in js]))
-    return groups
-
-
-def track_frequency_response(cl, freqs_hz, plant, groups, speed_mps):
-    """(n_out, n_tracks, n_f) model response of ``cl`` (inputs [r; r_dot; ...]) to each track's
-    lead road displacement, every wheel of the track seeing it delayed by its distance behind the
-    lead (``road_track_groups``)."""
-    f = np.asarray(freqs_hz, dtype=float)
-    H = road_input_responses(cl, f, len(plant.model.roads))  # (n_out, n_r, n_f)
-    out = np.zeros((H.shape[0], len(groups), len(f)), dtype=complex)
-    for t, (_, members) in enumerate(groups):
-        for j, dx in members:
-            out[:, t, :] += H[:, j, :] * np.exp(-2j * np.pi * f * dx / speed_mps)
-    return out
-
-
-def estimate_track_frf(arr, output, rate_hz, leads, nperseg=8192):
-    """Multi-input H1 estimate (n_tracks, n_f) of ``output`` against the road of each track's
-    lead wheel (log columns ``leads``): at each frequency H = S_rr^-1 S_ry, S_rr the (n_t, n_t)
-    cross-spectral matrix of the track inputs. On one track it is the single-input H1
-    S_ry / S_rr; on two partially coherent tracks it separates what each track causes (a
-    single-input estimate against one track would fold the other track's part into it)."""
-    r = [arr["road"][:, j] for j in leads]
-    y = arr["z"][output]
-    n = len(r)
-    f = None
-    G = None
-    Sy = None
-    for a in range(n):
-        fa, Pay = scipy.signal.csd(r[a], y, fs=rate_hz, nperseg=nperseg)
-        if G is None:
-            f = fa
-            G = np.zeros((len(f), n, n), dtype=complex)
-            Sy = np.zeros((len(f), n), dtype=complex)
-        Sy[:, a] = Pay
-        for b in range(n):
-            G[:, a, b] = scipy.signal.csd(r[a], r[b], fs=rate_hz, nperseg=nperseg)[1]
-    H = np.full((len(f), n), np.nan + 0j)
-    ok = np.abs(np.linalg.det(G)) > 0
-    H[ok] = np.linalg.solve(G[ok], Sy[ok][..., None])[..., 0]
-    return f, H.T
 
 
 def frf_check(arr, cl, plant, outputs, rate_hz, speed_mps, tracks=None, nperseg=FRF_NPERSEG):

@@ -275,30 +275,43 @@ def time_histories(outdir, road_id, arrays, title, road=None, plant_file=None, r
     return event_figure(outdir, road_id, arrays, title, window)
 
 
-def estimate_frf(arr, output, rate_hz, nperseg=8192):
-    """H1 estimate |S_ry / S_rr| of output vs the front road displacement from a log."""
-    r = arr["road"][:, 0]
-    y = arr["z"][output]
-    f, Prr = scipy.signal.welch(r, fs=rate_hz, nperseg=nperseg)
-    _, Pry = scipy.signal.csd(r, y, fs=rate_hz, nperseg=nperseg)
-    return f, Pry / np.where(Prr > 0, Prr, np.inf)
+TRACK_STYLES = (("-", "o"), ("--", "s"), (":", "^"))  # (model line, SIL marker) per road track
 
 
-def frequency_response(outdir, title, model_curves, sil_curves, output, f_lo=0.3, f_hi=30.0, unit="SI"):
-    """Host model (line) and SIL estimate (markers) per case, one colour per case."""
+def frequency_response(
+    outdir, title, model_curves, sil_curves, output, f_lo=0.3, f_hi=30.0, unit="SI", tracks=("road",)
+):
+    """Host model (line) and SIL estimate (markers) per case, one colour per case; per road track
+    (reports.frf: the response to each track's lead road, ``tracks`` their names) one line style
+    and marker. ``model_curves`` / ``sil_curves``: {case: (f [Hz], H (n_tracks, n_f))}."""
     fig, ax = plt.subplots(figsize=(9, 4.8))
+    multi = len(tracks) > 1
+
+    def lab(case, t, what):
+        return f"{case}{f' ({tracks[t]} track)' if multi else ''}: {what}"
+
     for label, (f, H) in model_curves.items():
-        ax.loglog(f, np.abs(H), lw=1.6, color=case_color(label), label=f"{label}: host model (line)")
+        for t, h in enumerate(np.atleast_2d(H)):
+            ls = TRACK_STYLES[t % len(TRACK_STYLES)][0]
+            ax.loglog(f, np.abs(h), ls, lw=1.6, color=case_color(label), label=lab(label, t, "host model (line)"))
     for label, (f, H) in sil_curves.items():
         k = (f >= f_lo) & (f <= f_hi)
-        ax.loglog(
-            f[k], np.abs(H[k]), "o", ms=2.5, color=case_color(label), alpha=0.7, label=f"{label}: SIL log (markers)"
-        )
+        for t, h in enumerate(np.atleast_2d(H)):
+            mk = TRACK_STYLES[t % len(TRACK_STYLES)][1]
+            ax.loglog(
+                f[k],
+                np.abs(h[k]),
+                mk,
+                ms=2.5,
+                color=case_color(label),
+                alpha=0.7,
+                label=lab(label, t, "SIL log (markers)"),
+            )
     ax.set_xlim(f_lo, f_hi)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"|{output} / road displacement| [({unit})/m]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7 if multi else 8)
     ax.set_title(title)
     fig.tight_layout()
     return _save(fig, outdir / f"frf_{output}.png")
@@ -376,15 +389,19 @@ def _scenario_plots(scn, outdir, plant_files, runs, bar):
 
 
 def frf_entry(scn, outdir, arrays, fr):
+    """The scenario's frequency-response figure: per case the host model's response of
+    ``fr["output"]`` to each road track's lead road (reports.frf) and the multi-input H1 estimate
+    from the SIL log on that road."""
     from ..config.params import load_params
     from ..models import build_model
-    from ..models.statespace import road_frequency_response
-    from ..synthesis.analysis import closed_loop
+    from ..synthesis.analysis import closed_loop, road_tracks
     from ..synthesis.design import run_design
+    from .frf import estimate_track_frf, road_track_groups, track_frequency_response
 
     f = np.geomspace(fr["f_lo"], fr["f_hi"], 400)
-    speed = next(r for r in scn.roads if r["id"] == fr["road"])["speed_kmh"] / 3.6
-    model_curves, sil_curves, unit = {}, {}, "SI"
+    road = next(r for r in scn.roads if r["id"] == fr["road"])
+    speed = road["speed_kmh"] / 3.6
+    model_curves, sil_curves, unit, names = {}, {}, "SI", ("road",)
     for case in scn.cases:
         if case["controller"] == "passive":
             plant, K, sensors = None, None, []
@@ -394,12 +411,14 @@ def frf_entry(scn, outdir, arrays, fr):
         if plant is None:
             plant = build_model(load_params(root() / "params" / f"{scn.plant}.yaml"))
         unit = R.unit_of_row(plant.signal(fr["output"]))
+        groups = road_track_groups(plant, road_tracks(plant, road.get("track_m")))
+        names = tuple(plant.model.roads[g[0]].name for g in groups)
         cl = closed_loop(plant, K, sensors, [fr["output"]])
-        nr = len(plant.model.roads)
-        gains = np.array([np.exp(-2j * np.pi * f * r.offset_m / speed) for r in plant.model.roads])
-        model_curves[case["id"]] = (f, road_frequency_response(cl, f, nr, gains)[0])
+        model_curves[case["id"]] = (f, track_frequency_response(cl, f, plant, groups, speed)[0])
         if case["id"] in arrays[fr["road"]]:
-            sil_curves[case["id"]] = estimate_frf(arrays[fr["road"]][case["id"]], fr["output"], scn.rate_hz)
+            sil_curves[case["id"]] = estimate_track_frf(
+                arrays[fr["road"]][case["id"]], fr["output"], scn.rate_hz, [g[0] for g in groups]
+            )
     p = frequency_response(
         outdir,
         f"{scn.name}: passive vs closed loop, road {fr['road']}",
@@ -409,9 +428,10 @@ def frf_entry(scn, outdir, arrays, fr):
         fr["f_lo"],
         fr["f_hi"],
         unit=unit,
+        tracks=names,
     )
     return {
         "png": p.name,
-        "caption": "Frequency response: host model (lines) and estimated from the SIL logs "
-        "(markers), one colour per case",
+        "caption": "Frequency response to each road track's front road: host model (lines) and "
+        "estimated from the SIL logs (markers, multi-input H1), one colour per case",
     }

@@ -227,9 +227,12 @@ def _groups(runs):
 
 
 def frf_figure(outdir: Path, name, runs, labels, rate_hz, f_lo=0.3, f_hi=30.0):
-    """|output / road| estimated from the logs (plots.estimate_frf), runs overlaid, one axis per
-    comfort output (body_acc, pitch_acc, passenger_acc*)."""
-    from .plots import case_color, estimate_frf
+    """|output / road| estimated from the logs (reports.frf.estimate_track_frf: against each road
+    track's front road, the tracks from the plant file and the road's ``track_m``), runs
+    overlaid, one axis per comfort output (body_acc, pitch_acc, roll_acc, seat_acc); one line
+    style per track."""
+    from .frf import estimate_track_frf, plant_file_groups
+    from .plots import TRACK_STYLES, case_color
 
     outs = [
         R.name_of(o)
@@ -238,12 +241,17 @@ def frf_figure(outdir: Path, name, runs, labels, rate_hz, f_lo=0.3, f_hi=30.0):
     ]
     if not outs or len(runs[0].arr["t"]) < 4 * 8192:
         return None
+    groups, names = plant_file_groups(runs[0].info["plant_file"], runs[0].info["road"])
+    leads = [g[0] for g in groups]
     fig, axes = plt.subplots(len(outs), 1, figsize=(8, 3.0 * len(outs)), sharex=True, squeeze=False)
     for ax, o in zip(axes[:, 0], outs):
         for r, lab in zip(runs, labels):
-            f, H = estimate_frf(r.arr, o, rate_hz)
+            f, H = estimate_track_frf(r.arr, o, rate_hz, leads)
             k = (f >= f_lo) & (f <= f_hi)
-            ax.loglog(f[k], np.abs(H[k]), lw=1.0, color=case_color(r.info["case_id"]), label=lab)
+            for t, h in enumerate(H):
+                tl = f" ({names[leads[t]]} track)" if len(leads) > 1 else ""
+                ls = TRACK_STYLES[t % len(TRACK_STYLES)][0]
+                ax.loglog(f[k], np.abs(h[k]), ls, lw=1.0, color=case_color(r.info["case_id"]), label=lab + tl)
         unit = next((R.unit_of_row(x) for x in runs[0].arr["outputs"] if x["name"] == o), "SI")
         ax.set_ylabel(f"|{o} / road| [({unit})/m]")
         ax.grid(True, which="both", alpha=0.3)
