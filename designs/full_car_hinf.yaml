@@ -4,15 +4,19 @@
 # Robust structure as the other vehicle designs (docs/DESIGN_NOTES.md "Robust designs"): a body
 # force per corner, the long-wave road corner, a washout on every accelerometer, measurement noise;
 # the design road is one road per wheel (road_filter.per_wheel), so the synthesis sees pitch and roll.
-# Tuned constraints first (2026-12-22): travel <= passive and tyre load <= 1.1 x passive at every
-# corner, then the best comfort left. Measured 2026-12-22 (make run's scenario, SIL over LCM through
-# the firmware, two-track ISO C 72 km/h, seed 8608, ratios to passive; machine at load ~8 on 2 cores):
-# heave W_k 0.957, roll W_e 0.798, pitch W_e 0.868, overall value 0.953, stroke 0.975 / 0.974 /
-# 0.963 / 0.961 and tyre load 1.007 / 1.007 / 1.048 / 1.050 (fl fr rl rr); long-wave road stroke
-# <= 0.987, tyre load <= 1.047. Issue 19's heave target 0.72 is beyond the corner comfort bound at
-# these constraints (0.785 front, 0.803 rear: `damperctl bound examples/full_car_corners/front.yaml`);
-# this design takes 20-22 % of that bound's gain over passive (docs/DESIGN_NOTES.md, full_car_hinf).
-# SIL full_car_hinf iso_C_72kmh hinf: W_k 0.957, travel 0.975, tyre 1.050 x passive
+# Tuned constraints first: travel <= passive and tyre load <= 1.1 x passive at every corner, then the
+# best comfort left. Retuned 2026-12-22 (session 8) for the parameter box: the comfort weight W_zs2
+# from 0.7 Hz (was 2.65: the body modes at 1-2 Hz, amplified x1.49 at sprung mass x1.4, tyre x0.8,
+# damping x0.7), the accelerometer washout at 0.1 Hz (was 0.28), the stroke gains x1.15.
+# Measured 2026-12-22 (make run's scenario, SIL over LCM through the firmware, two-track ISO C
+# 72 km/h, seed 8608, ratios to passive; machine at load ~12 on 2 cores): heave W_k 0.942, roll W_e
+# 0.697, pitch W_e 0.750, overall value 0.935, stroke 0.973 / 0.960 / 0.973 / 0.968 and tyre load
+# 1.013 / 1.009 / 1.050 / 1.050 (fl fr rl rr); long-wave road stroke <= 0.993, tyre load <= 1.048.
+# Parameter box (216 points) all stable, worst W_k 0.977 (was 1.035; limit 0.85). Issue 19's heave
+# target 0.72 is beyond the corner comfort bound at these constraints (0.785 front, 0.803 rear:
+# `damperctl bound examples/full_car_corners/front.yaml`; the full car itself the bound does not
+# take); docs/DESIGN_NOTES.md, full_car_hinf.
+# SIL full_car_hinf iso_C_72kmh hinf: W_k 0.942, travel 0.973, tyre 1.050 x passive
 design: full_car_hinf
 description: full car, measured chassis heave, pitch and roll accelerations + the four suspension deflections, four actuators
 plant: params/full_car.yaml

@@ -1,7 +1,15 @@
 # H-infinity design of full_car_hinf for the car with its realistic actuator (issue 22): the generalized
 # plant carries the actuator's 15 Hz lag and its 2 ms delay (Pade, order 1) between the command and
 # the force on every corner (params/full_car.yaml actuator.variants.realistic), so W_u weighs the command.
-# docs/DESIGN_NOTES.md "Real actuators".
+# Changed beside `actuator:`: W_u's corner 7.167 -> 40 Hz (gain kept): the lag already attenuates the
+# command above 15 Hz, and with the corner at 7 Hz the realization kept a numerically unobservable
+# pair (a Hankel singular value of 2.5e-10, between realize.py's zero and keep thresholds) that
+# made the realized A unstable or the anti-windup DARE fail, depending on the BLAS build.
+# docs/DESIGN_NOTES.md "Real actuators". Measured 2026-12-22 (SIL over LCM, two-track ISO C
+# 72 km/h, seed 8608, realistic actuator, load ~12): heave W_k 0.933 (full_car_hinf: 0.942 on the
+# ideal, 0.983 on the realistic actuator), roll 0.698, pitch 0.748, stroke <= 0.975, tyre load
+# <= 1.059; long-wave road stroke <= 0.995, tyre <= 1.057; box worst W_k 0.969, delay margin 47 ms.
+# SIL full_car_hinf iso_C_72kmh hinf_act: W_k 0.933, travel 0.975, tyre 1.059 x passive
 design: full_car_hinf_act
 description: full car, measured chassis heave, pitch and roll accelerations + the four suspension deflections, four actuators, on the realistic actuator (15 Hz lag + 2 ms delay)
 actuator: realistic
