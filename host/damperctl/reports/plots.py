@@ -390,12 +390,15 @@ def _scenario_plots(scn, outdir, plant_files, runs, bar):
 
 def frf_entry(scn, outdir, arrays, fr):
     """The scenario's frequency-response figure: per case the host model's response of
-    ``fr["output"]`` to each road track's lead road (reports.frf) and the multi-input H1 estimate
+    ``fr["output"]`` to each road track's lead road (reports.frf; a controlled case: the sampled
+    loop the firmware runs, with the case's actuator variant) and the multi-input H1 estimate
     from the SIL log on that road."""
     from ..config.params import load_params
     from ..models import build_model
+    from ..models.actuators import IDEAL, variants_of
     from ..synthesis.analysis import closed_loop, road_tracks
     from ..synthesis.design import run_design
+    from ..synthesis.discrete import discrete_closed_loop
     from .frf import estimate_track_frf, road_track_groups, track_frequency_response
 
     f = np.geomspace(fr["f_lo"], fr["f_hi"], 400)
@@ -404,16 +407,16 @@ def frf_entry(scn, outdir, arrays, fr):
     model_curves, sil_curves, unit, names = {}, {}, "SI", ("road",)
     for case in scn.cases:
         if case["controller"] == "passive":
-            plant, K, sensors = None, None, []
+            plant = build_model(load_params(root() / "params" / f"{scn.plant}.yaml"))
+            cl = closed_loop(plant, None, [], [fr["output"]])
         else:
             d = run_design(root() / "designs" / f"{case['controller']}.yaml")
-            plant, K, sensors = d.plant, d.K, d.measurements
-        if plant is None:
-            plant = build_model(load_params(root() / "params" / f"{scn.plant}.yaml"))
+            plant, name = d.plant, case.get("actuator") or IDEAL
+            act = None if name == IDEAL else variants_of(plant.params)[name]
+            cl = discrete_closed_loop(plant, d.Kd, d.measurements, [fr["output"]], d.dt, actuator=act)
         unit = R.unit_of_row(plant.signal(fr["output"]))
         groups = road_track_groups(plant, road_tracks(plant, road.get("track_m")))
         names = tuple(plant.model.roads[g[0]].name for g in groups)
-        cl = closed_loop(plant, K, sensors, [fr["output"]])
         model_curves[case["id"]] = (f, track_frequency_response(cl, f, plant, groups, speed)[0])
         if case["id"] in arrays[fr["road"]]:
             sil_curves[case["id"]] = estimate_track_frf(
