@@ -115,15 +115,16 @@ fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
           ${T}/mps2_an386/vectors_mps2.c ${T}/mps2_an386/lan9118.c
   OBJECTS t_core_exact t_uart t_eth t_gen t_rt
   DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP
-  # never flashed: the flash image's firmware (64 KiB budget) plus the emulator board's two frame
-  # links (LAN9118 packets, UART SLIP), the core without fused multiply-add, semihosting
-  FLASH_BUDGET 81920)
+  # never flashed: the flash image's firmware (80 KiB budget) plus the emulator board's two frame
+  # links (LAN9118 packets, UART SLIP), the core without fused multiply-add (its specialized steps
+  # are ~30 % larger), semihosting: 16 KiB above the flash image (the QEMU board has 4 MiB)
+  FLASH_BUDGET 98304)
 target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
 
 fw_image(damperctl_mps2_bench ${T}/mps2_an386/mps2_an386.ld
   SOURCES ${T}/bench/bench_main.c ${T}/mps2_an386/semihost.c ${T}/mps2_an386/vectors_mps2.c
   OBJECTS t_core t_gen t_rt
-  # never flashed (QEMU only): every design and the bench's own code and tables, above the
-  # flash image's 64 KiB since the half car's wheelbase preview (its estimator)
-  FLASH_BUDGET 81920)
+  # never flashed (QEMU only): every design and the bench's own code and tables, 16 KiB above the
+  # flash image's 80 KiB
+  FLASH_BUDGET 98304)
 target_include_directories(damperctl_mps2_bench PRIVATE ${T}/mps2_an386)
