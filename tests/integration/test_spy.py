@@ -171,7 +171,10 @@ def test_lcm_spy_lists_every_type_and_decodes_the_live_channels(xvfb, tmp_path):
     assert last["TRUTH"]["n_x"] == 2 * len(plant["dof"])
     assert last["CONTROLLER_STATUS"]["controller"] == "quarter_hinf"
     assert 0 < last["SENSORS"]["seq"] < 8000  # snapshot taken during the run
-    assert last["COMMANDS"]["n_u"] == 1 and last["COMMANDS"]["sample_seq"] <= last["SENSORS"]["seq"]
+    # a command answers a sample just sent; the snapshot reads the channels one after another while
+    # the run goes on (1 kHz), so the command may answer a sample newer than the SENSORS it read
+    # (CI, load 12: 3763 vs 3762): within 0.1 s of run either way
+    assert last["COMMANDS"]["n_u"] == 1 and abs(last["COMMANDS"]["sample_seq"] - last["SENSORS"]["seq"]) <= 100
     png = shot.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and int.from_bytes(png[16:20], "big") == 1360
     assert len(png) > 20000  # windows drawn, not a blank screen
