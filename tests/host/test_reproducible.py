@@ -101,7 +101,8 @@ def test_order_decision_needs_a_clean_gap():
     cut = numerical_order(np.r_[s0, 1e-16, 3e-17])
     assert cut.order == 3 and cut.clean
     inside = numerical_order(np.r_[s0, np.sqrt(HSV_ZERO * HSV_KEEP), 1e-16])
-    assert inside.order == 5 and not inside.clean and "no clean gap" in inside.note
+    # the band's state stays, the one at the noise floor goes (balancing it scales it by 1e8)
+    assert inside.order == 4 and not inside.clean and "no clean gap" in inside.note
     assert numerical_order(np.r_[s0, 10 * HSV_KEEP]).order == 4
 
 
@@ -118,6 +119,19 @@ def test_realize_drops_an_exactly_non_minimal_state():
     C2[0, 2] = 3e-10  # HSV of the third state ~1e-10 x the largest: inside [HSV_ZERO, HSV_KEEP]
     r2 = realize(A, B, C2, D)
     assert r2.order == 3 and r2.notes and "no clean gap" in r2.notes[0]
+
+
+def test_realize_with_a_band_state_and_a_structural_zero_keeps_the_poles():
+    """HSVs in the band AND at the noise floor (the full car's W_u 7 Hz trial: its realization came
+    out with eigenvalues 1.2-2.7): the band state is kept, the unobservable one dropped, and the
+    realized controller has the minimal controller's poles."""
+    A = np.diag([0.9, 0.5, 0.7, 0.8])
+    B = np.array([[1.0], [0.5], [1.0], [1.0]])
+    C = np.array([[1.0, 1.0, 3e-10, 0.0]])  # state 3: inside the band; state 4: unobservable
+    D = np.zeros((1, 1))
+    r = realize(A, B, C, D, anti_windup=False)
+    assert r.order == 3 and r.notes and "3 of 4 states kept" in r.notes[0]
+    assert np.allclose(np.sort(np.linalg.eigvals(r.A).real), [0.5, 0.7, 0.9], atol=1e-9)
 
 
 def test_shipped_headers_are_stamped_by_the_current_inputs(root):

@@ -20,8 +20,9 @@ From the synthesized discrete controller (Ak, Bk, Ck, Dk), x+ = Ak x + Bk y, u =
    BLAS kernels and thread count, and the order flipped). States are dropped only across a clean
    gap: every HSV either above HSV_KEEP or below HSV_ZERO x the largest (3 decades apart, the
    noise floor 4 decades below HSV_ZERO). An HSV inside the band is a decision rounding could
-   take either way: then no state is dropped (keeping a weak state costs multiply-adds, never
-   accuracy) and ``Realization.notes`` says so. L is then computed for the minimal controller in
+   take either way: then only the states below HSV_ZERO are dropped (keeping a weak state costs
+   multiply-adds, never accuracy; keeping one at the noise floor made a realization unstable) and
+   ``Realization.notes`` says so. A stable controller whose realization comes out unstable is refused. L is then computed for the minimal controller in
    its balanced coordinates (no second rank decision), and the realization balanced on
    (Ak, [Bk L], Ck) without truncation.
 3. Block-diagonal real modal form of Ak in those coordinates (2x2 rotation-scaling blocks for
@@ -47,6 +48,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
+
+from ..config.errors import DamperctlError
 
 COND_MAX = 1.0e3  # modal form only when cond(V) <= this (DESIGN_NOTES.md, "Realization")
 HSV_ZERO = 1.0e-12  # Hankel singular values below this x the largest: non-minimal states
@@ -138,20 +141,22 @@ class OrderDecision:
 def numerical_order(hsv) -> OrderDecision:
     """How many states carry the input-output map: those with an HSV above HSV_KEEP x the largest,
     when every other one is below HSV_ZERO x the largest (a clean gap of 3 decades); otherwise
-    all of them, with a note naming the HSV inside the band."""
+    all but those below HSV_ZERO, with a note naming the HSV inside the band."""
     s = np.asarray(hsv, dtype=float)
     if s.size == 0 or not s[0] > 0:
         return OrderDecision(0, s, True)
     rel = s / s[0]
     band = np.flatnonzero((rel >= HSV_ZERO) & (rel <= HSV_KEEP))
     if band.size:
-        i = int(band[0])
+        # the band's states stay; those below HSV_ZERO go even so: balancing a state at the noise
+        # floor (~1e-16) scales it by 1e8 and made the realized controller unstable (full car, W_u 7 Hz)
+        i, kept = int(band[0]), int(np.count_nonzero(rel >= HSV_ZERO))
         return OrderDecision(
-            s.size,
+            kept,
             s,
             False,
             f"no clean gap in the Hankel singular values (hsv[{i}] = {rel[i]:.2e} x the largest, "
-            f"inside [{HSV_ZERO:.0e}, {HSV_KEEP:.0e}]): all {s.size} states kept",
+            f"inside [{HSV_ZERO:.0e}, {HSV_KEEP:.0e}]): {kept} of {s.size} states kept",
         )
     return OrderDecision(int(np.count_nonzero(rel > HSV_KEEP)), s, True)
 
@@ -434,6 +439,14 @@ def realize(Ak, Bk, Ck, Dk, anti_windup=True, cond_max=COND_MAX) -> Realization:
             groups.append((rows, r, nr - r))
             r += rows
         form = "schur"
+    # the realization must keep the synthesized controller's poles: a stable controller realized
+    # unstable (a lost basis) is refused here, never written into a header
+    rho_k, rho_z = max(abs(np.linalg.eigvals(Ak))), max(abs(np.linalg.eigvals(Fz)))
+    if rho_k < 1.0 and rho_z >= 1.0:
+        raise DamperctlError(
+            f"realization failed: the synthesized controller is stable (spectral radius {rho_k:.6f}) but "
+            f"its {form} realization of order {Fz.shape[0]} is not ({rho_z:.6f}); notes: {'; '.join(notes) or 'none'}"
+        )
     return Realization(
         form,
         Fz,
