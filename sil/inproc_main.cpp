@@ -17,6 +17,7 @@
 extern "C" {
 #include "fw_app.h"
 #include "fw_gains.h"
+#include "preview_msg.h"
 }
 
 using namespace damperctl::sim;
@@ -38,7 +39,9 @@ void usage() {
       "  --truth-csv FILE          write t,x...,z...,force_applied... per step\n"
       "  --io-csv FILE             write k,mode,y...,u... per step: the firmware's sensor input and\n"
       "                            its float32 command, as decoded (for accuracy checks)\n"
-      "  --diverge-limit X         stop when some |state| exceeds X [m, rad, m/s] (default 1000)\n\n"
+      "  --diverge-limit X         stop when some |state| exceeds X [m, rad, m/s] (default 1000)\n"
+      "  --feedback-only           without the design's road preview feedforward (fw_previews[]), as\n"
+      "                            for a float32 check of the feedback alone\n\n"
       "   or: %s --batch JOBS.jsonl [--batch-out RESULTS.jsonl]\n"
       "  --batch FILE|-            one run per JSON line {\"id\", \"args\": [options above], \"plant\"?,\n"
       "                            \"filters\"?, \"final_s\"?, \"timeout_s\"?}; one JSON result line\n"
@@ -52,6 +55,13 @@ void usage() {
 const fw_gains_t* find_design(const std::string& name) {
   for (unsigned i = 0; i < fw_n_designs; ++i)
     if (name == fw_designs[i]->name) return fw_designs[i];
+  return nullptr;
+}
+
+// The design's road preview feedforward (fw_previews[], generated), or null.
+const fw_preview_gains_t* find_preview(const std::string& design) {
+  for (unsigned i = 0; i < fw_n_previews; ++i)
+    if (design == fw_previews[i]->design) return fw_previews[i];
   return nullptr;
 }
 
@@ -70,6 +80,7 @@ struct RunSpec {
   SimOptions opt;
   std::string controller, truth_csv, io_csv;
   double diverge_limit = 1e3;
+  bool feedback_only = false;  // --feedback-only: no preview feedforward
   const PlantModel* plant = nullptr;      // inline plant (batch), else opt.plant_path
   const std::vector<FilterSpec>* filters = nullptr;  // batch: statistics of the truth
   double final_s = 1.0;
@@ -153,7 +164,20 @@ RunOutcome run_one(const RunSpec& spec) {
   }
 
   fw_app_init(&g_app, gains);
+  if (gains && !spec.feedback_only) {
+    // the design's road preview feedforward, when it has one (as damperctl-fw does)
+    if (const char* why = fw_app_set_preview(&g_app, find_preview(controller))) {
+      if (truth_file) std::fclose(truth_file);
+      if (io_file) std::fclose(io_file);
+      return fail(kExitUsage, "usage_error", "design '" + controller + "' rejected: " + why);
+    }
+  }
   Ring to_fw, from_fw;
+  // ROAD_PREVIEW frames (the simulator's sensor model, sim/preview.hpp) take the message path
+  // too: encoded, queued, decoded, converted as the LCM HAL does (preview_msg.h).
+  MessageRing<2, 1024> to_fw_preview;  // road_preview_t is 590 bytes
+  damperctl_msgs_road_preview_t preview_msg{}, preview_rx{};
+  fw_preview_frame_t fw_frame{};
   PlantSample sample;
   float y[kMaxSensors] = {};
   damperctl_msgs_sensor_sample_t sensor_msg{}, sensor_rx{};
@@ -177,6 +201,25 @@ RunOutcome run_one(const RunSpec& spec) {
                     std::to_string(spec.diverge_limit) + " or not finite)";
       s.steps = k;
       break;
+    }
+    // the road preview frame of sample k first (the simulator publishes it before SENSORS)
+    if (session->has_preview() && session->preview_frame(k, session->utime_of(k), preview_msg)) {
+      unsigned char* pslot = to_fw_preview.reserve();
+      to_fw_preview.commit(
+          damperctl_msgs_road_preview_t_encode(pslot, 0, to_fw_preview.slot_bytes(), &preview_msg));
+      int plen = 0;
+      const unsigned char* prx = to_fw_preview.front(plen);
+      const bool ok = damperctl_msgs_road_preview_t_decode(prx, 0, plen, &preview_rx) >= 0 &&
+                      fw_preview_frame_from_msg(&preview_rx, &fw_frame) == 0;
+      to_fw_preview.release();
+      if (!ok) {
+        out.rc = kExitRuntime;
+        out.status = "error";
+        out.message = "the ROAD_PREVIEW frame of sample " + std::to_string(k) + " did not decode";
+        s.steps = k;
+        break;
+      }
+      fw_app_on_preview(&g_app, &fw_frame);
     }
     session->fill_sensors(k, session->utime_of(k), y, sensor_msg);
 
@@ -275,6 +318,7 @@ void parse_run(int argc, char** argv, RunSpec& spec, bool* list, std::string* ba
     if (o == "--controller") spec.controller = args.value(o);
     else if (o == "--truth-csv") spec.truth_csv = args.value(o);
     else if (o == "--io-csv") spec.io_csv = args.value(o);
+    else if (o == "--feedback-only") spec.feedback_only = true;
     else if (o == "--diverge-limit") {
       spec.diverge_limit = parse_number(o, args.value(o));
       if (!(spec.diverge_limit > 0.0)) throw UsageError("option --diverge-limit: must be > 0");
@@ -284,9 +328,6 @@ void parse_run(int argc, char** argv, RunSpec& spec, bool* list, std::string* ba
     else return false;
     return true;
   });
-  if (spec.opt.preview.enabled())
-    throw UsageError("options --preview-*: the in-process SIL has no road preview path (ROAD_PREVIEW runs over "
-                     "LCM: damperctl-sim with damperctl-fw)");
 }
 
 // Every job of the file, one result line each (flushed: results stream). Returns an exit code.
