@@ -27,19 +27,31 @@ cases:
   # the car with its realistic actuator (params: actuator.variants.realistic, 15 Hz lag + 2 ms
   # delay + rate limit on every corner): the ideal-actuator design on it
   - {id: hinf_real, controller: full_car_hinf, actuator: realistic}
+  # baselines of the benchmark (issue 24) on the ideal force actuators: the active skyhook and
+  # groundhook laws at every corner (method law, not clipped: designs/full_car_skyhook.yaml,
+  # full_car_groundhook.yaml) and the LQG (Kalman filter + LQ: designs/full_car_lqg.yaml)
+  - {id: skyhook, controller: full_car_skyhook}
+  - {id: groundhook, controller: full_car_groundhook}
+  - {id: lqg, controller: full_car_lqg}
 frequency_response: {road: iso_C_72kmh, output: body_acc, f_lo: 0.3, f_hi: 30.0}
 # Acceptance limits (reports/acceptance.py): ratios to the passive case of the same road unless
 # `ref: null`; a per-corner metric counts its worst corner.
+# The project's designs (hinf*) carry the acceptance; the skyhook / groundhook / LQG baselines only
+# the constraint their gains were tuned under (designs/full_car_skyhook.yaml, _groundhook, _lqg).
 limits:
-  - {road: iso_C_72kmh, metric: body_acc_wk_rms, op: "<=", value: 0.72, source: "issue 19: heave W_k"}
-  - {road: iso_C_72kmh, metric: roll_acc_we_rms, op: "<=", value: 0.80, source: "issue 19: roll W_e"}
-  - {road: iso_C_72kmh, metric: pitch_acc_we_rms, op: "<=", value: 0.80, source: "issue 19: pitch W_e"}
-  - {road: iso_C_72kmh, metric: vibration_total_value, op: "<=", value: 0.75, source: "issue 19: ISO 2631-1 overall value"}
-  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, source: "issue 19: travel (worst corner)"}
-  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: "issue 19: road holding (worst corner)"}
-  - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, source: SIL vs linear model (dB)}
-  - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, source: robustness}
-  - {road: accel_bias, metric: force_final, op: "<=", value: 100.0, ref: null, source: robustness (N)}
-  - {road: accel_bias, metric: susp_travel_final, op: "<=", value: 0.005, ref: null, source: robustness (m)}
-  - {road: iso_C_72kmh_lf, metric: susp_travel_rms, op: "<=", value: 1.0, source: robustness}
-  - {road: iso_C_72kmh_lf, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: robustness}
+  # the baselines' tuning constraints (worst corner), nothing else
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [skyhook], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.05, cases: [groundhook], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [lqg], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: body_acc_wk_rms, op: "<=", value: 0.72, cases: [hinf, hinf_real], source: "issue 19: heave W_k"}
+  - {road: iso_C_72kmh, metric: roll_acc_we_rms, op: "<=", value: 0.80, cases: [hinf, hinf_real], source: "issue 19: roll W_e"}
+  - {road: iso_C_72kmh, metric: pitch_acc_we_rms, op: "<=", value: 0.80, cases: [hinf, hinf_real], source: "issue 19: pitch W_e"}
+  - {road: iso_C_72kmh, metric: vibration_total_value, op: "<=", value: 0.75, cases: [hinf, hinf_real], source: "issue 19: ISO 2631-1 overall value"}
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [hinf, hinf_real], source: "issue 19: travel (worst corner)"}
+  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real], source: "issue 19: road holding (worst corner)"}
+  - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, cases: [hinf, hinf_real], source: SIL vs linear model (dB)}
+  - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, cases: [hinf, hinf_real], source: robustness}
+  - {road: accel_bias, metric: force_final, op: "<=", value: 100.0, ref: null, cases: [hinf, hinf_real], source: robustness (N)}
+  - {road: accel_bias, metric: susp_travel_final, op: "<=", value: 0.005, ref: null, cases: [hinf, hinf_real], source: robustness (m)}
+  - {road: iso_C_72kmh_lf, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [hinf, hinf_real], source: robustness}
+  - {road: iso_C_72kmh_lf, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real], source: robustness}

@@ -20,18 +20,30 @@ cases:
   # delay + rate limit): the ideal-actuator design on it, and the design made for it
   - {id: hinf_real, controller: half_hinf, actuator: realistic}
   - {id: hinf_act, controller: half_hinf_act, actuator: realistic}
+  # baselines of the benchmark (issue 24) on the ideal force actuators: the active skyhook and
+  # groundhook laws at every corner (method law, not clipped: designs/half_skyhook.yaml,
+  # half_groundhook.yaml) and the LQG (Kalman filter + LQ: designs/half_lqg.yaml)
+  - {id: skyhook, controller: half_skyhook}
+  - {id: groundhook, controller: half_groundhook}
+  - {id: lqg, controller: half_lqg}
 frequency_response: {road: iso_C_72kmh, output: body_acc, f_lo: 0.3, f_hi: 30.0}
 # Acceptance limits: the verdict of `make run` and of `damperctl try` (reports/acceptance.py).
 # Each is a ratio to the passive case of the same road unless `ref: null` (an absolute value, SI);
 # a per-wheel or per-seat metric counts its worst entry; `cases` empty: every case but passive.
+# The project's designs (hinf*) carry the acceptance; the skyhook / groundhook / LQG baselines only
+# the constraint their gains were tuned under (designs/half_skyhook.yaml, _groundhook, _lqg).
 limits:
-  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.1, source: travel (worst wheel)}
-  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: road holding (worst wheel)}
+  # the baselines' tuning constraints (worst corner), nothing else
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [skyhook], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.05, cases: [groundhook], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [lqg], source: baseline tuning constraint}
+  - {road: iso_C_72kmh, metric: susp_travel_rms, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: travel (worst wheel)}
+  - {road: iso_C_72kmh, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: road holding (worst wheel)}
   # the SIL frequency response within 1 dB of the host model, 0.5-15 Hz (family report)
-  - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, source: SIL vs linear model (dB)}
+  - {road: iso_C_72kmh, metric: frf_check_db, op: "<=", value: 1.0, ref: null, cases: [hinf, hinf_real, hinf_act], source: SIL vs linear model (dB)}
   # robustness roads: payload sag no worse than passive, a bias leaves little force and stroke
-  - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, source: robustness}
-  - {road: accel_bias, metric: force_final, op: "<=", value: 100.0, ref: null, source: robustness (N)}
-  - {road: accel_bias, metric: susp_travel_final, op: "<=", value: 0.005, ref: null, source: robustness (m)}
-  - {road: iso_C_72kmh_lf, metric: susp_travel_rms, op: "<=", value: 1.0, source: robustness}
-  - {road: iso_C_72kmh_lf, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, source: robustness}
+  - {road: payload_step, metric: susp_travel_final, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: robustness}
+  - {road: accel_bias, metric: force_final, op: "<=", value: 100.0, ref: null, cases: [hinf, hinf_real, hinf_act], source: robustness (N)}
+  - {road: accel_bias, metric: susp_travel_final, op: "<=", value: 0.005, ref: null, cases: [hinf, hinf_real, hinf_act], source: robustness (m)}
+  - {road: iso_C_72kmh_lf, metric: susp_travel_rms, op: "<=", value: 1.0, cases: [hinf, hinf_real, hinf_act], source: robustness}
+  - {road: iso_C_72kmh_lf, metric: tyre_load_rms_ratio, op: "<=", value: 1.1, cases: [hinf, hinf_real, hinf_act], source: robustness}

@@ -1,21 +1,21 @@
-# The damperctl benchmark suite (issue 24), version 2: every vehicle model and design against the
+# The damperctl benchmark suite (issue 24), version 3: every vehicle model and design against the
 # passive car of its scenario on ISO 8608 A-D at 36/72/108 km/h, the long-wave road, the hump, the
 # payload step and the accelerometer bias, on the nominal car and the corners of a payload x tyre
 # box, 8 road seeds. Frozen: a changed file is a new version (docs/SUITE.md, "Versions").
 # `make suite` runs it (damperctl suite suites/default.yaml).
 suite: default
-version: 2                        # v2: baselines added: the MR quarter car's LQ designs (lq, lq_sa); the active skyhook, groundhook and LQG on the quarter car
-description: every vehicle design vs passive on ISO A-D x 36/72/108 km/h, long-wave, hump, payload, bias; nominal car + payload x tyre corners; 8 seeds; baselines skyhook, groundhook, LQ (MR quarter car), active skyhook, groundhook, LQG (quarter car)
+version: 3                        # v3: the active skyhook, groundhook and LQG on every vehicle model (v2: on the quarter car; the MR quarter car's LQ designs lq, lq_sa)
+description: every vehicle design vs passive on ISO A-D x 36/72/108 km/h, long-wave, hump, payload, bias; nominal car + payload x tyre corners; 8 seeds; baselines skyhook, groundhook, LQ (MR quarter car), active skyhook, groundhook, LQG (every vehicle model)
 seeds: {first: 1, count: 8}       # ISO road seeds 1..8 (the deterministic roads run once)
 duration_s: 30.0                  # ISO records (the long-wave road: its own 60 s)
 timeout_s: 180.0
 batch_points: 12                  # points per Dask task
 models:
   - {id: quarter, scenario: scenarios/quarter_hinf.yaml, cases: [hinf, hinf_real, hinf_act, skyhook, groundhook, lqg]}
-  - {id: quarter_passenger, scenario: scenarios/quarter_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
-  - {id: half, scenario: scenarios/half_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
-  - {id: half_passenger, scenario: scenarios/half_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act]}
-  - {id: full, scenario: scenarios/full_car_hinf.yaml, cases: [hinf]}
+  - {id: quarter_passenger, scenario: scenarios/quarter_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act, skyhook, groundhook, lqg]}
+  - {id: half, scenario: scenarios/half_hinf.yaml, cases: [hinf, hinf_real, hinf_act, skyhook, groundhook, lqg]}
+  - {id: half_passenger, scenario: scenarios/half_passenger_hinf.yaml, cases: [hinf, hinf_real, hinf_act, skyhook, groundhook, lqg]}
+  - {id: full, scenario: scenarios/full_car_hinf.yaml, cases: [hinf, skyhook, groundhook, lqg]}
   # semi-active baselines on the MR-damper quarter car (skyhook, groundhook, clipped H-infinity, and
   # the project's LQ designs: the active LQ clipped, lq, and the LQ designed against the clipping,
   # lq_sa): ISO roads, nominal car only (an MR run costs ~10x a quarter-car run)

@@ -171,3 +171,138 @@ def test_vehicle_lqg_needs_its_road_filter(tmp_path):
     with pytest.raises(ConfigError) as e:
         run_design(bad)
     assert e.value.key == "road_filter"
+
+
+# --- the laws and the LQG on the cars with several actuators (half, passenger, full) ---------------
+
+
+@pytest.mark.parametrize("name", ["quarter_skyhook", "quarter_groundhook"])
+def test_vehicle_law_on_the_quarter_car_is_law_controller(name):
+    """One corner, measurements [body_acc, susp_travel]: the mixing is the identity and the
+    controller is law_controller's, state for state."""
+    d = _design(name)
+    K = SA.law_controller(d.law, EST, d.plant)
+    for a, b in ((d.K.A, K.A), (d.K.B, K.B), (d.K.C, K.C), (d.K.D, K.D)):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(
+    "name", ["half_skyhook", "quarter_passenger_skyhook", "half_passenger_skyhook", "full_car_skyhook"]
+)
+def test_corner_mixing_gives_the_body_point_of_every_actuator(name):
+    """The weights on the accelerometers reproduce the coordinates of each actuator's upper point
+    on the body (heave + lever x pitch + lateral arm x roll), the seat accelerometers standing for
+    their mounting points; each corner takes its own travel sensor."""
+    d = _design(name)
+    model = d.plant.model
+    mix = SA.corner_mixing(d.plant, d.measurements)
+    assert len(mix) == len(model.actuators)
+    z = np.zeros(model.n)
+    rows = np.array(
+        [z if d.plant.signal(m).role == "susp_travel" else SA._observed_row(d.plant, m) for m in d.measurements]
+    )
+    for act, (w, j) in zip(model.actuators, mix):
+        np.testing.assert_allclose(w @ rows, model.point_row(act.upper), atol=1e-12)
+        assert d.plant.signal(d.measurements[j]).location == act.location
+    assert d.K.noutputs == len(model.actuators) and d.K.ninputs == len(d.measurements)
+
+
+def test_corner_mixing_refuses_a_corner_the_accelerometers_do_not_see():
+    d = _design("half_skyhook")
+    with pytest.raises(ValueError, match="do not observe the body at actuator front"):
+        SA.corner_mixing(d.plant, ["body_acc", "susp_travel_front", "susp_travel_rear"])
+    with pytest.raises(ValueError, match="actuator rear: expected one susp_travel"):
+        SA.corner_mixing(d.plant, ["body_acc", "pitch_acc", "susp_travel_front"])
+
+
+def _body_modes(d, K, lo=0.5, hi=3.0):
+    """Damping ratios of the closed loop's complex pole pairs between lo and hi Hz, sorted by frequency."""
+    p = np.linalg.eigvals(closed_loop(d.plant, K, d.measurements, []).A)
+    p = p[np.imag(p) > 0]
+    f = np.abs(p) / (2 * np.pi)
+    sel = (f > lo) & (f < hi)
+    return f[sel][np.argsort(f[sel])], (-np.real(p) / np.abs(p))[sel][np.argsort(f[sel])]
+
+
+def test_half_car_skyhook_damps_heave_and_pitch():
+    """At a small c_sky (3000 N s/m per axle, the modes stay oscillatory) both body modes of the
+    half car, heave and pitch, are better damped than the passive car's: a damper to the sky at
+    each axle damps the body's motion at both, whatever mode shape."""
+    path = root() / "designs" / "half_skyhook.yaml"
+    d = run_design(path, {"law": {"type": "skyhook", "c_sky": 3000.0}})
+    f0, z0 = _body_modes(d, None)
+    f1, z1 = _body_modes(d, d.K)
+    assert len(f0) == 2 and len(f1) == 2, (f0, f1)
+    assert np.all(z1 > z0 + 0.05), (z0, z1)
+
+
+def test_half_car_groundhook_damps_both_wheel_hops():
+    """The groundhook adds c_ground to each axle's wheel damping: both wheel-hop modes (8-15 Hz)
+    are better damped than passive's."""
+    d = _design("half_groundhook")
+    f0, z0 = _body_modes(d, None, 8.0, 15.0)
+    f1, z1 = _body_modes(d, d.K, 8.0, 15.0)
+    assert len(f0) == 2 and len(f1) == 2, (f0, f1)
+    assert np.all(z1 > z0), (z0, z1)
+
+
+def test_vehicle_lqg_road_model_per_road_input():
+    """On the half car (two road inputs) each road's white noise w_i reaches a signal through that
+    road's r_i = w_i / (s + w_r): G_ri(s) / (s + w_r) + G_rdi(s) s / (s + w_r)."""
+    from damperctl.models.statespace import plant_ss
+    from damperctl.synthesis.lqg import vehicle_ss
+
+    d = _design("half_lqg")
+    sig = ["body_acc", "pitch_acc", "susp_travel_rear", "tyre_defl_front"]
+    A, Bu, Bw, C, Du, Dw = vehicle_ss(d.plant, sig, 0.1)
+    assert Bw.shape[1] == 2 and Bu.shape[1] == 2
+    wr = 2 * np.pi * 0.1
+    G = plant_ss(d.plant, sig)
+    for f in (0.3, 1.2, 5.0, 12.0):
+        s = 2j * np.pi * f
+        H = C @ np.linalg.solve(s * np.eye(A.shape[0]) - A, Bw) + Dw
+        Gs = G(s)
+        for i in range(2):
+            np.testing.assert_allclose(H[:, i], (Gs[:, i] + s * Gs[:, 2 + i]) / (s + wr), rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "name, track",
+    [("half_lqg", None), ("quarter_passenger_lqg", None), ("half_passenger_lqg", None), ("full_car_lqg", 1.8)],
+)
+def test_vehicle_lqg_meets_its_tyre_constraint_on_the_design_road(name, track):
+    """The linear prediction on ISO C 72 km/h (the full car on its scenario's two tracks): the
+    LQG's comfort better than passive, the worst tyre load within its 1.1 x passive."""
+    from damperctl.models import roles as R
+    from damperctl.synthesis.analysis import linear_metrics, ratios
+
+    d = _design(name)
+    assert d.K.noutputs == len(d.plant.model.actuators)
+    p = linear_metrics(d.plant, None, d.measurements, "C", 20.0, track_m=track)
+    m = linear_metrics(d.plant, d.Kd, d.measurements, "C", 20.0, dt=d.dt, track_m=track)
+    r = ratios(m, p)
+    comfort = (
+        "passenger_acc_wk_rms"
+        if R.comfort_role([d.plant.signal(o) for o in d.plant.default_outputs]) == "seat_acc"
+        else "body_acc_wk_rms"
+    )
+    worst = [max(v) if isinstance(v, list) else v for v in (r[comfort], r["tyre_load_rms_ratio"])]
+    assert worst[0] < 0.9 and worst[1] <= 1.1, worst
+
+
+def test_seat_accelerometers_stand_for_their_mounting_points():
+    """Half car with passengers: seat 1 sits at +d1 ahead of the centre of gravity, seat 2 at -d2
+    (params/half_car_passenger.yaml); their accelerometers stand for the body at those points
+    (heave + lever x pitch), so the front axle's body point (+b1) is the lever-rule extrapolation
+    of the two."""
+    d = _design("half_passenger_skyhook")
+    v = load_params(d.plant_path).values
+    model = d.plant.model
+    ih, ip = model.index("body"), model.index("body.pitch")
+    for name, arm in (("passenger_acc_1", v["d1"]), ("passenger_acc_2", -v["d2"])):
+        row = SA._observed_row(d.plant, name)
+        assert row[ih] == 1.0 and row[ip] == pytest.approx(arm) and np.count_nonzero(row) == 2
+    (w, _), _ = SA.corner_mixing(d.plant, d.measurements)
+    d1, d2, b1 = v["d1"], v["d2"], v["b1"]
+    # a_front = a_h + b1 a_p with a_1 = a_h + d1 a_p, a_2 = a_h - d2 a_p
+    np.testing.assert_allclose(w[:2], [(d2 + b1) / (d1 + d2), (d1 - b1) / (d1 + d2)], rtol=1e-12)

@@ -292,9 +292,9 @@ def run_design(path, overrides: dict | None = None) -> Design:
         if d["method"] == "lqg":
             K, gamma, gopt = _lqg(path, d, plant, meas), float("nan"), float("nan")
         elif law is not None:
-            from .semiactive import law_controller
+            from .semiactive import vehicle_law_controller
 
-            K, gamma, gopt = law_controller(law[0], law[1], plant), float("nan"), float("nan")
+            K, gamma, gopt = vehicle_law_controller(law[0], law[1], plant, meas), float("nan"), float("nan")
         else:
             K, gamma, gopt = _hinf(path, d, plant, meas, act)
         dt = 1.0 / disc["rate_hz"]
@@ -372,23 +372,24 @@ def run_design(path, overrides: dict | None = None) -> Design:
 
 def _check_law_design(path, d, plant, meas):
     """(law, estimator) of a method ``law`` design, checked: a law of synthesis/semiactive.py on a
-    one-actuator car with a force actuator measuring [body_acc, susp_travel]."""
+    force-actuated car whose accelerometers observe the body at every actuator and which measures
+    every actuator's travel (semiactive.corner_mixing)."""
     from . import semiactive as SA
 
     if getattr(plant, "device", None) == "mr_damper" or plant.model.Bg is not None:
         raise ConfigError(
             path, "plant", d["plant"], "method law is for a force-actuated car (an MR car: method semiactive)"
         )
-    if meas != SA.ACTIVE_MEASUREMENTS or len(plant.model.actuators) != 1:
-        raise ConfigError(
-            path,
-            "measurements",
-            meas,
-            f"method law needs a one-actuator car measuring {SA.ACTIVE_MEASUREMENTS} (e.g. params/quarter_car.yaml)",
-        )
     if d["clipped"] is not None:
         raise ConfigError(path, "clipped", d["clipped"], "a clipped law is method semiactive on the MR car")
-    return SA.check_law(path, d["law"]), SA.check_estimator(path, d["estimator"])
+    law = SA.check_law(path, d["law"])
+    try:
+        SA.corner_mixing(plant, meas)  # every corner's body acceleration and travel from the sensors
+        if law["type"] == "lq" and len(plant.model.actuators) != 1:
+            raise ValueError("the lq law is a quarter-car law (two masses, one damper)")
+    except ValueError as e:
+        raise ConfigError(path, "measurements", meas, f"method law: {e}") from None
+    return law, SA.check_estimator(path, d["estimator"])
 
 
 def _semiactive_design(path, d, plant_path, plant, meas, ranges, disc):

@@ -35,22 +35,25 @@ class LqgResult:
 
 
 def vehicle_ss(plant, signals, road_corner_hz):
-    """(A, Bu, Bw, C, Du, Dw) of a one-road vehicle with its road as a state: x = [q; q_dot; r],
-    r_dot = -w_r r + w (w white, [m/s]), inputs the actuator forces [N] (Bu) and w (Bw); outputs
-    ``signals`` (names of the plant's signals, SI). The shapes of ``building_ss``."""
+    """(A, Bu, Bw, C, Du, Dw) of a vehicle with each road input as a state: x = [q; q_dot; r],
+    r (n_r,) with r_i_dot = -w_r r_i + w_i (w white, [m/s], independent per road input: the rear
+    wheel's delayed copy of the front road and the two tracks' coherence are left out, as the
+    H-infinity design road's ``per_wheel``), inputs the actuator forces [N] (Bu) and w (Bw, n_r
+    columns); outputs ``signals`` (names of the plant's signals, SI). The shapes of
+    ``building_ss``."""
     from ..models.statespace import first_order, signal_rows
 
     model = plant.model
-    if len(model.roads) != 1:
-        raise DamperctlError(f"the vehicle LQG models one road input; this car has {len(model.roads)}")
+    nr = len(model.roads)
     wr = 2 * np.pi * road_corner_hz
     A0, B0 = first_order(model)
     n = A0.shape[0]
-    Br, Brd, Bu = B0[:, :1], B0[:, 1:2], B0[:, 2:]
-    A = np.block([[A0, Br - wr * Brd], [np.zeros((1, n)), np.array([[-wr]])]])
+    Br, Brd, Bu = B0[:, :nr], B0[:, nr : 2 * nr], B0[:, 2 * nr :]
+    A = np.block([[A0, Br - wr * Brd], [np.zeros((nr, n)), -wr * np.eye(nr)]])
     C0, D0 = signal_rows(model, [plant.signal(s) for s in signals])
-    C = np.hstack([C0, D0[:, :1] - wr * D0[:, 1:2]])
-    return A, np.vstack([Bu, np.zeros((1, Bu.shape[1]))]), np.vstack([Brd, [[1.0]]]), C, D0[:, 2:], D0[:, 1:2]
+    C = np.hstack([C0, D0[:, :nr] - wr * D0[:, nr : 2 * nr]])
+    Bw = np.vstack([Brd, np.eye(nr)])
+    return A, np.vstack([Bu, np.zeros((nr, Bu.shape[1]))]), Bw, C, D0[:, 2 * nr :], D0[:, nr : 2 * nr]
 
 
 def disturbance_ss(plant, signals, road_corner_hz=None):
@@ -74,8 +77,10 @@ def lqg(plant, measurements, known_input, regulated, r, ground_noise, sensor_noi
     A, Bu, Bg, Cz, Dz, _ = disturbance_ss(plant, zs, road_corner_hz)
     Qz = np.diag([regulated[z] for z in zs])
     Q = Cz.T @ Qz @ Cz
+    Q = 0.5 * (Q + Q.T)  # symmetric to the last bit (slycot checks; rounding of the product breaks it)
     N = Cz.T @ Qz @ Dz
-    R = np.array([[r]]) + Dz.T @ Qz @ Dz
+    n_u = Bu.shape[1]
+    R = r * np.eye(n_u) + Dz.T @ Qz @ Dz
     try:
         K_lqr, _, _ = control.lqr(A, Bu, Q, R, N)
     except Exception as e:  # slycot / numpy errors name no file: say which step failed
@@ -89,7 +94,7 @@ def lqg(plant, measurements, known_input, regulated, r, ground_noise, sensor_noi
             f"measurements {est_meas} depend directly on the disturbance input: "
             "the Kalman filter here assumes uncorrelated process and sensor noise"
         )
-    W = np.array([[ground_noise]])
+    W = ground_noise * np.eye(Bg.shape[1])  # one white input per road (a building: the ground)
     try:
         L, _, _ = control.lqe(A, Bg, Cy, W, V)
     except Exception as e:
@@ -102,10 +107,10 @@ def lqg(plant, measurements, known_input, regulated, r, ground_noise, sensor_noi
         B_full = np.zeros((A.shape[0], len(measurements)))
         for j, m in enumerate(measurements):
             B_full[:, j] = Bk_f[:, 0] if m == known_input else Bk_y[:, est_meas.index(m)]
-        K = control.ss(Ak, B_full, -K_lqr, np.zeros((1, len(measurements))))
+        K = control.ss(Ak, B_full, -K_lqr, np.zeros((n_u, len(measurements))))
     else:
         Ak = A - Bu @ K_lqr - L @ (Cy - Dy @ K_lqr)
-        K = control.ss(Ak, L, -K_lqr, np.zeros((1, len(measurements))))
+        K = control.ss(Ak, L, -K_lqr, np.zeros((n_u, len(measurements))))
     if np.max(np.real(np.linalg.eigvals(A - Bu @ K_lqr))) >= 0 or np.max(np.real(np.linalg.eigvals(A - L @ Cy))) >= 0:
         raise DamperctlError("LQG: regulator or estimator not stable")
     return LqgResult(K, K_lqr, L, {"regulated": regulated, "r": r})

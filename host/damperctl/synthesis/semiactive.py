@@ -37,6 +37,16 @@ with an ideal force actuator measuring [body_acc, susp_travel] (``ACTIVE_MEASURE
 to the actuator as it is, not clipped by a damper's dissipative band (active skyhook, active
 groundhook). Such a law can destabilise the car: its design gets the closed-loop checks of any
 active design (synthesis/design.py).
+
+On a car with several actuators (``vehicle_law_controller``: half, full and passenger cars) the
+law runs once per actuator, on that corner's signals, with the same gains at every corner: its
+travel sensor (role ``susp_travel`` at the actuator's location) and the body's vertical
+acceleration at the actuator's upper point, mixed from the car's accelerometers by the model's
+geometry (``corner_mixing``). A body accelerometer (heave, pitch, roll) observes its own
+coordinate; a seat accelerometer (a body of role ``seat``) is taken as the acceleration of the
+point its seat is mounted at on the body: exact below the seat mode (about 2 Hz on the passenger
+models), a quasi-static approximation above it, which the closed-loop checks of the design judge.
+On the quarter car the mixing is the identity and the controller is ``law_controller``'s.
 """
 
 from __future__ import annotations
@@ -185,3 +195,88 @@ def semiactive_controller(law: dict, estimator: dict, plant=None) -> control.Sta
     K = law_controller(law, estimator, plant)
     z = np.zeros((K.nstates, 1))
     return control.ss(K.A, np.hstack([K.B, z]), K.C, np.hstack([K.D, [[0.0]]]))
+
+
+ACCELEROMETER_ROLES = ("body_acc", "pitch_acc", "roll_acc", "seat_acc")
+
+
+def _observed_row(plant, name) -> np.ndarray:
+    """(n,) the body-point coordinates whose acceleration accelerometer ``name`` gives: its own
+    coordinate row on the sprung body; a seat's (body role ``seat``): the row of the point its seat
+    connection is mounted at on the sprung body (module docstring). ValueError otherwise."""
+    model = plant.model
+    sig = plant.signal(name)
+    if np.any(sig.q) or np.any(sig.v) or np.any(sig.r) or np.any(sig.rd) or np.any(sig.f):
+        raise ValueError(f"measurement {name} is not a pure acceleration of the car's coordinates")
+    i = np.flatnonzero(sig.a)
+    if len(i) != 1:
+        raise ValueError(f"measurement {name} is not the acceleration of one coordinate")
+    owner = model.dof_bodies[int(i[0])]
+    roles = {b.name: b.role for b in model.bodies}
+    if roles[owner] == "sprung":
+        return np.asarray(sig.a, dtype=float) / float(sig.a[i[0]])
+    if roles[owner] == "seat" and model.dof_kinds[int(i[0])] == "heave":
+        for con in model.connections:
+            pts = [con.upper, con.lower]
+            bodies = [getattr(p, "body", None) for p in pts]
+            if owner in bodies:
+                other = pts[1 - bodies.index(owner)]
+                if roles.get(getattr(other, "body", None)) == "sprung":
+                    return model.point_row(other)
+    raise ValueError(f"measurement {name}: an accelerometer on {owner!r}, neither the sprung body nor a seat on it")
+
+
+def corner_mixing(plant, measurements) -> list:
+    """Per actuator (the plant's order): (w, j_travel), w (n_meas,) the weights that give the
+    body's vertical acceleration at the actuator's upper point from the measurements (zero on
+    non-accelerometers), j_travel the index of the corner's travel measurement (role susp_travel
+    at the actuator's location). ValueError naming the corner when the accelerometers do not
+    observe its body point or it has no travel sensor."""
+    model = plant.model
+    sigs = [plant.signal(m) for m in measurements]
+    acc = [k for k, s in enumerate(sigs) if s.role in ACCELEROMETER_ROLES]
+    if not acc:
+        raise ValueError(f"a law needs an accelerometer (roles {', '.join(ACCELEROMETER_ROLES)}) among {measurements}")
+    rows = np.array([_observed_row(plant, measurements[k]) for k in acc])  # (n_acc, n)
+    travel = [k for k, s in enumerate(sigs) if s.role == "susp_travel"]
+    out = []
+    for act in model.actuators:
+        where = act.location or act.name
+        p = model.point_row(act.upper)
+        x, *_ = np.linalg.lstsq(rows.T, p, rcond=None)
+        if np.linalg.norm(rows.T @ x - p) > 1e-9 * max(1.0, np.linalg.norm(p)):
+            raise ValueError(
+                f"the accelerometers {[measurements[k] for k in acc]} do not observe the body at actuator {where}"
+            )
+        mine = [k for k in travel if sigs[k].location == act.location]
+        if len(mine) != 1:
+            raise ValueError(f"actuator {where}: expected one susp_travel measurement at its location, got {len(mine)}")
+        w = np.zeros(len(measurements))
+        w[acc] = np.where(np.abs(x) < 1e-12, 0.0, x)
+        out.append((w, mine[0]))
+    return out
+
+
+def vehicle_law_controller(law: dict, estimator: dict, plant, measurements) -> control.StateSpace:
+    """K(s): measurements -> one f_c [N] per actuator (continuous, SI): ``law_controller`` per
+    corner on [corner body acceleration, corner travel] (``corner_mixing``), block-diagonal. An
+    ``lq`` law is a quarter-car law (``lq_gains``)."""
+    if law["type"] == "lq" and len(plant.model.actuators) != 1:
+        raise ValueError("the lq law is a quarter-car law (two masses, one damper)")
+    mix = corner_mixing(plant, measurements)
+    ks, ms = [], []
+    for w, j in mix:
+        ks.append(law_controller(law, estimator, plant))
+        m = np.zeros((2, len(measurements)))
+        m[0], m[1, j] = w, 1.0
+        ms.append(m)
+    if len(ks) == 1 and np.array_equal(ms[0], np.eye(2)):
+        return ks[0]  # the quarter car: law_controller as it is
+    from scipy.linalg import block_diag
+
+    M = np.vstack(ms)
+    A = block_diag(*[k.A for k in ks])
+    B = block_diag(*[k.B for k in ks]) @ M
+    C = block_diag(*[k.C for k in ks])
+    D = block_diag(*[k.D for k in ks]) @ M
+    return control.ss(A, B, C, D)
