@@ -104,10 +104,10 @@ fw_image(damperctl_stm32f407 ${T}/stm32f407/stm32f407vg.ld
           ${T}/stm32f407/vectors_stm32f407.c
   OBJECTS t_core t_gen t_rt
   DEFINES FW_TARGET_CONTROLLER="${FW_TARGET_CONTROLLER}" FW_TARGET_MODE=FW_CAN_MODE_REALTIME
-  # 80 KiB (of the part's 1 MiB) since 2026-12-22: the table of every shipped design (29) reached
-  # 63.4 of the former 64 KiB and a user's first design (damperctl try) no longer fit; a design
-  # table per image (the car's ECU need not carry the building's controllers) is the real fix
-  FLASH_BUDGET 81920)
+  # 96 KiB (of the part's 1 MiB) since 2026-12-22: the table of every shipped design (42, with the
+  # benchmark's baselines) is 78.6 KiB, and a user's first design (damperctl try) must still fit; a
+  # design table per image (the car's ECU need not carry the building's controllers) is the real fix
+  FLASH_BUDGET 98304)
 target_include_directories(damperctl_stm32f407 PRIVATE ${T}/stm32f407)
 
 fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
@@ -115,16 +115,16 @@ fw_image(damperctl_mps2_pil ${T}/mps2_an386/mps2_an386.ld
           ${T}/mps2_an386/vectors_mps2.c ${T}/mps2_an386/lan9118.c
   OBJECTS t_core_exact t_uart t_eth t_gen t_rt
   DEFINES FW_TARGET_CONTROLLER="passive" FW_TARGET_MODE=FW_CAN_MODE_LOCKSTEP
-  # never flashed: the flash image's firmware (80 KiB budget) plus the emulator board's two frame
+  # never flashed: the flash image's firmware (96 KiB budget) plus the emulator board's two frame
   # links (LAN9118 packets, UART SLIP), the core without fused multiply-add (its specialized steps
   # are ~30 % larger), semihosting: 16 KiB above the flash image (the QEMU board has 4 MiB)
-  FLASH_BUDGET 98304)
+  FLASH_BUDGET 114688)
 target_include_directories(damperctl_mps2_pil PRIVATE ${T}/mps2_an386)
 
 fw_image(damperctl_mps2_bench ${T}/mps2_an386/mps2_an386.ld
   SOURCES ${T}/bench/bench_main.c ${T}/mps2_an386/semihost.c ${T}/mps2_an386/vectors_mps2.c
   OBJECTS t_core t_gen t_rt
   # never flashed (QEMU only): every design and the bench's own code and tables, 16 KiB above the
-  # flash image's 80 KiB
-  FLASH_BUDGET 98304)
+  # flash image's 96 KiB
+  FLASH_BUDGET 114688)
 target_include_directories(damperctl_mps2_bench PRIVATE ${T}/mps2_an386)
