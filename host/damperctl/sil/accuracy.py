@@ -47,8 +47,10 @@ def design_variants():
 
 
 def scenario_run_for(name):
-    """(scenario, road, case) running firmware design `name` (an ISO road where there is one)."""
-    for p in sorted((root() / "scenarios").glob("*.yaml")):
+    """(scenario, road, case) running firmware design `name` (an ISO road where there is one): the
+    `make run` scenarios first, then the sweeps' scenarios (designs only a sweep runs)."""
+    files = sorted((root() / "scenarios").glob("*.yaml")) + sorted((root() / "sweeps" / "scenarios").glob("*.yaml"))
+    for p in files:
         scn = load_scenario(p)
         case = next((c for c in scn.cases if c["controller"] == name), None)
         if case is None:
